@@ -1,0 +1,73 @@
+cmake_minimum_required(VERSION 3.10)
+project(dynamic_kick)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(catkin REQUIRED COMPONENTS
+  roscpp rospy message_generation std_msgs std_srvs geometry_msgs sensor_msgs trajectory_msgs
+  visualization_msgs nav_msgs actionlib actionlib_msgs dynamic_reconfigure kdl_parser urdf)
+find_package(orocos_kdl REQUIRED)
+find_package(Eigen3 REQUIRED)
+find_package(pybind11 REQUIRED)
+
+catkin_python_setup()
+
+add_message_files(FILES FootPressure.msg LegPoses.msg SupportState.msg KickDebug.msg)
+add_service_files(FILES CheckTrajectory.srv ResetSim.srv)
+add_action_files(FILES Kick.action)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs trajectory_msgs)
+
+# Must come before catkin_package().
+generate_dynamic_reconfigure_options(cfg/DynamicKick.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES dynamic_kick_ik
+  CATKIN_DEPENDS roscpp rospy message_runtime std_msgs geometry_msgs sensor_msgs trajectory_msgs
+    visualization_msgs nav_msgs actionlib_msgs dynamic_reconfigure kdl_parser urdf
+  DEPENDS orocos_kdl)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+
+# ---- Inverse kinematics: one library, a roscpp node and a Python binding around it ----
+add_library(dynamic_kick_ik src/leg_ik.cpp)
+target_link_libraries(dynamic_kick_ik ${catkin_LIBRARIES} ${orocos_kdl_LIBRARIES})
+set_target_properties(dynamic_kick_ik PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_executable(ik_node src/ik_node.cpp)
+add_dependencies(ik_node ${PROJECT_NAME}_generate_messages_cpp)
+target_link_libraries(ik_node dynamic_kick_ik ${catkin_LIBRARIES})
+
+# The binding lands inside the devel space's dynamic_kick Python package: dynamic_kick._leg_ik
+pybind11_add_module(_leg_ik src/ik_binding.cpp)
+target_link_libraries(_leg_ik PRIVATE dynamic_kick_ik)
+set_target_properties(_leg_ik PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+# ---- Install ----
+file(GLOB NODE_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
+catkin_install_python(PROGRAMS ${NODE_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS dynamic_kick_ik ik_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(TARGETS _leg_ik LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch urdf cfg DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+# ---- Tests (Python unit tests run through pytest by tools/run_tests) ----
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_leg_ik test/gtest/test_leg_ik.cpp)
+  target_link_libraries(test_leg_ik dynamic_kick_ik ${catkin_LIBRARIES})
+  target_compile_definitions(test_leg_ik PRIVATE
+    DYNAMIC_KICK_URDF="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.urdf")
+  file(GLOB ROSTESTS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
+  foreach(t ${ROSTESTS})
+    add_rostest(${t})
+  endforeach()
+endif()

@@ -1,0 +1,50 @@
+# The two commands of the README: `make demo` (the simulated robot kicking) and `make test` (every
+# test). Both install what is missing (Debian's ROS 1 packages, a venv with pybullet), build the catkin
+# workspace out of tree under build/, and take seconds when nothing changed.
+SHELL := /bin/bash
+ROOT  := $(abspath .)
+BUILD := $(ROOT)/build
+WS    := $(BUILD)/ws
+VENV  := $(BUILD)/venv
+PY    := /usr/bin/python3
+SUDO  := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+# Every ROS command runs with the workspace sourced and the venv's python3 (it sees Debian's packages).
+ENV   := source $(WS)/devel/setup.bash && export PATH=$(VENV)/bin:$$PATH
+
+.PHONY: setup build test demo benchmark clean
+.DEFAULT_GOAL := demo
+
+setup: $(BUILD)/.debian.stamp $(VENV)/.stamp
+
+$(BUILD)/.debian.stamp: package.xml tools/debian_deps.py
+	@mkdir -p $(BUILD)
+	@pkgs="$$($(PY) tools/debian_deps.py)" || exit 1; \
+	missing=$$(for p in $$pkgs; do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+	if [ -n "$$missing" ]; then \
+	  echo "Installing Debian packages:" $$missing; \
+	  $(SUDO) apt-get update -qq && DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing || exit 1; \
+	fi
+	@touch $@
+
+$(VENV)/.stamp: tools/requirements.txt $(BUILD)/.debian.stamp
+	@[ -x $(VENV)/bin/python3 ] || $(PY) -m venv --system-site-packages $(VENV)
+	@$(VENV)/bin/pip install -q --disable-pip-version-check -r tools/requirements.txt
+	@touch $@
+
+build: setup
+	@mkdir -p $(WS)/src && ln -sfn $(ROOT) $(WS)/src/dynamic_kick
+	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/build.log 2>&1 \
+	  || { tail -n 60 $(BUILD)/build.log; echo "build failed; full log: $(BUILD)/build.log"; exit 1; }
+	@echo "built: $(WS) (log: $(BUILD)/build.log)"
+
+test: build
+	@$(ENV) && tools/run_tests
+
+demo: build
+	@$(ENV) && python3 scripts/kick_demo
+
+benchmark: build
+	@$(ENV) && python3 scripts/kick_benchmark
+
+clean:
+	rm -rf $(BUILD)

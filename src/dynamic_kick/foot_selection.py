@@ -1,0 +1,47 @@
+"""Which foot kicks: the paper's Eq. (1) inside a corridor, the ball's side outside it (Sect. 3.2).
+
+The engine then checks that the chosen foot can really reach the kick (IK and self-collision) and falls
+back to the other foot when it cannot — the original picked feet that could not reach."""
+import math
+
+
+def eq1_foot(alpha: float, beta: float) -> str:
+    """Eq. (1): alpha is the angle of the ball's position vector, beta the kick direction's angle."""
+    return "left" if beta - alpha < 0 else "right"
+
+
+def select_kicking_foot(ball_x: float, ball_y: float, kick_yaw: float, corridor_width: float) -> str:
+    """Preferred kicking foot for a ball at (ball_x, ball_y) in base_footprint kicked towards kick_yaw."""
+    if abs(ball_y) > corridor_width / 2.0:
+        return "left" if ball_y > 0 else "right"
+    return eq1_foot(math.atan2(ball_y, ball_x), kick_yaw)
+
+
+def foot_yaw(kick_yaw: float) -> float:
+    """Sect. 3.4, the 45 degree rule: within 45 degrees of the x axis the foot's front faces the kick
+    direction (yaw = kick direction); beyond it a side of the foot faces the ball, so the foot turns by
+    the kick direction minus (or plus) 90 degrees and never by more than 45 degrees."""
+    if abs(kick_yaw) <= math.pi / 4:
+        return kick_yaw
+    return kick_yaw - math.copysign(math.pi / 2, kick_yaw)
+
+
+def contact_point_in_foot(kick_yaw: float, sole_length: float, sole_width: float, along: float = 0.0):
+    """The point of the flying foot's sole (in its own frame) that touches the ball: on the toe edge for
+    a front kick, on the side edge that faces the kick direction for a side kick. `along` moves it along
+    that edge (a flat edge pushes the ball along its normal wherever it touches), so the foot can keep
+    clear of the support foot."""
+    if abs(kick_yaw) <= math.pi / 4:
+        return (sole_length / 2.0, along)
+    # kicking to the left (yaw > 0) pushes with the foot's left edge, to the right with its right edge
+    return (along, math.copysign(sole_width / 2.0, kick_yaw))
+
+
+def contact_offsets(kick_yaw: float, kicking_foot: str, sole_length: float, sole_width: float):
+    """Candidate `along` offsets, best first: the edge's middle, then towards the edge's end that moves
+    the foot away from the support foot."""
+    if abs(kick_yaw) <= math.pi / 4:
+        away = sole_width / 2.0 * (-1.0 if kicking_foot == "left" else 1.0)
+        return [0.0, 0.5 * away, 0.85 * away]
+    e = 0.6 * sole_length / 2.0
+    return [0.0, -e, e]

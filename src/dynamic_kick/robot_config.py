@@ -1,0 +1,94 @@
+"""The robot's description: its YAML (frames, leg joints, standing pose, kick defaults) and URDF path.
+
+Everything robot-specific comes from here, so another 6-DoF-legged humanoid only needs its own URDF and
+YAML.
+"""
+import os
+from dataclasses import dataclass, field
+from typing import Dict, List
+
+import yaml
+
+PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+DEFAULT_URDF = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.urdf")
+DEFAULT_YAML = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.yaml")
+
+SIDES = ("left", "right")
+
+
+def other_side(side: str) -> str:
+    return "right" if side == "left" else "left"
+
+
+@dataclass
+class Leg:
+    side: str
+    sole: str
+    toe: str
+    joints: List[str]
+    cleats: List[str]
+
+
+@dataclass
+class RobotConfig:
+    base_link: str
+    base_footprint: str
+    imu_frame: str
+    legs: Dict[str, Leg]
+    sole_length: float
+    sole_width: float
+    cleat_x: float
+    cleat_y: float
+    trunk_height: float
+    foot_distance: float
+    standing_joints: Dict[str, float]
+    kick_defaults: Dict[str, object] = field(default_factory=dict)
+
+    @property
+    def leg_joints(self) -> List[str]:
+        return self.legs["left"].joints + self.legs["right"].joints
+
+    def side_of_sole(self, frame: str) -> str:
+        for side, leg in self.legs.items():
+            if leg.sole == frame:
+                return side
+        raise ValueError("%r is not a sole frame of this robot (%s, %s)"
+                         % (frame, self.legs["left"].sole, self.legs["right"].sole))
+
+    def cleat_positions(self):
+        """Cleat (x, y) in the sole frame, in FootPressure order: FL, FR, BL, BR."""
+        x, y = self.cleat_x, self.cleat_y
+        return [(x, y), (x, -y), (-x, y), (-x, -y)]
+
+
+def load_robot_config(data) -> RobotConfig:
+    """Build a RobotConfig from a parsed YAML dict (a file's content or a ROS parameter tree)."""
+    try:
+        legs = {side: Leg(side=side, sole=d["sole"], toe=d.get("toe", ""), joints=list(d["joints"]),
+                          cleats=list(d.get("cleats", [])))
+                for side, d in ((s, data["legs"][s]) for s in SIDES)}
+        for leg in legs.values():
+            if len(leg.joints) != 6:
+                raise ValueError("leg %s must list 6 joints (hip yaw, roll, pitch, knee, ankle pitch, "
+                                 "roll), got %d" % (leg.side, len(leg.joints)))
+        return RobotConfig(
+            base_link=data["frames"]["base_link"],
+            base_footprint=data["frames"].get("base_footprint", "base_footprint"),
+            imu_frame=data["frames"].get("imu", ""),
+            legs=legs,
+            sole_length=float(data["sole"]["length"]),
+            sole_width=float(data["sole"]["width"]),
+            cleat_x=float(data["sole"]["cleat_x"]),
+            cleat_y=float(data["sole"]["cleat_y"]),
+            trunk_height=float(data["standing"]["trunk_height"]),
+            foot_distance=float(data["standing"]["foot_distance"]),
+            standing_joints={k: float(v) for k, v in data["standing"].get("joints", {}).items()},
+            kick_defaults=dict(data.get("kick", {})),
+        )
+    except KeyError as e:
+        raise ValueError("robot YAML is missing the key %s" % e) from None
+
+
+def load_robot_yaml(path: str = DEFAULT_YAML) -> RobotConfig:
+    with open(path) as f:
+        return load_robot_config(yaml.safe_load(f))

@@ -1,0 +1,456 @@
+"""KidSim: a pybullet simulation of the kid-size humanoid, a flat field and a KidSize ball.
+
+Plain Python + pybullet + numpy (no ROS imports); scripts/sim_node wraps it for ROS.
+
+- Servos: pybullet POSITION_CONTROL with force = the URDF effort limit, maxVelocity = the URDF velocity
+  limit and Dynamixel-like (compliant, lagging) gains.
+- Foot pressure: normal forces of the contacts between each cleat link and the ground, in newtons.
+- IMU: orientation, angular velocity and proper acceleration (with gravity: +9.81 on z upright) of the
+  imu link, with seeded gaussian noise.
+- Deterministic: each reset() rebuilds the pybullet world, so the same command sequence after a reset
+  gives the same trajectory; the noise comes from a seeded RNG; nothing depends on wall-clock time.
+"""
+import math
+import os
+import tempfile
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pybullet
+
+from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+
+GRAVITY = 9.81
+BALL_RADIUS = 0.07
+BALL_MASS = 0.205
+# Rolling resistance of the ball on the artificial grass: deceleration ~0.3 m/s^2 (B-Human's model).
+# Bullet limits the rolling-friction torque to mu_r * N (mu_r in metres); for a hollow ball
+# (I = 2/3 m r^2) rolling without slipping a = mu_r * g / (r * 5/3). The value below is tuned by
+# test_sim.py::test_ball_rolling_deceleration.
+BALL_ROLLING_DECEL = 0.3
+BALL_ROLLING_FRICTION = BALL_ROLLING_DECEL * BALL_RADIUS * (5.0 / 3.0) / GRAVITY
+BALL_LATERAL_FRICTION = 0.5
+BALL_RESTITUTION = 0.5
+
+# Servo model (pybullet's velocity-level position motor): v_des = kp * (q_goal - q) / dt + kd * (0 - v),
+# clamped to the servo's velocity limit, with at most the servo's effort limit.
+POSITION_GAIN = 0.1       # -> first-order lag of dt / kp = 20 ms at 500 Hz
+VELOCITY_GAIN = 1.0
+
+# IMU noise (standard deviations), roughly an MPU-6500 at 500 Hz.
+GYRO_NOISE = 0.005        # rad/s
+ACCEL_NOISE = 0.05        # m/s^2
+ORIENTATION_NOISE = 0.002  # rad (small random rotation)
+
+COP_THRESHOLD = 5.0       # N: below this a foot has no centre of pressure
+ROOT_MASS = 1e-3          # kg: the massless URDF root gets this (pybullet would make it 1 kg)
+
+
+class _Client:
+    """pybullet functions bound to one physics client (cached; cheaper than BulletClient)."""
+
+    def __init__(self, cid):
+        self._cid = cid
+
+    def __getattr__(self, name):
+        attr = getattr(pybullet, name)
+        if callable(attr):
+            cid = self._cid
+
+            def bound(*args, _f=attr, **kwargs):
+                return _f(*args, physicsClientId=cid, **kwargs)
+            attr = bound
+        setattr(self, name, attr)
+        return attr
+
+
+def quat_from_yaw(yaw):
+    return (0.0, 0.0, math.sin(yaw / 2.0), math.cos(yaw / 2.0))
+
+
+def quat_to_matrix(q):
+    return np.array(pybullet.getMatrixFromQuaternion(q)).reshape(3, 3)
+
+
+def _add_torso_mass(urdf_path, link_name, mass, offset):
+    """Write a copy of the URDF whose `link_name` carries `mass` kg more at `offset` (link frame)."""
+    tree = ET.parse(urdf_path)
+    link = next(l for l in tree.getroot().iter("link") if l.get("name") == link_name)
+    inert = link.find("inertial")
+    m0 = float(inert.find("mass").get("value"))
+    c0 = np.array([float(v) for v in inert.find("origin").get("xyz").split()])
+    i = inert.find("inertia")
+    I0 = np.array([[float(i.get("ixx")), float(i.get("ixy")), float(i.get("ixz"))],
+                   [float(i.get("ixy")), float(i.get("iyy")), float(i.get("iyz"))],
+                   [float(i.get("ixz")), float(i.get("iyz")), float(i.get("izz"))]])
+    d = np.array(offset, dtype=float)
+    m = m0 + mass
+    c = (m0 * c0 + mass * d) / m
+
+    def shift(I, mm, r):  # parallel axis theorem: inertia about a point r away from the CoM
+        return I + mm * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+    I = shift(I0, m0, c0 - c) + shift(np.zeros((3, 3)), mass, d - c)
+    inert.find("mass").set("value", "%.9g" % m)
+    inert.find("origin").set("xyz", "%.9g %.9g %.9g" % tuple(c))
+    for k, (a, b) in {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2),
+                      "izz": (2, 2)}.items():
+        i.set(k, "%.9g" % I[a, b])
+    fd, path = tempfile.mkstemp(prefix="kid_humanoid_offset_", suffix=".urdf")
+    with os.fdopen(fd, "wb") as fh:
+        tree.write(fh)
+    return path
+
+
+class KidSim:
+    def __init__(self, urdf_path=DEFAULT_URDF, robot=None, gui=False, time_step=1.0 / 500,
+                 ground_friction=1.0, imu_noise=True, seed=0, torso_mass_offset=None,
+                 position_gain=POSITION_GAIN, velocity_gain=VELOCITY_GAIN, solver_iterations=20,
+                 self_collision=False, torso_link="torso"):
+        self.robot_config = robot if robot is not None else load_robot_yaml()
+        self.time_step = float(time_step)
+        self.ground_friction = float(ground_friction)
+        self.imu_noise = bool(imu_noise)
+        self.seed = int(seed)
+        self.position_gain = float(position_gain)
+        self.velocity_gain = float(velocity_gain)
+        self.solver_iterations = int(solver_iterations)
+        self.self_collision = bool(self_collision)
+        self.torso_link = torso_link
+        self._urdf_path = urdf_path
+        self._tmp_urdf = None
+        if torso_mass_offset is not None:
+            dm, off = torso_mass_offset
+            self._tmp_urdf = _add_torso_mass(urdf_path, torso_link, float(dm), off)
+            self._urdf_path = self._tmp_urdf
+        self._cid = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+        if self._cid < 0:
+            raise RuntimeError("could not connect to pybullet")
+        self._gui = gui
+        self._p = _Client(self._cid)
+        if gui:
+            self._p.configureDebugVisualizer(pybullet.COV_ENABLE_GUI, 0)
+        self._steps = 0
+        self._resets = 0
+        self._build_world()  # joint tables; reset() rebuilds for determinism
+        self.reset()
+
+    # ------------------------------------------------------------------ world
+    def _build_world(self):
+        p = self._p
+        p.resetSimulation()
+        p.setGravity(0, 0, -GRAVITY)
+        p.setPhysicsEngineParameter(fixedTimeStep=self.time_step, numSubSteps=0,
+                                    numSolverIterations=self.solver_iterations,
+                                    deterministicOverlappingPairs=1)
+        # Ground: an infinite plane, drawn as a large green slab.
+        col = p.createCollisionShape(pybullet.GEOM_PLANE)
+        vis = p.createVisualShape(pybullet.GEOM_BOX, halfExtents=[5, 5, 0.0005],
+                                  visualFramePosition=[0, 0, -0.0005], rgbaColor=[0.2, 0.55, 0.2, 1])
+        self.ground = p.createMultiBody(0, col, vis)
+        p.changeDynamics(self.ground, -1, lateralFriction=self.ground_friction, restitution=0.0)
+        # Robot.
+        flags = pybullet.URDF_USE_INERTIA_FROM_FILE
+        if self.self_collision:
+            flags |= pybullet.URDF_USE_SELF_COLLISION | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
+        self.body = p.loadURDF(self._urdf_path, [0, 0, 1], flags=flags)
+        p.changeDynamics(self.body, -1, mass=ROOT_MASS, localInertiaDiagonal=[1e-7] * 3,
+                         linearDamping=0.0, angularDamping=0.0)
+        # Ball: a hollow sphere.
+        bcol = p.createCollisionShape(pybullet.GEOM_SPHERE, radius=BALL_RADIUS)
+        bvis = p.createVisualShape(pybullet.GEOM_SPHERE, radius=BALL_RADIUS, rgbaColor=[1, 0.45, 0.05, 1])
+        self.ball = p.createMultiBody(BALL_MASS, bcol, bvis, [1, 0, BALL_RADIUS])
+        inertia = 2.0 / 3.0 * BALL_MASS * BALL_RADIUS ** 2
+        # Bullet combines rolling friction as ball.rolling * ground.lateral: divide the ground out.
+        p.changeDynamics(self.ball, -1, localInertiaDiagonal=[inertia] * 3,
+                         rollingFriction=BALL_ROLLING_FRICTION / max(self.ground_friction, 1e-6),
+                         spinningFriction=0.001, lateralFriction=BALL_LATERAL_FRICTION,
+                         restitution=BALL_RESTITUTION, linearDamping=0.0, angularDamping=0.0)
+        self._index_robot()
+
+    def _index_robot(self):
+        p = self._p
+        self.joint_names = []
+        self._joint_idx = []
+        self.link_index = {p.getBodyInfo(self.body)[0].decode(): -1}
+        self.limits = {}     # name -> (lower, upper)
+        self.effort = {}
+        self.velocity_limit = {}
+        for i in range(p.getNumJoints(self.body)):
+            info = p.getJointInfo(self.body, i)
+            self.link_index[info[12].decode()] = i
+            if info[2] == pybullet.JOINT_REVOLUTE:
+                name = info[1].decode()
+                self.joint_names.append(name)
+                self._joint_idx.append(i)
+                self.limits[name] = (info[8], info[9])
+                self.effort[name] = info[10]
+                self.velocity_limit[name] = info[11]
+        self._name_to_idx = dict(zip(self.joint_names, self._joint_idx))
+        cfg = self.robot_config
+        self._cleat_slot = {}  # link index -> (foot 0/1, cleat 0..3)
+        for foot, side in enumerate(("left", "right")):
+            for k, cleat in enumerate(cfg.legs[side].cleats):
+                self._cleat_slot[self.link_index[cleat]] = (foot, k)
+        self._imu_idx = self.link_index[cfg.imu_frame]
+        self._torso_idx = self.link_index.get(self.torso_link, -1)
+        self._sole_idx = {side: self.link_index[cfg.legs[side].sole] for side in ("left", "right")}
+        self._cleat_xy = np.array(cfg.cleat_positions())
+        self._link_name = {v: k for k, v in self.link_index.items()}
+
+    def close(self):
+        if self._cid is not None and self._cid >= 0:
+            try:
+                pybullet.disconnect(physicsClientId=self._cid)
+            except pybullet.error:
+                pass
+            self._cid = -1
+        if self._tmp_urdf and os.path.exists(self._tmp_urdf):
+            os.unlink(self._tmp_urdf)
+            self._tmp_urdf = None
+
+    def __del__(self):
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    # ------------------------------------------------------------------ reset
+    def reset(self, robot_pose=(0.0, 0.0, 0.0), ball_position=(0.2, 0.0), ball_velocity=(0.0, 0.0),
+              seed=None):
+        """Robot standing in its default pose with soles flat on the ground, base_footprint (midway
+        between the soles, x forward) at robot_pose = (x, y, yaw) in the world; the ball resting on the
+        ground at ball_position and rolling with ball_velocity, both in the base_footprint frame."""
+        if self._resets > 0:
+            self._build_world()
+        self._resets += 1
+        self._rng = np.random.default_rng([self.seed if seed is None else int(seed), self._resets])
+        p = self._p
+        x, y, yaw = (float(v) for v in robot_pose)
+        q = quat_from_yaw(yaw)
+        p.resetBasePositionAndOrientation(self.body, [0, 0, 1.0], q)
+        p.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0])
+        standing = self.robot_config.standing_joints
+        self._goals = {n: float(standing.get(n, 0.0)) for n in self.joint_names}
+        for n, i in zip(self.joint_names, self._joint_idx):
+            p.resetJointState(self.body, i, self._goals[n], 0.0)
+        # Shift the base so that the soles' midpoint is at (x, y) and the lowest cleat on the ground.
+        soles = [np.array(p.getLinkState(self.body, i, computeForwardKinematics=1)[4])
+                 for i in self._sole_idx.values()]
+        mid = 0.5 * (soles[0] + soles[1])
+        zmin = min(p.getLinkState(self.body, i, computeForwardKinematics=1)[4][2]
+                   for i in self._cleat_slot)
+        base = np.array([0, 0, 1.0]) + np.array([x - mid[0], y - mid[1], 0.0002 - zmin])
+        p.resetBasePositionAndOrientation(self.body, base.tolist(), q)
+        self._applied = {}
+        self._apply_goals()
+        # Ball.
+        c, s = math.cos(yaw), math.sin(yaw)
+        bx, by = float(ball_position[0]), float(ball_position[1])
+        vx, vy = float(ball_velocity[0]), float(ball_velocity[1])
+        wx, wy = c * vx - s * vy, s * vx + c * vy
+        p.resetBasePositionAndOrientation(self.ball, [x + c * bx - s * by, y + s * bx + c * by,
+                                                      BALL_RADIUS], [0, 0, 0, 1])
+        # Rolling without slipping: omega = z x v / r.
+        p.resetBaseVelocity(self.ball, [wx, wy, 0.0], [-wy / BALL_RADIUS, wx / BALL_RADIUS, 0.0])
+        self._push = None
+        self._cache_step = -1
+        st = p.getLinkState(self.body, self._imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
+        self._imu_vel = np.array(st[6])
+        self._imu_acc = np.zeros(3)
+
+    # ------------------------------------------------------------------ commands
+    def validate_joint_goals(self, names, positions):
+        """An error string when the goals are unusable (unknown joint, NaN/inf, outside the URDF limits,
+        mismatched lengths), else None."""
+        if len(names) != len(positions):
+            return "joint_goals has %d names but %d positions" % (len(names), len(positions))
+        for n, v in zip(names, positions):
+            if n not in self.limits:
+                return "unknown joint %r" % (n,)
+            try:
+                v = float(v)
+            except (TypeError, ValueError):
+                return "joint %s: position %r is not a number" % (n, v)
+            if not math.isfinite(v):
+                return "joint %s: position %r is not finite" % (n, v)
+            lo, hi = self.limits[n]
+            if v < lo - 1e-6 or v > hi + 1e-6:
+                return "joint %s: position %.4f outside its limits [%.4f, %.4f]" % (n, v, lo, hi)
+        return None
+
+    def set_joint_goals(self, goals):
+        """goals: dict joint name -> position (rad), any subset. Raises ValueError (and changes nothing)
+        when validate_joint_goals refuses them."""
+        names = list(goals.keys())
+        err = self.validate_joint_goals(names, [goals[n] for n in names])
+        if err:
+            raise ValueError(err)
+        for n in names:
+            self._goals[n] = float(goals[n])
+        self._apply_goals()
+
+    def joint_goals(self):
+        return dict(self._goals)
+
+    def _apply_goals(self):
+        p = self._p
+        for n, i in zip(self.joint_names, self._joint_idx):
+            g = self._goals[n]
+            if self._applied.get(n) == g:
+                continue
+            p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=g,
+                                    targetVelocity=0.0, force=self.effort[n],
+                                    maxVelocity=self.velocity_limit[n],
+                                    positionGain=self.position_gain, velocityGain=self.velocity_gain)
+            self._applied[n] = g
+
+    def push(self, force_xyz, duration):
+        """Apply an external force (world frame, N) at the torso's centre of mass for `duration` s."""
+        self._push = (list(map(float, force_xyz)), self.time + float(duration))
+
+    # ------------------------------------------------------------------ stepping
+    @property
+    def time(self):
+        return self._steps * self.time_step
+
+    @property
+    def steps(self):
+        return self._steps
+
+    def step(self):
+        p = self._p
+        if self._push is not None:
+            force, until = self._push
+            if self.time < until - 1e-9:
+                com = p.getLinkState(self.body, self._torso_idx)[0] if self._torso_idx >= 0 else \
+                    p.getBasePositionAndOrientation(self.body)[0]
+                p.applyExternalForce(self.body, self._torso_idx, force, com, pybullet.WORLD_FRAME)
+            else:
+                self._push = None
+        p.stepSimulation()
+        self._steps += 1
+        st = p.getLinkState(self.body, self._imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
+        v = np.array(st[6])
+        self._imu_acc = (v - self._imu_vel) / self.time_step
+        self._imu_vel = v
+        self._imu_link = st
+
+    # ------------------------------------------------------------------ sensors
+    def joint_states(self):
+        """(names, positions, velocities, efforts) of the 20 joints, in URDF order."""
+        states = self._p.getJointStates(self.body, self._joint_idx)
+        return (list(self.joint_names), [s[0] for s in states], [s[1] for s in states],
+                [s[3] for s in states])
+
+    def _pressure(self):
+        if self._cache_step != self._steps:
+            f = np.zeros((2, 4))
+            for c in self._p.getContactPoints(self.body, self.ground):
+                slot = self._cleat_slot.get(c[3])
+                if slot is not None:
+                    f[slot] += c[9]
+            self._cache_f = f
+            self._cache_step = self._steps
+        return self._cache_f
+
+    def foot_pressure(self):
+        """(left[4], right[4]) cleat loads in N, cleat order FL, FR, BL, BR."""
+        f = self._pressure()
+        return f[0].tolist(), f[1].tolist()
+
+    def cop(self, side):
+        """Centre of pressure (x, y) in that sole frame, or None when the foot carries < 5 N."""
+        f = self._pressure()[0 if side == "left" else 1]
+        total = f.sum()
+        if total < COP_THRESHOLD:
+            return None
+        xy = f @ self._cleat_xy / total
+        return float(xy[0]), float(xy[1])
+
+    def imu(self):
+        """(orientation xyzw of the imu link in the world, angular velocity in the imu frame (rad/s),
+        linear acceleration including gravity in the imu frame (m/s^2))."""
+        st = self._p.getLinkState(self.body, self._imu_idx, computeLinkVelocity=1,
+                                  computeForwardKinematics=1)
+        q = st[5]
+        R = quat_to_matrix(q)
+        gyro = R.T @ np.array(st[7])
+        acc = R.T @ (self._imu_acc + np.array([0.0, 0.0, GRAVITY]))
+        if self.imu_noise:
+            gyro = gyro + self._rng.normal(0.0, GYRO_NOISE, 3)
+            acc = acc + self._rng.normal(0.0, ACCEL_NOISE, 3)
+            rv = self._rng.normal(0.0, ORIENTATION_NOISE, 3)
+            ang = float(np.linalg.norm(rv))
+            if ang > 0:
+                ax = rv / ang
+                dq = (*(ax * math.sin(ang / 2)), math.cos(ang / 2))
+                q = self._p.multiplyTransforms([0, 0, 0], q, [0, 0, 0], dq)[1]
+        return tuple(q), tuple(gyro.tolist()), tuple(acc.tolist())
+
+    def ball_state(self):
+        """(position xyz, velocity xyz) of the ball in the world."""
+        pos, _ = self._p.getBasePositionAndOrientation(self.ball)
+        vel, _ = self._p.getBaseVelocity(self.ball)
+        return tuple(pos), tuple(vel)
+
+    def robot_state(self):
+        """((position, quaternion xyzw), (linear, angular velocity)) of base_link in the world."""
+        pos, q = self._p.getBasePositionAndOrientation(self.body)
+        lin, ang = self._p.getBaseVelocity(self.body)
+        return (tuple(pos), tuple(q)), (tuple(lin), tuple(ang))
+
+    def torso_tilt(self):
+        """Angle (rad) between base_link's z axis and the world's z axis."""
+        _, q = self._p.getBasePositionAndOrientation(self.body)
+        return math.acos(max(-1.0, min(1.0, quat_to_matrix(q)[2, 2])))
+
+    def link_pose(self, name):
+        """(position, quaternion xyzw) of a URDF link frame in the world."""
+        i = self.link_index[name]
+        if i < 0:
+            return self._p.getBasePositionAndOrientation(self.body)
+        st = self._p.getLinkState(self.body, i, computeForwardKinematics=1)
+        return tuple(st[4]), tuple(st[5])
+
+    def base_footprint(self):
+        """(x, y, yaw) of base_footprint in the world: midway between the soles, yaw of base_link."""
+        a = self.link_pose(self.robot_config.legs["left"].sole)[0]
+        b = self.link_pose(self.robot_config.legs["right"].sole)[0]
+        _, q = self._p.getBasePositionAndOrientation(self.body)
+        R = quat_to_matrix(q)
+        return 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), math.atan2(R[1, 0], R[0, 0])
+
+    def ball_contacts(self):
+        """Names of the robot links touching the ball now."""
+        return sorted({self._link_name.get(c[3], str(c[3]))
+                       for c in self._p.getContactPoints(self.body, self.ball)})
+
+    def total_mass(self):
+        """Summed simulated mass of the robot (kg)."""
+        p = self._p
+        return sum(p.getDynamicsInfo(self.body, i)[0] for i in range(-1, p.getNumJoints(self.body)))
+
+    # ------------------------------------------------------------------ pictures
+    def render(self, path, width=640, height=480, distance=None, yaw=40.0, pitch=-15.0, target=None):
+        """Save a PNG from a camera looking at the robot and the ball (ER_TINY_RENDERER, headless)."""
+        p = self._p
+        rpos = np.array(p.getBasePositionAndOrientation(self.body)[0])
+        bpos = np.array(p.getBasePositionAndOrientation(self.ball)[0])
+        if target is None:
+            target = [(rpos[0] + bpos[0]) / 2, (rpos[1] + bpos[1]) / 2, 0.3]
+        if distance is None:
+            distance = 1.3 + 0.5 * float(np.linalg.norm(rpos[:2] - bpos[:2]))
+        view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2)
+        proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 20)
+        img = p.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER,
+                               shadow=1, lightDirection=[1, 1, 3])
+        rgb = np.reshape(np.array(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3]
+        try:
+            from PIL import Image
+            Image.fromarray(rgb).save(path)
+        except ImportError:
+            import matplotlib
+            matplotlib.use("Agg")
+            import matplotlib.pyplot as plt
+            plt.imsave(path, rgb)
+        return path

@@ -1,0 +1,85 @@
+"""Quintic splines: each segment meets position, velocity and acceleration at both of its keyframes,
+so a spline through keyframes is C2 continuous (no jumps in acceleration, which servos cannot follow)."""
+import bisect
+from dataclasses import dataclass
+from typing import List, Sequence
+
+import numpy as np
+
+
+@dataclass
+class Keyframe:
+    t: float
+    pos: float
+    vel: float = 0.0
+    acc: float = 0.0
+
+
+def quintic_coefficients(p0, v0, a0, p1, v1, a1, T):
+    """Coefficients c0..c5 of p(s) = sum c_i s^i on s in [0, T] meeting both boundary triples."""
+    T2, T3, T4, T5 = T * T, T ** 3, T ** 4, T ** 5
+    c0, c1, c2 = p0, v0, a0 / 2.0
+    dp = p1 - (c0 + c1 * T + c2 * T2)
+    dv = v1 - (c1 + 2 * c2 * T)
+    da = a1 - 2 * c2
+    c3 = (10 * dp - 4 * dv * T + 0.5 * da * T2) / T3
+    c4 = (-15 * dp + 7 * dv * T - da * T2) / T4
+    c5 = (6 * dp - 3 * dv * T + 0.5 * da * T2) / T5
+    return (c0, c1, c2, c3, c4, c5)
+
+
+class QuinticSpline:
+    """One axis through keyframes; holds the first/last keyframe outside their time range."""
+
+    def __init__(self, keyframes: Sequence[Keyframe]):
+        if not keyframes:
+            raise ValueError("a spline needs at least one keyframe")
+        self.keyframes: List[Keyframe] = list(keyframes)
+        self.times = [k.t for k in self.keyframes]
+        if any(b.t <= a.t for a, b in zip(self.keyframes, self.keyframes[1:])):
+            raise ValueError("keyframe times must increase: %s" % self.times)
+        self.coeffs = [quintic_coefficients(a.pos, a.vel, a.acc, b.pos, b.vel, b.acc, b.t - a.t)
+                       for a, b in zip(self.keyframes, self.keyframes[1:])]
+
+    def _segment(self, t):
+        i = bisect.bisect_right(self.times, t) - 1
+        return min(max(i, 0), len(self.coeffs) - 1)
+
+    def sample(self, t: float, derivative: int = 0) -> float:
+        first, last = self.keyframes[0], self.keyframes[-1]
+        if len(self.keyframes) == 1 or t <= first.t:
+            return (first.pos, first.vel, first.acc)[derivative]
+        if t >= last.t:
+            return (last.pos, last.vel, last.acc)[derivative]
+        i = self._segment(t)
+        s = t - self.times[i]
+        c = self.coeffs[i]
+        if derivative == 0:
+            return c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))))
+        if derivative == 1:
+            return c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])))
+        return 2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]))
+
+
+class PoseSpline:
+    """A pose (x, y, z, roll, pitch, yaw) as six quintic splines on shared keyframe times.
+
+    Keyframes are (t, pose6, vel6, acc6); velocities and accelerations default to zero (the pose is at
+    rest there)."""
+
+    AXES = ("x", "y", "z", "roll", "pitch", "yaw")
+
+    def __init__(self, keyframes):
+        frames = []
+        for k in keyframes:
+            t, pos = k[0], np.asarray(k[1], float)
+            vel = np.asarray(k[2], float) if len(k) > 2 and k[2] is not None else np.zeros(6)
+            acc = np.asarray(k[3], float) if len(k) > 3 and k[3] is not None else np.zeros(6)
+            frames.append((t, pos, vel, acc))
+        self.splines = [QuinticSpline([Keyframe(t, p[i], v[i], a[i]) for t, p, v, a in frames])
+                        for i in range(6)]
+        self.start_time = frames[0][0]
+        self.end_time = frames[-1][0]
+
+    def sample(self, t: float, derivative: int = 0) -> np.ndarray:
+        return np.array([s.sample(t, derivative) for s in self.splines])

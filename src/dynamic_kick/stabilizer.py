@@ -1,0 +1,182 @@
+"""The stabilizer: moves the trunk so the robot stays balanced on its support foot (Sect. 3.5).
+
+- open loop: the centre of mass (from the URDF's masses and the measured joint angles) is driven over
+  the engine's planned trunk point — the engine plans *where the CoM should be*;
+- closed loop: plus a PID per axis (x and y separately) on the support foot's centre of pressure from
+  its four strain gauges, low-pass filtered, derivative on the measurement, anti-windup, limited output;
+- IMU (beyond the paper): trunk pitch and roll error and their rates push the trunk against the lean.
+
+If the pressure readings go stale the closed loop falls back to open loop and says so. Plain Python.
+"""
+import math
+from dataclasses import dataclass, fields
+
+import numpy as np
+
+MODES = ("none", "open_loop", "closed_loop")
+
+
+@dataclass
+class StabilizerParams:
+    stabilizer: str = "closed_loop"
+    com_gain: float = 0.05
+    cop_x_p: float = 0.4
+    cop_x_i: float = 0.5
+    cop_x_d: float = 0.0
+    cop_y_p: float = 0.5
+    cop_y_i: float = 0.8
+    cop_y_d: float = 0.0
+    pid_limit: float = 0.03
+    cop_filter_hz: float = 10.0
+    pressure_timeout: float = 0.05
+    use_imu: bool = True
+    imu_angle_gain: float = 0.05
+    imu_rate_gain: float = 0.005
+    max_com_offset: float = 0.06     # largest open-loop trunk shift relative to the plan (m)
+
+    @classmethod
+    def from_dict(cls, values):
+        names = {f.name for f in fields(cls)}
+        return cls(**{k: v for k, v in values.items() if k in names})
+
+
+class LowPass:
+    """First-order low-pass, cut-off in Hz, for a signal sampled at irregular dt."""
+
+    def __init__(self, cutoff_hz):
+        self.cutoff_hz = cutoff_hz
+        self.value = None
+
+    def update(self, x, dt):
+        if self.value is None or dt <= 0:
+            self.value = np.array(x, float)
+        else:
+            alpha = 1.0 - math.exp(-2 * math.pi * self.cutoff_hz * dt)
+            self.value = self.value + alpha * (np.asarray(x, float) - self.value)
+        return self.value
+
+    def reset(self):
+        self.value = None
+
+
+class PID:
+    """PID with derivative on the measurement (no kick on setpoint steps), clamped output and
+    conditional integration (the integral stops growing while the output saturates)."""
+
+    def __init__(self, kp=0.0, ki=0.0, kd=0.0, limit=float("inf")):
+        self.kp, self.ki, self.kd, self.limit = kp, ki, kd, limit
+        self.reset()
+
+    def reset(self):
+        self.integral = 0.0
+        self.last_measurement = None
+
+    def update(self, setpoint, measurement, dt):
+        error = setpoint - measurement
+        derivative = 0.0
+        if self.last_measurement is not None and dt > 0:
+            derivative = -(measurement - self.last_measurement) / dt
+        self.last_measurement = measurement
+        unclamped = self.kp * error + self.ki * (self.integral + error * dt) + self.kd * derivative
+        out = max(-self.limit, min(self.limit, unclamped))
+        if out == unclamped or (unclamped > self.limit) != (error > 0):
+            self.integral += error * dt
+        return max(-self.limit, min(self.limit, self.kp * error + self.ki * self.integral
+                                    + self.kd * derivative))
+
+
+@dataclass
+class StabilizerInput:
+    t: float
+    com: np.ndarray                 # measured CoM in the support sole frame (x, y, z)
+    single_support: bool            # only the support foot on the ground
+    cop: np.ndarray = None          # support foot's centre of pressure (x, y), None when unloaded
+    cop_stamp: float = None         # time of that pressure reading
+    trunk_rpy: np.ndarray = None    # measured trunk roll, pitch (yaw ignored) relative to the support sole
+    trunk_rates: np.ndarray = None  # measured trunk roll and pitch rates (rad/s)
+
+
+class Stabilizer:
+    def __init__(self, params: StabilizerParams = None):
+        self.params = params or StabilizerParams()
+        self.pid_x = PID()
+        self.pid_y = PID()
+        self.cop_filter = LowPass(self.params.cop_filter_hz)
+        self.set_params(self.params)
+        self.reset()
+
+    def set_params(self, params: StabilizerParams):
+        if params.stabilizer not in MODES:
+            raise ValueError("stabilizer mode %r is not one of %s" % (params.stabilizer, ", ".join(MODES)))
+        self.params = params
+        self.pid_x.kp, self.pid_x.ki, self.pid_x.kd = params.cop_x_p, params.cop_x_i, params.cop_x_d
+        self.pid_y.kp, self.pid_y.ki, self.pid_y.kd = params.cop_y_p, params.cop_y_i, params.cop_y_d
+        self.pid_x.limit = self.pid_y.limit = params.pid_limit
+        self.cop_filter.cutoff_hz = params.cop_filter_hz
+
+    def reset(self):
+        self.com_offset = np.zeros(2)
+        self.pid_x.reset()
+        self.pid_y.reset()
+        self.cop_filter.reset()
+        self.last_t = None
+        self.mode_in_use = self.params.stabilizer
+        self.pressure_stale = False
+        self.target = np.zeros(2)
+        self.filtered_cop = None
+
+    def update(self, planned_trunk: np.ndarray, m: StabilizerInput, fade: float = 1.0) -> np.ndarray:
+        """The trunk pose (4x4, support sole frame) to command instead of the planned one. `fade`
+        (1 -> 0) hands the trunk back to the plan as the kick ends, so the robot ends in its default
+        pose."""
+        p = self.params
+        dt = 0.0 if self.last_t is None else m.t - self.last_t
+        self.last_t = m.t
+        planned_xy = planned_trunk[:2, 3]
+        self.target = planned_xy.copy()
+        if p.stabilizer == "none":
+            self.mode_in_use = "none"
+            return planned_trunk
+
+        correction = np.zeros(2)
+        closed = p.stabilizer == "closed_loop" and m.single_support
+        if closed:
+            stale = m.cop is None or m.cop_stamp is None or m.t - m.cop_stamp > p.pressure_timeout
+            self.pressure_stale = stale
+            if stale:
+                closed = False
+            else:
+                cop = self.cop_filter.update(m.cop, dt)
+                self.filtered_cop = cop
+                # CoP ahead of the CoM target -> move the CoM back (static: CoP = CoM projection)
+                correction += [self.pid_x.update(planned_xy[0], cop[0], dt),
+                               self.pid_y.update(planned_xy[1], cop[1], dt)]
+        else:
+            self.pressure_stale = False
+        if not closed:
+            self.pid_x.reset()
+            self.pid_y.reset()
+            self.cop_filter.reset()
+        if p.use_imu and m.trunk_rpy is not None and m.single_support:
+            planned_roll, planned_pitch = _roll_pitch(planned_trunk)
+            pitch_err = m.trunk_rpy[1] - planned_pitch
+            roll_err = m.trunk_rpy[0] - planned_roll
+            rates = m.trunk_rates if m.trunk_rates is not None else np.zeros(2)
+            # leaning forward (pitch > 0) moves the trunk back; leaning right (roll > 0) moves it left
+            correction += [-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
+                           p.imu_angle_gain * roll_err + p.imu_rate_gain * rates[0]]
+        self.mode_in_use = "closed_loop" if closed else (
+            "open_loop (pressure stale)" if self.pressure_stale else "open_loop")
+
+        # open loop: integrate the CoM error so the CoM (not base_link) reaches the target
+        self.target = planned_xy + correction
+        self.com_offset += p.com_gain * (self.target - m.com[:2])
+        self.com_offset = np.clip(self.com_offset, -p.max_com_offset, p.max_com_offset)
+        out = planned_trunk.copy()
+        out[:2, 3] = planned_xy + fade * self.com_offset
+        return out
+
+
+def _roll_pitch(T):
+    R = T[:3, :3]
+    return math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0])))

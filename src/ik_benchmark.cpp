@@ -1,0 +1,177 @@
+// ik_benchmark: solve time of dynamic_kick::LegIK for BOTH legs together over kick-like poses.
+//
+//   rosrun dynamic_kick ik_benchmark [urdf] [base_link] [left_sole] [right_sole] [poses] [rounds]
+//
+// Defaults: the package's urdf/kid_humanoid.urdf, base_link, l_sole, r_sole, 10000 poses, 5 rounds.
+// The leg joints are read from the chains. Poses: 100 kicks of 100 samples (support side alternates,
+// trunk shifted/tilted over the support foot, flying foot winding up, kicking forward, returning;
+// every kick randomised). Three modes, measured in the same run:
+//   warm    -- LegIK warm-started along each kick (reset at each kick's start)
+//   neutral -- LegIK with the warm start reset before every solve (closed-form seed, then refine)
+//   kdl     -- plain KDL ChainIkSolverPos_NR_JL from the neutral seed, both legs
+// Prints per-round median / p99 / success and the medians over the rounds.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dynamic_kick/leg_ik.h"
+
+#ifndef DYNAMIC_KICK_URDF
+#define DYNAMIC_KICK_URDF "urdf/kid_humanoid.urdf"
+#endif
+
+using dynamic_kick::LegIK;
+using dynamic_kick::Side;
+using Eigen::AngleAxisd;
+using Eigen::Isometry3d;
+using Eigen::Vector3d;
+
+namespace {
+
+struct Sample {
+  Side support;
+  Isometry3d trunk, flying;
+  bool kick_start;
+};
+
+double smooth(double s) { return 0.5 - 0.5 * std::cos(M_PI * std::min(1.0, std::max(0.0, s))); }
+
+std::vector<Sample> kickPoses(int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<Sample> out;
+  const int per_kick = 100;
+  for (int kick = 0; out.size() < static_cast<size_t>(n); ++kick) {
+    const Side support = kick % 2 ? Side::Right : Side::Left;
+    const double sy = support == Side::Left ? 1 : -1;  // flying foot lies at -sy * foot distance
+    const double height = 0.40 + 0.015 * u(rng), shift = 0.045 + 0.01 * u(rng), lean = 0.08 * u(rng);
+    const double back = 0.06 + 0.03 * u(rng), front = 0.12 + 0.04 * u(rng), lift = 0.05 + 0.02 * u(rng);
+    const double foot_y = 0.11 + 0.01 * u(rng), yaw = 0.1 * u(rng), toe = 0.25 * u(rng);
+    for (int i = 0; i < per_kick && out.size() < static_cast<size_t>(n); ++i) {
+      const double t = static_cast<double>(i) / (per_kick - 1);
+      // phases: shift over (0-0.2), lift + wind up (0.2-0.45), kick (0.45-0.65), retract (0.65-0.85), set down
+      const double w_shift = smooth(t / 0.2) * (1 - smooth((t - 0.9) / 0.1));
+      const double w_lift = smooth((t - 0.2) / 0.15) * (1 - smooth((t - 0.8) / 0.12));
+      double x = 0;
+      if (t < 0.45) x = -back * smooth((t - 0.2) / 0.25);
+      else if (t < 0.65) x = -back + (back + front) * smooth((t - 0.45) / 0.2);
+      else x = front * (1 - smooth((t - 0.65) / 0.2));
+      Sample s;
+      s.support = support;
+      s.kick_start = i == 0;
+      s.trunk = Isometry3d::Identity();
+      s.trunk.linear() = (AngleAxisd(0.05 * w_shift * yaw, Vector3d::UnitZ()) *
+                          AngleAxisd(lean * w_lift, Vector3d::UnitY()) *
+                          AngleAxisd(-sy * 0.05 * w_shift, Vector3d::UnitX())).toRotationMatrix();
+      // base_link over the support foot: from the feet's midpoint (-sy * 0.055) towards the sole
+      s.trunk.translation() << 0.01 * w_lift, -sy * (0.055 - shift * w_shift), height;
+      s.flying = Isometry3d::Identity();
+      s.flying.linear() = (AngleAxisd(yaw * w_lift, Vector3d::UnitZ()) *
+                           AngleAxisd(toe * w_lift, Vector3d::UnitY())).toRotationMatrix();
+      s.flying.translation() << x, -sy * foot_y, lift * w_lift;
+      out.push_back(s);
+    }
+  }
+  return out;
+}
+
+struct Stats {
+  double median_us = 0, p99_us = 0, success = 0;
+};
+
+Stats stats(std::vector<double>& t, int ok) {
+  Stats s;
+  std::sort(t.begin(), t.end());
+  s.median_us = t[t.size() / 2];
+  s.p99_us = t[std::min(t.size() - 1, static_cast<size_t>(0.99 * t.size()))];
+  s.success = 100.0 * ok / t.size();
+  return s;
+}
+
+double medianOf(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string path = argc > 1 ? argv[1] : DYNAMIC_KICK_URDF;
+  const std::string base = argc > 2 ? argv[2] : "base_link";
+  const std::string lsole = argc > 3 ? argv[3] : "l_sole";
+  const std::string rsole = argc > 4 ? argv[4] : "r_sole";
+  const int n = argc > 5 ? std::atoi(argv[5]) : 10000;
+  const int rounds = argc > 6 ? std::atoi(argv[6]) : 5;
+  std::ifstream f(path);
+  if (!f) {
+    std::fprintf(stderr, "ik_benchmark: cannot read %s\n", path.c_str());
+    return 1;
+  }
+  std::stringstream ss;
+  ss << f.rdbuf();
+  const std::string xml = ss.str();
+  LegIK ik(xml, LegIK::configFromChains(xml, base, lsole, rsole));
+  std::printf("ik_benchmark: %s, %d kick-like poses x %d rounds, both legs per solve; closed form: left %s, right %s\n",
+              path.c_str(), n, rounds, ik.hasClosedForm(Side::Left) ? "yes" : "no",
+              ik.hasClosedForm(Side::Right) ? "yes" : "no");
+
+  const std::vector<Sample> poses = kickPoses(n, 42);
+  auto state = ik.makeState();
+  LegIK::Result res;
+  LegIK::LegJoints ql, qr;
+  std::vector<double> times(poses.size());
+  const char* names[3] = {"warm (along kicks)", "neutral seed", "plain KDL NR_JL"};
+  std::vector<double> med[3], p99[3], succ[3];
+  std::string first_failure[3];
+  using clock = std::chrono::steady_clock;
+  for (int round = 0; round < rounds; ++round) {
+    for (int mode = 0; mode < 3; ++mode) {
+      int ok = 0;
+      ik.resetWarmStart(*state);
+      for (size_t i = 0; i < poses.size(); ++i) {
+        const Sample& s = poses[i];
+        bool good;
+        const auto t0 = clock::now();
+        if (mode == 0) {
+          if (s.kick_start) ik.resetWarmStart(*state);
+          good = ik.solve(s.support, s.trunk, s.flying, res, *state);
+        } else if (mode == 1) {
+          ik.resetWarmStart(*state);
+          good = ik.solve(s.support, s.trunk, s.flying, res, *state);
+        } else {
+          const Isometry3d support_in_base = s.trunk.inverse();
+          const Isometry3d flying_in_base = support_in_base * s.flying;
+          const bool a = ik.solveLegKdlNrJl(s.support, support_in_base, ql, *state);
+          const bool b = ik.solveLegKdlNrJl(dynamic_kick::otherSide(s.support), flying_in_base, qr, *state);
+          good = a && b;
+        }
+        const auto t1 = clock::now();
+        times[i] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+        ok += good;
+        if (!good && mode < 2 && first_failure[mode].empty())
+          first_failure[mode] = "pose " + std::to_string(i) + ": " + res.reason;
+      }
+      const Stats st = stats(times, ok);
+      med[mode].push_back(st.median_us);
+      p99[mode].push_back(st.p99_us);
+      succ[mode].push_back(st.success);
+      std::printf("  round %d  %-20s median %8.1f us   p99 %8.1f us   solved %6.2f %%\n", round + 1, names[mode],
+                  st.median_us, st.p99_us, st.success);
+    }
+  }
+  std::printf("\nmedians over %d rounds (both legs per solve):\n", rounds);
+  for (int mode = 0; mode < 3; ++mode)
+    std::printf("  %-20s median %8.1f us   p99 %8.1f us   solved %6.2f %%\n", names[mode], medianOf(med[mode]),
+                medianOf(p99[mode]), medianOf(succ[mode]));
+  std::printf("targets (LegIK): median < 50 us, p99 < 200 us\n");
+  for (int mode = 0; mode < 2; ++mode)
+    if (!first_failure[mode].empty()) std::printf("first failure (%s): %s\n", names[mode], first_failure[mode].c_str());
+  return 0;
+}

@@ -1,0 +1,214 @@
+"""KidSim in-process: standing, sensors, reset, ball rolling, determinism, goal validation."""
+import math
+
+import numpy as np
+import pytest
+
+from dynamic_kick.robot_config import load_robot_yaml
+from dynamic_kick.sim import GRAVITY, KidSim
+
+ROBOT = load_robot_yaml()
+
+
+@pytest.fixture(scope="module")
+def standing():
+    """30 s of sim time standing in the default pose; sensor samples after 1 s of settling."""
+    sim = KidSim(robot=ROBOT, imu_noise=True, seed=1)
+    samples = {"tilt": [], "sum": [], "cop_l": [], "cop_r": [], "acc": [], "gyro": []}
+    n = int(round(30.0 / sim.time_step))
+    for k in range(n):
+        sim.step()
+        if sim.time < 1.0 or k % 10:
+            continue
+        samples["tilt"].append(sim.torso_tilt())
+        left, right = sim.foot_pressure()
+        samples["sum"].append(sum(left) + sum(right))
+        samples["cop_l"].append(sim.cop("left"))
+        samples["cop_r"].append(sim.cop("right"))
+        _, gyro, acc = sim.imu()
+        samples["acc"].append(acc)
+        samples["gyro"].append(gyro)
+    yield sim, samples
+    sim.close()
+
+
+def test_stands_30s(standing):
+    sim, s = standing
+    assert sim.time == pytest.approx(30.0)
+    assert max(s["tilt"]) < math.radians(5)
+    mg = sim.total_mass() * GRAVITY
+    assert np.all(np.abs(np.array(s["sum"]) - mg) < 0.03 * mg)
+
+
+def test_cop_inside_soles(standing):
+    _, s = standing
+    for side in ("cop_l", "cop_r"):
+        for c in s[side]:
+            assert c is not None
+            assert abs(c[0]) <= ROBOT.sole_length / 2 and abs(c[1]) <= ROBOT.sole_width / 2
+
+
+def test_imu_reads_gravity(standing):
+    _, s = standing
+    acc = np.array(s["acc"])
+    mean = acc.mean(axis=0)
+    assert np.linalg.norm(mean - [0, 0, GRAVITY]) < 0.2
+    assert acc.std(axis=0).max() > 0.01          # the noise is on
+    assert np.abs(np.array(s["gyro"]).mean(axis=0)).max() < 0.01
+
+
+def test_imu_without_noise_is_exact():
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    for _ in range(500):
+        sim.step()
+    q, gyro, acc = sim.imu()
+    assert acc[2] == pytest.approx(GRAVITY, abs=0.05)
+    assert abs(acc[0]) < 0.05 and abs(acc[1]) < 0.05
+    assert np.abs(gyro).max() < 0.01
+    assert np.linalg.norm(q) == pytest.approx(1.0)
+    sim.close()
+
+
+def test_reset_places_robot_and_ball():
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    x, y, yaw = 1.0, -0.5, 0.7
+    sim.reset(robot_pose=(x, y, yaw), ball_position=(0.25, 0.05))
+    fx, fy, fyaw = sim.base_footprint()
+    assert (fx, fy, fyaw) == pytest.approx((x, y, yaw), abs=1e-6)
+    c, s = math.cos(yaw), math.sin(yaw)
+    bpos, bvel = sim.ball_state()
+    assert bpos == pytest.approx((x + 0.25 * c - 0.05 * s, y + 0.25 * s + 0.05 * c, 0.07), abs=1e-6)
+    for side in ("left", "right"):
+        sole = sim.link_pose(ROBOT.legs[side].sole)[0]
+        assert sole[2] == pytest.approx(0.0, abs=1e-3)
+    assert sim.torso_tilt() < 1e-6
+    for _ in range(250):
+        sim.step()
+    assert sim.base_footprint()[:2] == pytest.approx((x, y), abs=3e-3)
+    assert sim.ball_state()[0][:2] == pytest.approx(bpos[:2], abs=1e-3)   # resting ball stays
+    # a rolling ball: velocity given in the robot's frame
+    sim.reset(robot_pose=(0, 0, math.pi / 2), ball_position=(0.3, 0), ball_velocity=(-1.0, 0))
+    bpos, bvel = sim.ball_state()
+    assert bpos[:2] == pytest.approx((0.0, 0.3), abs=1e-6)
+    assert bvel[:2] == pytest.approx((0.0, -1.0), abs=1e-6)
+    sim.close()
+
+
+def test_ball_rolling_deceleration():
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    sim.reset(ball_position=(0.5, 1.0), ball_velocity=(2.0, 0.0))
+    samples = []
+    for k in range(1000):
+        sim.step()
+        if k % 50 == 0:
+            samples.append((sim.time, np.linalg.norm(sim.ball_state()[1][:2])))
+    t, v = np.array(samples).T
+    decel = -np.polyfit(t, v, 1)[0]
+    assert 0.2 <= decel <= 0.4, decel
+    sim.close()
+
+
+def _run_sequence(seed):
+    sim = KidSim(robot=ROBOT, imu_noise=True, seed=seed)
+    sim.reset(ball_position=(0.2, 0.0), ball_velocity=(0.5, 0.3))
+    out = []
+    for k in range(600):
+        a = 0.15 * math.sin(2 * math.pi * 1.0 * sim.time)
+        sim.set_joint_goals({"LHipPitch": -0.4252 - a, "LKnee": 0.8477 + 2 * a,
+                             "LAnklePitch": -0.4225 - a, "HeadPan": a})
+        if k == 300:
+            sim.push((5.0, 0.0, 0.0), 0.1)
+        sim.step()
+        (pos, q), _ = sim.robot_state()
+        out.append(list(pos) + list(q) + sim.joint_states()[1] + list(sim.ball_state()[0])
+                   + list(sim.imu()[2]) + sim.foot_pressure()[0])
+    sim.close()
+    return np.array(out)
+
+
+def test_deterministic():
+    a = _run_sequence(3)
+    b = _run_sequence(3)
+    assert np.array_equal(a, b)
+
+
+def test_reset_is_deterministic():
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    runs = []
+    for _ in range(2):
+        sim.reset(ball_position=(0.2, 0.0))
+        sim.set_joint_goals({"RKnee": 1.2})
+        for _ in range(200):
+            sim.step()
+        runs.append(np.array(sim.joint_states()[1] + list(sim.robot_state()[0][0])))
+    assert np.array_equal(runs[0], runs[1])
+    sim.close()
+
+
+def test_validate_joint_goals():
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    assert sim.validate_joint_goals(["LKnee", "RHipYaw"], [1.0, 0.2]) is None
+    assert "unknown" in sim.validate_joint_goals(["LKneee"], [1.0])
+    assert sim.validate_joint_goals(["LKnee"], [float("nan")]) is not None
+    assert sim.validate_joint_goals(["LKnee"], [float("inf")]) is not None
+    assert "limits" in sim.validate_joint_goals(["LKnee"], [-0.5])
+    assert sim.validate_joint_goals(["LKnee", "RKnee"], [1.0]) is not None
+    before = sim.joint_goals()
+    with pytest.raises(ValueError):
+        sim.set_joint_goals({"LKnee": 1.0, "RKnee": 9.0})
+    assert sim.joint_goals() == before      # refused whole
+    sim.set_joint_goals({"LKnee": 1.0})
+    assert sim.joint_goals()["LKnee"] == 1.0
+    sim.close()
+
+
+def test_servo_tracks_goal_with_lag():
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    sim.set_joint_goals({"HeadPan": 1.0})
+    names = sim.joint_states()[0]
+    i = names.index("HeadPan")
+    for _ in range(25):       # 50 ms: moving, not there yet (velocity limit 6.6 rad/s)
+        sim.step()
+    mid = sim.joint_states()[1][i]
+    assert 0.05 < mid < 0.95
+    for _ in range(500):
+        sim.step()
+    assert sim.joint_states()[1][i] == pytest.approx(1.0, abs=0.01)
+    sim.close()
+
+
+def _combined_cop_x(sim, steps=500):
+    for _ in range(steps):
+        sim.step()
+    f = np.array(sim.foot_pressure())          # (2, 4), cleats FL FR BL BR
+    x = np.array([p[0] for p in ROBOT.cleat_positions()])
+    return float((f @ x).sum() / f.sum())
+
+
+def test_push_and_mass_offset():
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    m0 = sim.total_mass()
+    x0 = _combined_cop_x(sim)
+    sim.push((40.0, 0.0, 0.0), 0.3)
+    tilt = 0.0
+    for _ in range(1000):
+        sim.step()
+        tilt = max(tilt, sim.torso_tilt())
+    assert tilt > math.radians(5)      # a strong push tilts (or topples) the robot
+    sim.close()
+    sim = KidSim(robot=ROBOT, imu_noise=False, torso_mass_offset=(1.0, (0.08, 0.0, 0.1)))
+    assert sim.total_mass() == pytest.approx(m0 + 1.0, abs=1e-6)
+    x1 = _combined_cop_x(sim)
+    # the CoM (and so the standing CoP) moves forward by about 1.0 * 0.08 / 8.5 = 9 mm
+    assert x1 - x0 == pytest.approx(1.0 * 0.08 / (m0 + 1.0), abs=0.004)
+    sim.close()
+
+
+def test_render(tmp_path):
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    path = sim.render(str(tmp_path / "stand.png"), width=160, height=120)
+    from PIL import Image
+    img = np.array(Image.open(path))
+    assert img.shape[:2] == (120, 160)
+    assert img.std() > 10
+    sim.close()

@@ -1,0 +1,48 @@
+# The kid-size humanoid of kid_humanoid.urdf: its frames, leg joints, default standing pose and kick
+# defaults. Another humanoid with 6-DoF legs works by swapping this file and the URDF.
+frames:
+  base_link: base_link            # REP 120 trunk frame (the URDF root, massless)
+  base_footprint: base_footprint  # published by base_footprint_publisher, not in the URDF
+  imu: imu_link
+
+# Leg joints from hip to ankle: hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll.
+legs:
+  left:
+    sole: l_sole
+    toe: l_toe
+    joints: [LHipYaw, LHipRoll, LHipPitch, LKnee, LAnklePitch, LAnkleRoll]
+    # strain gauges, in FootPressure order: front-left, front-right, back-left, back-right
+    cleats: [l_cleat_fl, l_cleat_fr, l_cleat_bl, l_cleat_br]
+  right:
+    sole: r_sole
+    toe: r_toe
+    joints: [RHipYaw, RHipRoll, RHipPitch, RKnee, RAnklePitch, RAnkleRoll]
+    cleats: [r_cleat_fl, r_cleat_fr, r_cleat_bl, r_cleat_br]
+
+# The sole: the plate's size and where its four cleats sit, (+-cleat_x, +-cleat_y) in the sole frame.
+sole:
+  length: 0.18
+  width: 0.106
+  cleat_x: 0.085
+  cleat_y: 0.045
+
+# Default standing pose: soles 0.16 m apart (hips 0.11 m apart, so each leg rolls out by 0.081 rad),
+# base_link 0.42 m above the soles, trunk upright. Joints not listed stand at 0.
+standing:
+  trunk_height: 0.42
+  foot_distance: 0.16
+  joints:
+    LHipRoll: 0.0807
+    LHipPitch: -0.4179
+    LKnee: 0.8331
+    LAnklePitch: -0.4153
+    LAnkleRoll: -0.0807
+    RHipRoll: -0.0807
+    RHipPitch: -0.4179
+    RKnee: 0.8331
+    RAnklePitch: -0.4153
+    RAnkleRoll: 0.0807
+    LShoulderRoll: 0.15
+    RShoulderRoll: -0.15
+    LElbow: -0.6
+    RElbow: -0.6
