@@ -9,9 +9,10 @@ endif()
 
 find_package(catkin REQUIRED COMPONENTS
   roscpp rospy message_generation std_msgs std_srvs geometry_msgs sensor_msgs trajectory_msgs
-  visualization_msgs nav_msgs actionlib actionlib_msgs dynamic_reconfigure kdl_parser urdf)
+  visualization_msgs nav_msgs actionlib actionlib_msgs dynamic_reconfigure kdl_parser)
 find_package(orocos_kdl REQUIRED)
 find_package(Eigen3 REQUIRED)
+find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
 find_package(pybind11 REQUIRED)
 
 catkin_python_setup()
@@ -28,7 +29,7 @@ catkin_package(
   INCLUDE_DIRS include
   LIBRARIES dynamic_kick_ik
   CATKIN_DEPENDS roscpp rospy message_runtime std_msgs geometry_msgs sensor_msgs trajectory_msgs
-    visualization_msgs nav_msgs actionlib_msgs dynamic_reconfigure kdl_parser urdf
+    visualization_msgs nav_msgs actionlib_msgs dynamic_reconfigure kdl_parser
   DEPENDS orocos_kdl)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
@@ -47,6 +48,13 @@ pybind11_add_module(_leg_ik src/ik_binding.cpp)
 target_link_libraries(_leg_ik PRIVATE dynamic_kick_ik)
 set_target_properties(_leg_ik PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+
+# rosrun dynamic_kick ik_benchmark [urdf base left_sole right_sole poses rounds]: both-leg solve times
+add_executable(ik_benchmark src/ik_benchmark.cpp)
+target_link_libraries(ik_benchmark dynamic_kick_ik)
+target_compile_definitions(ik_benchmark PRIVATE
+  DYNAMIC_KICK_URDF="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.urdf")
+install(TARGETS ik_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Install ----
 file(GLOB NODE_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)

@@ -8,6 +8,8 @@ WS    := $(BUILD)/ws
 VENV  := $(BUILD)/venv
 PY    := /usr/bin/python3
 SUDO  := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+# Debian's ROS tools call whatever python3 is first on PATH: make it the system one.
+export PATH := /usr/bin:$(PATH)
 # Every ROS command runs with the workspace sourced and the venv's python3 (it sees Debian's packages).
 ENV   := source $(WS)/devel/setup.bash && export PATH=$(VENV)/bin:$$PATH
 

@@ -33,7 +33,6 @@
   <depend>dynamic_reconfigure</depend>
   <depend>orocos_kdl</depend>
   <depend>kdl_parser</depend>
-  <depend>urdf</depend>
   <depend>urdfdom</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>

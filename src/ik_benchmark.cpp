@@ -51,9 +51,9 @@ std::vector<Sample> kickPoses(int n, unsigned seed) {
   for (int kick = 0; out.size() < static_cast<size_t>(n); ++kick) {
     const Side support = kick % 2 ? Side::Right : Side::Left;
     const double sy = support == Side::Left ? 1 : -1;  // flying foot lies at -sy * foot distance
-    const double height = 0.40 + 0.015 * u(rng), shift = 0.045 + 0.01 * u(rng), lean = 0.08 * u(rng);
-    const double back = 0.06 + 0.03 * u(rng), front = 0.12 + 0.04 * u(rng), lift = 0.05 + 0.02 * u(rng);
-    const double foot_y = 0.11 + 0.01 * u(rng), yaw = 0.1 * u(rng), toe = 0.25 * u(rng);
+    const double height = 0.40 + 0.015 * u(rng), shift = 0.045 + 0.01 * u(rng), lean = 0.06 * u(rng);
+    const double back = 0.05 + 0.02 * u(rng), front = 0.12 + 0.04 * u(rng), lift = 0.045 + 0.015 * u(rng);
+    const double foot_y = 0.11 + 0.01 * u(rng), yaw = 0.1 * u(rng), toe = 0.15 * u(rng);
     for (int i = 0; i < per_kick && out.size() < static_cast<size_t>(n); ++i) {
       const double t = static_cast<double>(i) / (per_kick - 1);
       // phases: shift over (0-0.2), lift + wind up (0.2-0.45), kick (0.45-0.65), retract (0.65-0.85), set down

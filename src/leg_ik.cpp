@@ -326,7 +326,7 @@ LegIK::LegIK(const std::string& urdf_xml, const LegIKConfig& config) : config_(c
         throw std::runtime_error("LegIK: joint '" + leg->names[i] + "' has lower limit above upper limit");
       leg->kdl_lower(i) = leg->lower[i];
       leg->kdl_upper(i) = leg->upper[i];
-      leg->neutral[i] = std::min(leg->upper[i], std::max(leg->lower[i], 0.0));
+      leg->neutral[i] = 0.5 * (leg->lower[i] + leg->upper[i]);
     }
 
     // Joint axes and points at q = 0, in base_link.
@@ -431,7 +431,7 @@ LegIK::LegIK(const std::string& urdf_xml, const LegIKConfig& config) : config_(c
 
 LegIK::~LegIK() = default;
 
-std::unique_ptr<LegIK::State> LegIK::makeState() const { return std::make_unique<State>(*this); }
+std::shared_ptr<LegIK::State> LegIK::makeState() const { return std::make_shared<State>(*this); }
 
 void LegIK::resetWarmStart() { resetWarmStart(*live_); }
 void LegIK::resetWarmStart(State& state) const {
@@ -665,8 +665,17 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
     refine(w, target, q, 20, p, r);
     if (verify(w, target, q, p, r)) return accept(q, p, r);
     consider(q, p, r);
-    // A reachable target within limits must not fail; out of reach: skip the costly fallbacks.
+    // The closed form enumerates every solution: out of reach, or all branches outside the joint
+    // limits, means there is none. Only one iterative try (from the warm start) for degenerate
+    // geometries (e.g. hip yaw aligned with ankle roll), then report; otherwise the full fallback.
     if (!info.reachable) goto failed;
+    if (info.limit_joint >= 0) {
+      q = ref;
+      refine(w, target, q, 30, p, r);
+      if (verify(w, target, q, p, r)) return accept(q, p, r);
+      consider(q, p, r);
+      goto failed;
+    }
   }
   // Iterative: warm start, neutral, then spread seeds.
   q = ref;

@@ -29,7 +29,6 @@ DEBIAN = {
     "dynamic_reconfigure": ["python3-dynamic-reconfigure", "libdynamic-reconfigure-config-init-mutex-dev"],
     "orocos_kdl": ["liborocos-kdl-dev"],
     "kdl_parser": ["libkdl-parser-dev"],
-    "urdf": ["liburdf-dev"],
     "urdfdom": ["liburdfdom-dev"],
     "urdfdom_tools": ["liburdfdom-tools"],
     "tf2_ros": ["libtf2-ros-dev", "python3-tf2-ros"],

@@ -88,7 +88,7 @@ class LegIK {
   void resetWarmStart();
 
   // ---- solving with an explicit state (e.g. trajectory checking) ----
-  std::unique_ptr<State> makeState() const;
+  std::shared_ptr<State> makeState() const;
   bool solveLeg(Side side, const Eigen::Isometry3d& sole_in_base, LegResult& out, State& state) const;
   bool solve(Side support, const Eigen::Isometry3d& trunk_in_support,
              const Eigen::Isometry3d& flying_in_support, Result& out, State& state) const;
@@ -107,7 +107,7 @@ class LegIK {
   const std::vector<std::string>& jointNames(Side side) const;
   const LegJoints& lowerLimits(Side side) const;
   const LegJoints& upperLimits(Side side) const;
-  /// The neutral seed: 0 clamped into the limits.
+  /// The neutral seed (no warm start yet): the middle of each joint's limits.
   const LegJoints& neutral(Side side) const;
   /// Whether the closed-form seed is available for this leg (hip and ankle axes intersect).
   bool hasClosedForm(Side side) const;

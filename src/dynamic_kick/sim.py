@@ -72,30 +72,52 @@ def quat_to_matrix(q):
     return np.array(pybullet.getMatrixFromQuaternion(q)).reshape(3, 3)
 
 
-def _add_torso_mass(urdf_path, link_name, mass, offset):
-    """Write a copy of the URDF whose `link_name` carries `mass` kg more at `offset` (link frame)."""
-    tree = ET.parse(urdf_path)
-    link = next(l for l in tree.getroot().iter("link") if l.get("name") == link_name)
-    inert = link.find("inertial")
-    m0 = float(inert.find("mass").get("value"))
-    c0 = np.array([float(v) for v in inert.find("origin").get("xyz").split()])
-    i = inert.find("inertia")
-    I0 = np.array([[float(i.get("ixx")), float(i.get("ixy")), float(i.get("ixz"))],
-                   [float(i.get("ixy")), float(i.get("iyy")), float(i.get("iyz"))],
-                   [float(i.get("ixz")), float(i.get("iyz")), float(i.get("izz"))]])
-    d = np.array(offset, dtype=float)
-    m = m0 + mass
-    c = (m0 * c0 + mass * d) / m
+def _inertial_xml(mass, ixx=1e-7, iyy=1e-7, izz=1e-7):
+    e = ET.Element("inertial")
+    ET.SubElement(e, "origin", xyz="0 0 0", rpy="0 0 0")
+    ET.SubElement(e, "mass", value="%.9g" % mass)
+    ET.SubElement(e, "inertia", ixx="%.9g" % ixx, ixy="0", ixz="0", iyy="%.9g" % iyy, iyz="0",
+                  izz="%.9g" % izz)
+    return e
 
-    def shift(I, mm, r):  # parallel axis theorem: inertia about a point r away from the CoM
-        return I + mm * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
-    I = shift(I0, m0, c0 - c) + shift(np.zeros((3, 3)), mass, d - c)
-    inert.find("mass").set("value", "%.9g" % m)
-    inert.find("origin").set("xyz", "%.9g %.9g %.9g" % tuple(c))
-    for k, (a, b) in {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2),
-                      "izz": (2, 2)}.items():
-        i.set(k, "%.9g" % I[a, b])
-    fd, path = tempfile.mkstemp(prefix="kid_humanoid_offset_", suffix=".urdf")
+
+def _root_link(root):
+    children = {j.find("child").get("link") for j in root.iter("joint")}
+    return next(l for l in root.iter("link") if l.get("name") not in children)
+
+
+def prepare_urdf(urdf_path, torso_link="torso", torso_mass_offset=None):
+    """Write the pybullet copy of a URDF to a temp file and return its path: the massless root gets a
+    tiny inertial (pybullet would give it 1 kg and warn), and `torso_mass_offset` = (kg, (x, y, z))
+    adds that mass to `torso_link` at that point of its frame (disturbance benchmarks)."""
+    tree = ET.parse(urdf_path)
+    root = tree.getroot()
+    base = _root_link(root)
+    if base.find("inertial") is None:
+        base.insert(0, _inertial_xml(ROOT_MASS))
+    if torso_mass_offset is not None:
+        mass, offset = float(torso_mass_offset[0]), torso_mass_offset[1]
+        link = next(l for l in root.iter("link") if l.get("name") == torso_link)
+        inert = link.find("inertial")
+        m0 = float(inert.find("mass").get("value"))
+        c0 = np.array([float(v) for v in inert.find("origin").get("xyz").split()])
+        i = inert.find("inertia")
+        I0 = np.array([[float(i.get("ixx")), float(i.get("ixy")), float(i.get("ixz"))],
+                       [float(i.get("ixy")), float(i.get("iyy")), float(i.get("iyz"))],
+                       [float(i.get("ixz")), float(i.get("iyz")), float(i.get("izz"))]])
+        d = np.array(offset, dtype=float)
+        m = m0 + mass
+        c = (m0 * c0 + mass * d) / m
+
+        def shift(I, mm, r):  # parallel axis theorem: inertia about a point r away from the CoM
+            return I + mm * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
+        I = shift(I0, m0, c0 - c) + shift(np.zeros((3, 3)), mass, d - c)
+        inert.find("mass").set("value", "%.9g" % m)
+        inert.find("origin").set("xyz", "%.9g %.9g %.9g" % tuple(c))
+        for k, (a, b) in {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2),
+                          "izz": (2, 2)}.items():
+            i.set(k, "%.9g" % I[a, b])
+    fd, path = tempfile.mkstemp(prefix="kidsim_", suffix=".urdf")
     with os.fdopen(fd, "wb") as fh:
         tree.write(fh)
     return path
@@ -116,12 +138,8 @@ class KidSim:
         self.solver_iterations = int(solver_iterations)
         self.self_collision = bool(self_collision)
         self.torso_link = torso_link
-        self._urdf_path = urdf_path
-        self._tmp_urdf = None
-        if torso_mass_offset is not None:
-            dm, off = torso_mass_offset
-            self._tmp_urdf = _add_torso_mass(urdf_path, torso_link, float(dm), off)
-            self._urdf_path = self._tmp_urdf
+        self._tmp_urdf = prepare_urdf(urdf_path, torso_link, torso_mass_offset)
+        self._urdf_path = self._tmp_urdf
         self._cid = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         if self._cid < 0:
             raise RuntimeError("could not connect to pybullet")

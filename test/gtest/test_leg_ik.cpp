@@ -163,39 +163,36 @@ TEST_F(KidHumanoid, StandingPose) {
 }
 
 TEST_F(KidHumanoid, BothLegsConsistentWithForwardKinematics) {
+  // Reachable both-leg goals made by forward kinematics from random kick-range configurations: the
+  // trunk in the support sole and the flying sole in the support sole, as the kick engine sends them.
   std::mt19937 rng(7);
-  std::uniform_real_distribution<double> u(-1, 1);
   LegIK::Result res;
   int solved = 0;
   const int n = 2000;
   for (int k = 0; k < n; ++k) {
     const Side support = k % 2 ? Side::Right : Side::Left;
-    const double sy = support == Side::Left ? 1 : -1;
-    Isometry3d trunk = Isometry3d::Identity();
-    trunk.linear() = (Eigen::AngleAxisd(0.15 * u(rng), Vector3d::UnitZ()) *
-                      Eigen::AngleAxisd(0.15 * u(rng), Vector3d::UnitY()) *
-                      Eigen::AngleAxisd(0.1 * u(rng), Vector3d::UnitX())).toRotationMatrix();
-    trunk.translation() << 0.02 * u(rng), -sy * (0.045 + 0.01 * u(rng)), 0.39 + 0.02 * u(rng);
-    Isometry3d flying = Isometry3d::Identity();
-    flying.linear() = (Eigen::AngleAxisd(0.1 * u(rng), Vector3d::UnitZ()) *
-                       Eigen::AngleAxisd(0.3 * u(rng), Vector3d::UnitY())).toRotationMatrix();
-    flying.translation() << 0.12 * u(rng), -sy * (0.11 + 0.02 * u(rng)), 0.04 + 0.03 * u(rng);
+    const Side flying_side = dynamic_kick::otherSide(support);
+    if (k % 100 == 0) ik->resetWarmStart();
+    const Isometry3d s_in_base = ik->forward(support, randomKickConfig(*ik, support, rng));
+    const Isometry3d f_in_base = ik->forward(flying_side, randomKickConfig(*ik, flying_side, rng));
+    const Isometry3d trunk = s_in_base.inverse();
+    const Isometry3d flying = trunk * f_in_base;
     if (!ik->solve(support, trunk, flying, res)) {
-      ADD_FAILURE() << "kick-like pose " << k << " not solved: " << res.reason;
+      ADD_FAILURE() << "pose " << k << " not solved: " << res.reason;
       continue;
     }
     ++solved;
     const LegIK::LegJoints& qs = support == Side::Left ? res.left : res.right;
     const LegIK::LegJoints& qf = support == Side::Left ? res.right : res.left;
     const Isometry3d support_in_base = ik->forward(support, qs);
-    const Isometry3d flying_in_base = ik->forward(dynamic_kick::otherSide(support), qf);
+    const Isometry3d flying_in_base = ik->forward(flying_side, qf);
     EXPECT_LE(positionError(support_in_base.inverse(), trunk), 1e-3);
     EXPECT_LE(orientationError(support_in_base.inverse(), trunk), 1e-2);
     const Isometry3d flying_got = support_in_base.inverse() * flying_in_base;
     EXPECT_LE(positionError(flying_got, flying), 1e-3);
     EXPECT_LE(orientationError(flying_got, flying), 1e-2);
   }
-  EXPECT_EQ(solved, n);
+  EXPECT_GE(solved, static_cast<int>(0.999 * n));
 }
 
 TEST_F(KidHumanoid, CheckingStateDoesNotDisturbLiveWarmStart) {

@@ -1,0 +1,134 @@
+"""One control step of the kick: engine sample -> stabilizer -> the poses for the IK.
+
+Shared by the ROS kick node and the in-process simulation runs (benchmarks, tests), so both run the
+same code. Plain Python; the kinematics object is dynamic_kick.kinematics.Kinematics or a stand-in
+with the same methods.
+"""
+import math
+from dataclasses import dataclass, field
+from typing import Dict, Optional
+
+import numpy as np
+
+from .engine import KickEngine, KickGoal, KickParams, KickPlan, stop_plan
+from .geometry import yaw_of_quaternion
+from .pressure import centre_of_pressure
+from .robot_config import RobotConfig
+from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
+
+SINGLE_SUPPORT_PHASES = ("raise_foot", "windup", "kick", "move_back", "lower_foot")
+
+
+@dataclass
+class Sensors:
+    t: float
+    joints: Dict[str, float]
+    pressure: Optional[Dict[str, list]] = None     # side -> 4 cleat loads (N), FootPressure order
+    pressure_stamp: Optional[float] = None
+    imu_orientation: Optional[tuple] = None         # (x, y, z, w) in the world
+    imu_angular_velocity: Optional[tuple] = None    # (x, y, z) rad/s in the IMU frame
+
+
+@dataclass
+class Command:
+    t: float
+    phase: str
+    support: str
+    trunk: np.ndarray            # stabilized base_link pose in the support sole frame
+    flying_foot: np.ndarray
+    planned_trunk: np.ndarray
+    com: np.ndarray
+    cop: Optional[np.ndarray]
+    stabilizer_target: np.ndarray
+    stabilizer_mode: str
+    done: bool
+
+
+def roll_pitch_of_quaternion(x, y, z, w):
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    return roll, pitch
+
+
+class KickController:
+    def __init__(self, robot: RobotConfig, kinematics, engine_params: KickParams = None,
+                 stabilizer_params: StabilizerParams = None, reachability=None):
+        self.robot = robot
+        self.kinematics = kinematics
+        self.engine = KickEngine(robot, engine_params,
+                                 reachability=reachability or getattr(kinematics, "check", None))
+        self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
+        self.plan: Optional[KickPlan] = None
+        self.last: Optional[Command] = None
+
+    @property
+    def active(self):
+        return self.plan is not None
+
+    def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
+        """Plan a kick from the robot's measured stance (raises GoalRejected / GoalUnreachable)."""
+        left, right = self.kinematics.soles_in_base(sensors.joints)
+        plan = self.engine.plan(goal, left, right, t0=sensors.t)
+        self.plan = plan
+        self.stabilizer.reset()
+        return plan
+
+    def retarget(self, goal: KickGoal, t: float) -> KickPlan:
+        """Re-aim the running kick at a new goal (raises when it is too late or out of reach)."""
+        self.plan = self.engine.replan(goal, self.plan, t)
+        return self.plan
+
+    def cancel(self, t: float):
+        """Bring the flying foot down and the trunk back, smoothly, from wherever the kick is."""
+        if self.plan is not None:
+            self.plan = stop_plan(self.engine, self.plan, t)
+
+    def step(self, s: Sensors) -> Optional[Command]:
+        plan = self.plan
+        if plan is None:
+            return None
+        sample = plan.sample(s.t)
+        support = plan.support
+        com = self.kinematics.com_in_support(support, s.joints)
+        cop = None
+        if s.pressure is not None:
+            cop = centre_of_pressure(s.pressure[support], self.robot.cleat_positions())
+        rpy = rates = None
+        if s.imu_orientation is not None:
+            rpy = np.array(roll_pitch_of_quaternion(*s.imu_orientation))
+            w = s.imu_angular_velocity or (0.0, 0.0, 0.0)
+            rates = np.array([w[0], w[1]])
+        measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
+                                   cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates)
+        trunk = self.stabilizer.update(sample.trunk, measured, fade=self._fade(plan, s.t))
+        cmd = Command(t=s.t, phase=sample.phase, support=support, trunk=trunk,
+                      flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
+                      stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,
+                      done=sample.done)
+        self.last = cmd
+        if sample.done:
+            self.plan = None
+        return cmd
+
+    @staticmethod
+    def _fade(plan: KickPlan, t: float) -> float:
+        """1 until the trunk starts back, then down to 0: the robot ends in its default pose."""
+        name, t0, t1 = plan.phases[-1]
+        if name != "trunk_back" or t <= t0:
+            return 1.0
+        return max(0.0, 1.0 - (t - t0) / max(t1 - t0, 1e-6))
+
+    def feedback(self, t: float):
+        """(phase, percent done, kicking foot, time to contact) of the running kick."""
+        plan = self.plan
+        if plan is None:
+            return ("done", 100.0, "", 0.0)
+        total = plan.end_time - plan.start_time
+        return (plan.phase_at(t), 100.0 * min(1.0, (t - plan.start_time) / total), plan.kicking_foot,
+                max(0.0, plan.t_contact - t))
+
+
+def goal_from_numbers(ball_x, ball_y, qx, qy, qz, qw, kick_speed):
+    """A KickGoal from the action's numbers; the quaternion must be a unit one (checked by caller)."""
+    return KickGoal(ball_x=ball_x, ball_y=ball_y, kick_yaw=yaw_of_quaternion(qx, qy, qz, qw),
+                    kick_speed=kick_speed)

@@ -1,0 +1,56 @@
+"""The robot's kinematics in Python, through the binding of the C++ IK library (one solver, not two):
+sole poses from joint angles, the centre of mass from the URDF's masses, leg IK and trajectory checks."""
+from typing import Dict, Sequence
+
+import numpy as np
+
+from .geometry import inverse
+from .robot_config import RobotConfig
+
+
+class IKError(RuntimeError):
+    pass
+
+
+class Kinematics:
+    def __init__(self, robot: RobotConfig, urdf_xml: str):
+        from ._leg_ik import LegIK  # built by catkin into the devel space's dynamic_kick package
+        self.robot = robot
+        self.ik = LegIK(urdf_xml, robot.base_link, robot.legs["left"].sole, robot.legs["right"].sole,
+                        robot.legs["left"].joints, robot.legs["right"].joints)
+
+    def leg_angles(self, side: str, joints: Dict[str, float]):
+        return [joints.get(n, 0.0) for n in self.robot.legs[side].joints]
+
+    def soles_in_base(self, joints: Dict[str, float]):
+        return (np.asarray(self.ik.forward("left", self.leg_angles("left", joints))),
+                np.asarray(self.ik.forward("right", self.leg_angles("right", joints))))
+
+    def com_in_support(self, support: str, joints: Dict[str, float]) -> np.ndarray:
+        """Centre of mass in the support sole's frame (x, y, z)."""
+        com, _mass = self.ik.centre_of_mass(joints)
+        sole = np.asarray(self.ik.forward(support, self.leg_angles(support, joints)))
+        return (inverse(sole) @ np.array([com[0], com[1], com[2], 1.0]))[:3]
+
+    def total_mass(self) -> float:
+        return self.ik.centre_of_mass({})[1]
+
+    def solve(self, support: str, trunk: np.ndarray, flying: np.ndarray) -> Dict[str, float]:
+        """All 12 leg joints for the trunk and flying foot poses (support sole frame)."""
+        ok, left, right, reason = self.ik.solve(support, np.ascontiguousarray(trunk),
+                                                np.ascontiguousarray(flying))
+        if not ok:
+            raise IKError(reason)
+        names = self.robot.legs["left"].joints + self.robot.legs["right"].joints
+        return dict(zip(names, list(left) + list(right)))
+
+    def check(self, samples: Sequence) -> tuple:
+        """(ok, reason) for a planned trajectory, solved with its own warm start."""
+        ok, index, reason = self.ik.check_trajectory(
+            [(s.support, np.ascontiguousarray(s.trunk), np.ascontiguousarray(s.flying_foot))
+             for s in samples])
+        if ok:
+            return True, ""
+        s = samples[index]
+        return False, "the legs cannot reach the planned pose in phase %s (t=%.2f s): %s" % (
+            s.phase, s.t - samples[0].t, reason)

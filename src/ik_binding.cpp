@@ -1,0 +1,142 @@
+// pybind11 module dynamic_kick._leg_ik: the leg IK of leg_ik.h for the Python kick engine.
+//
+//   from dynamic_kick._leg_ik import LegIK
+//   ik = LegIK(urdf_xml, "base_link", "l_sole", "r_sole", left_joints, right_joints)
+//   ok, left, right, reason = ik.solve("left", trunk_in_support_4x4, flying_in_support_4x4)
+#include <pybind11/eigen.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <stdexcept>
+
+#include "dynamic_kick/leg_ik.h"
+
+namespace py = pybind11;
+using dynamic_kick::LegIK;
+using dynamic_kick::LegIKConfig;
+using dynamic_kick::Side;
+
+namespace {
+
+Side side(const std::string& name) {
+  try {
+    return dynamic_kick::sideFromString(name);
+  } catch (const std::invalid_argument& e) {
+    throw py::value_error(e.what());
+  }
+}
+
+Eigen::Isometry3d toIsometry(const Eigen::Matrix4d& m, const char* what) {
+  const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
+  if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0 ||
+      !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
+    throw py::value_error(std::string(what) + " is not a rigid 4x4 homogeneous transform");
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = R;
+  T.translation() = m.topRightCorner<3, 1>();
+  return T;
+}
+
+std::vector<double> toList(const LegIK::LegJoints& q) { return std::vector<double>(q.begin(), q.end()); }
+
+// Owns the solver and a separate warm-start state for trajectory checking.
+struct PyLegIK {
+  PyLegIK(const std::string& urdf, const std::string& base, const std::string& left_sole,
+          const std::string& right_sole, const std::vector<std::string>& left_joints,
+          const std::vector<std::string>& right_joints, double position_tolerance, double orientation_tolerance) {
+    LegIKConfig c;
+    c.base_link = base;
+    c.left_sole = left_sole;
+    c.right_sole = right_sole;
+    c.left_joints = left_joints;
+    c.right_joints = right_joints;
+    c.position_tolerance = position_tolerance;
+    c.orientation_tolerance = orientation_tolerance;
+    ik = std::make_unique<LegIK>(urdf, c);  // std::runtime_error -> RuntimeError
+    check_state = ik->makeState();
+  }
+  std::unique_ptr<LegIK> ik;
+  std::shared_ptr<LegIK::State> check_state;
+  LegIK::Result result;
+  LegIK::LegResult leg_result;
+};
+
+}  // namespace
+
+PYBIND11_MODULE(_leg_ik, m) {
+  m.doc() = "Inverse kinematics of a humanoid's two 6-DoF legs (dynamic_kick::LegIK, KDL + closed-form seed).";
+  py::class_<PyLegIK>(m, "LegIK")
+      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
+                    const std::vector<std::string>&, const std::vector<std::string>&, double, double>(),
+           py::arg("urdf_xml"), py::arg("base_link"), py::arg("left_sole"), py::arg("right_sole"),
+           py::arg("left_joints"), py::arg("right_joints"), py::arg("position_tolerance") = 1e-3,
+           py::arg("orientation_tolerance") = 1e-2,
+           "Build from the URDF XML string; raises RuntimeError on unknown frames or joint names that do "
+           "not match the chains base_link -> sole (hip to ankle).")
+      .def(
+          "solve",
+          [](PyLegIK& s, const std::string& support, const Eigen::Matrix4d& trunk, const Eigen::Matrix4d& flying) {
+            const Side sup = side(support);
+            const auto T = toIsometry(trunk, "trunk_in_support"), F = toIsometry(flying, "flying_in_support");
+            const bool ok = s.ik->solve(sup, T, F, s.result);
+            return py::make_tuple(ok, toList(s.result.left), toList(s.result.right), s.result.reason);
+          },
+          py::arg("support"), py::arg("trunk_in_support"), py::arg("flying_in_support"),
+          "Both legs (live warm start): trunk (base_link) and flying sole as 4x4 in the support sole frame. "
+          "Returns (ok, left[6], right[6], reason); on failure the joints are the best effort.")
+      .def(
+          "solve_leg",
+          [](PyLegIK& s, const std::string& name, const Eigen::Matrix4d& sole) {
+            const bool ok = s.ik->solveLeg(side(name), toIsometry(sole, "sole_in_base"), s.leg_result);
+            return py::make_tuple(ok, toList(s.leg_result.q), s.leg_result.reason);
+          },
+          py::arg("side"), py::arg("sole_in_base"), "One leg (live warm start) -> (ok, q[6], reason).")
+      .def(
+          "forward",
+          [](const PyLegIK& s, const std::string& name, const std::vector<double>& q) {
+            if (q.size() != LegIK::kLegJoints) throw py::value_error("forward: q needs 6 joint angles");
+            LegIK::LegJoints a;
+            std::copy(q.begin(), q.end(), a.begin());
+            return Eigen::Matrix4d(s.ik->forward(side(name), a).matrix());
+          },
+          py::arg("side"), py::arg("q"), "The sole's pose in base_link (4x4) for the leg's 6 joint angles.")
+      .def(
+          "centre_of_mass",
+          [](const PyLegIK& s, const std::map<std::string, double>& q) {
+            const auto c = s.ik->centreOfMass(q);
+            return py::make_tuple(py::make_tuple(c.position.x(), c.position.y(), c.position.z()), c.mass);
+          },
+          py::arg("joint_positions"),
+          "((x, y, z) in base_link, total mass) over the whole URDF; missing joints stand at 0.")
+      .def(
+          "check_trajectory",
+          [](PyLegIK& s, const std::vector<std::tuple<std::string, Eigen::Matrix4d, Eigen::Matrix4d>>& samples) {
+            s.ik->resetWarmStart(*s.check_state);
+            for (size_t i = 0; i < samples.size(); ++i) {
+              const auto& [sup, trunk, flying] = samples[i];
+              const Side sd = side(sup);
+              const auto T = toIsometry(trunk, "trunk_in_support"), F = toIsometry(flying, "flying_in_support");
+              if (!s.ik->solve(sd, T, F, s.result, *s.check_state))
+                return py::make_tuple(false, static_cast<int>(i), "sample " + std::to_string(i) + ": " + s.result.reason);
+            }
+            return py::make_tuple(true, -1, std::string());
+          },
+          py::arg("samples"),
+          "Samples [(support, trunk4x4, flying4x4), ...] solved with their own warm start (the live one is "
+          "untouched) -> (reachable, first_failure_index or -1, reason).")
+      .def(
+          "joint_limits",
+          [](const PyLegIK& s, const std::string& name) {
+            const Side sd = side(name);
+            return py::make_tuple(toList(s.ik->lowerLimits(sd)), toList(s.ik->upperLimits(sd)));
+          },
+          py::arg("side"), "(lower[6], upper[6]) from the URDF, hip to ankle.")
+      .def(
+          "joint_names", [](const PyLegIK& s, const std::string& name) { return s.ik->jointNames(side(name)); },
+          py::arg("side"))
+      .def(
+          "has_closed_form", [](const PyLegIK& s, const std::string& name) { return s.ik->hasClosedForm(side(name)); },
+          py::arg("side"))
+      .def_property_readonly("total_mass", [](const PyLegIK& s) { return s.ik->totalMass(); })
+      .def("reset_warm_start", [](PyLegIK& s) { s.ik->resetWarmStart(); }, "Forget the live warm start.");
+}

@@ -1,0 +1,209 @@
+"""Kick engine: the paper's equations on hand-worked cases, splines, phases, the feet never crossing."""
+import math
+
+import numpy as np
+import pytest
+
+from dynamic_kick.engine import (PHASES, GoalRejected, GoalUnreachable, KickEngine, KickGoal,
+                                 stop_plan)
+from dynamic_kick.foot_selection import (contact_point_in_foot, eq1_foot, foot_yaw,
+                                         select_kicking_foot)
+from dynamic_kick.geometry import pose_matrix, rectangle_corners, rectangles_overlap
+from dynamic_kick.robot_config import load_robot_yaml
+from dynamic_kick.spline import Keyframe, PoseSpline, QuinticSpline
+
+ROBOT = load_robot_yaml()
+HALF = ROBOT.foot_distance / 2
+LEFT = pose_matrix([0, HALF, -0.42, 0, 0, 0])      # soles in base_link, standing
+RIGHT = pose_matrix([0, -HALF, -0.42, 0, 0, 0])
+
+
+def engine(**params):
+    e = KickEngine(ROBOT)
+    for k, v in params.items():
+        setattr(e.params, k, v)
+    return e
+
+
+# ---- Eq. (1) and the corridor
+def test_eq1_hand_cases():
+    # ball ahead-right, kicked straight: beta - alpha > 0 -> right foot
+    assert eq1_foot(math.atan2(-0.05, 0.2), 0.0) == "right"
+    # ball ahead-right kicked further right: beta - alpha < 0 -> left foot (Fig. 1)
+    assert eq1_foot(math.atan2(-0.05, 0.2), math.radians(-45)) == "left"
+    assert eq1_foot(math.atan2(0.05, 0.2), math.radians(45)) == "right"
+
+
+def test_corridor_overrides_eq1_outside():
+    # outside the corridor the ball's side decides, whatever the direction
+    assert select_kicking_foot(0.2, -0.148, math.radians(-40), corridor_width=0.2) == "right"
+    assert select_kicking_foot(0.2, 0.15, math.radians(60), corridor_width=0.2) == "left"
+    # inside it, Eq. (1)
+    assert select_kicking_foot(0.2, -0.05, math.radians(-45), corridor_width=0.2) == "left"
+
+
+# ---- 45 degree rule and Eq. (2)
+def test_foot_yaw_45_degree_rule():
+    assert foot_yaw(math.radians(30)) == pytest.approx(math.radians(30))
+    assert foot_yaw(math.radians(-45)) == pytest.approx(math.radians(-45))
+    assert foot_yaw(math.radians(60)) == pytest.approx(math.radians(-30))   # side of the foot
+    assert foot_yaw(math.radians(-90)) == pytest.approx(0.0)
+    for deg in range(-90, 91, 5):
+        assert abs(foot_yaw(math.radians(deg))) <= math.pi / 4 + 1e-9
+
+
+def test_contact_point_front_or_side():
+    assert contact_point_in_foot(0.2, 0.18, 0.1) == (0.09, 0.0)
+    assert contact_point_in_foot(math.radians(80), 0.18, 0.1) == (0.0, 0.05)
+    assert contact_point_in_foot(math.radians(-80), 0.18, 0.1) == (0.0, -0.05)
+
+
+def test_kick_ready_point_is_eq2():
+    e = engine(windup_distance=0.16)
+    goal = KickGoal(0.2, -0.09, math.radians(20), 1.0)
+    plan = e.plan(goal, LEFT, RIGHT)
+    d = np.array([math.cos(goal.kick_yaw), math.sin(goal.kick_yaw)])
+    assert np.allclose(plan.kick_ready_point, plan.ball - 0.16 * d)
+    # the ball in the support (left) sole frame: footprint is HALF to the right of the left sole
+    assert plan.support == "left"
+    assert np.allclose(plan.ball, [0.2, -0.09 - HALF])
+
+
+# ---- splines
+def test_quintic_meets_boundary_conditions():
+    s = QuinticSpline([Keyframe(0, 0, 0, 0), Keyframe(1.0, 1.0, 2.0, -1.0), Keyframe(1.5, 0.5)])
+    assert s.sample(0) == pytest.approx(0)
+    assert s.sample(1.0) == pytest.approx(1.0)
+    assert s.sample(1.0, 1) == pytest.approx(2.0)
+    assert s.sample(1.0, 2) == pytest.approx(-1.0)
+    assert s.sample(1.5) == pytest.approx(0.5)
+    assert s.sample(1.5, 1) == pytest.approx(0.0, abs=1e-9)
+
+
+def test_spline_c2_continuous_at_keyframes():
+    s = QuinticSpline([Keyframe(0, 0), Keyframe(0.4, 0.3, 1.0, 2.0), Keyframe(1.0, -0.2)])
+    eps = 1e-6
+    for d in (0, 1, 2):
+        assert s.sample(0.4 - eps, d) == pytest.approx(s.sample(0.4 + eps, d), abs=1e-3)
+
+
+def test_plan_splines_are_continuous():
+    plan = engine().plan(KickGoal(0.2, -0.09, 0.0, 1.5), LEFT, RIGHT)
+    ts = np.linspace(plan.start_time, plan.end_time, 3000)
+    pos = np.array([plan.foot.sample(t) for t in ts])
+    step = np.abs(np.diff(pos, axis=0)).max()
+    assert step < 0.005   # no jumps: under 5 mm per 1.4 ms sample
+
+
+# ---- phases and timing
+def test_phases_in_order_and_timed_from_distance():
+    e = engine()
+    near = e.plan(KickGoal(0.25, -0.09, 0.0, 1.0), LEFT, RIGHT)   # kick-ready point beside the foot
+    far = e.plan(KickGoal(0.40, -0.09, 0.0, 1.0), LEFT, RIGHT)    # ... 15 cm ahead of it
+    assert [p[0] for p in near.phases] == list(PHASES)
+    for (_, a0, a1), (_, b0, _b1) in zip(near.phases, near.phases[1:]):
+        assert a1 > a0 and b0 == pytest.approx(a1)
+    windup = {p[0]: p[2] - p[1] for p in far.phases}["windup"]
+    windup_near = {p[0]: p[2] - p[1] for p in near.phases}["windup"]
+    assert windup > windup_near        # a farther ball takes a longer windup
+    assert near.phase_at(near.t_contact) == "kick"
+
+
+def test_kick_reaches_foot_speed_for_requested_ball_speed():
+    e = engine()
+    plan = e.plan(KickGoal(0.2, -0.09, 0.3, 1.5), LEFT, RIGHT)
+    v = plan.foot.sample(plan.t_contact, 1)[:2]
+    assert np.linalg.norm(v) == pytest.approx(1.5 / e.params.kick_speed_gain, rel=1e-3)
+    assert np.dot(v / np.linalg.norm(v), plan.direction) == pytest.approx(1.0, abs=1e-6)
+
+
+def test_ends_standing_in_default_pose():
+    plan = engine().plan(KickGoal(0.2, 0.09, -0.3, 1.0), LEFT, RIGHT)
+    assert plan.kicking_foot == "left"
+    end = plan.sample(plan.end_time)
+    assert end.done
+    assert np.allclose(end.flying_foot[:3, 3], [0, ROBOT.foot_distance, 0], atol=1e-9)
+    assert np.allclose(end.trunk[:2, 3], [0, HALF], atol=1e-9)
+
+
+@pytest.mark.parametrize("bx,by,deg", [(bx, by, deg) for bx in (0.15, 0.2, 0.3)
+                                       for by in (-0.15, -0.09, 0.0, 0.09, 0.15)
+                                       for deg in (-90, -45, -20, 0, 20, 45, 90)])
+def test_feet_never_cross(bx, by, deg):
+    e = engine()
+    try:
+        plan = e.plan(KickGoal(bx, by, math.radians(deg), 1.0), LEFT, RIGHT)
+    except GoalUnreachable:
+        return
+    support = rectangle_corners(np.eye(4), ROBOT.sole_length, ROBOT.sole_width)
+    sign = 1 if plan.kicking_foot == "left" else -1
+    for s in plan.samples(0.005):
+        assert not rectangles_overlap(support, rectangle_corners(s.flying_foot, ROBOT.sole_length,
+                                                                 ROBOT.sole_width))
+        assert sign * s.flying_foot[1, 3] > 0
+
+
+# ---- foot selection falls back when the preferred foot cannot reach
+def test_other_foot_when_preferred_cannot_reach():
+    def only_right_support(samples):
+        ok = samples[0].support == "right"
+        return ok, "" if ok else "left support leg out of reach"
+    e = KickEngine(ROBOT, reachability=only_right_support)
+    # Eq. (1) prefers the right foot (ball dead ahead, kicked straight: beta - alpha = 0) ...
+    goal = KickGoal(0.25, 0.0, 0.0, 1.0)
+    assert select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, e.params.corridor_width) == "right"
+    assert KickEngine(ROBOT).plan(goal, LEFT, RIGHT).kicking_foot == "right"
+    # ... but with the left leg unable to stand on, the left foot kicks
+    assert e.plan(goal, LEFT, RIGHT).kicking_foot == "left"
+
+
+def test_unreachable_names_both_feet():
+    e = KickEngine(ROBOT, reachability=lambda s: (False, "out of reach"))
+    with pytest.raises(GoalUnreachable, match="left foot.*right foot|right foot.*left foot"):
+        e.plan(KickGoal(0.2, 0.0, 0.0, 1.0), LEFT, RIGHT)
+
+
+@pytest.mark.parametrize("goal,match", [
+    (KickGoal(float("nan"), 0, 0, 1), "finite"),
+    (KickGoal(0.2, 0, float("inf"), 1), "finite"),
+    (KickGoal(0.2, 0, 0, -1), "positive"),
+    (KickGoal(0.2, 0, 0, 0), "positive"),
+    (KickGoal(0.2, 0, 0, 50), "max_kick_speed"),
+    (KickGoal(1.5, 0, 0, 1), "kickable area"),
+    (KickGoal(0.2, 0, math.pi, 1), "backwards"),
+])
+def test_bad_goals_rejected_with_reason(goal, match):
+    with pytest.raises(GoalRejected, match=match):
+        engine().plan(goal, LEFT, RIGHT)
+
+
+# ---- replanning and stopping
+def test_replan_during_windup_moves_to_new_ball():
+    e = engine()
+    plan = e.plan(KickGoal(0.2, -0.09, 0.0, 1.0), LEFT, RIGHT)
+    t = {p[0]: p for p in plan.phases}["windup"][1] + 0.02
+    before = plan.sample(t)
+    new = e.replan(KickGoal(0.24, -0.11, 0.2, 1.0), plan, t)
+    assert new.support == plan.support
+    assert np.allclose(new.sample(t).flying_foot, before.flying_foot, atol=1e-9)   # continuous
+    assert np.allclose(new.foot.sample(t, 1), plan.foot.sample(t, 1), atol=1e-9)
+    assert np.allclose(new.ball, [0.24, -0.11 - HALF])
+
+
+def test_replan_after_contact_is_refused():
+    e = engine()
+    plan = e.plan(KickGoal(0.2, -0.09, 0.0, 1.0), LEFT, RIGHT)
+    with pytest.raises(GoalRejected, match="past its windup"):
+        e.replan(KickGoal(0.2, -0.09, 0.0, 1.0), plan, plan.t_contact + 0.01)
+
+
+def test_stop_brings_foot_down_and_trunk_back():
+    e = engine()
+    plan = e.plan(KickGoal(0.2, -0.09, 0.0, 1.0), LEFT, RIGHT)
+    t = {p[0]: p for p in plan.phases}["windup"][1] + 0.05
+    stop = stop_plan(e, plan, t)
+    assert np.allclose(stop.sample(t).flying_foot, plan.sample(t).flying_foot, atol=1e-9)
+    end = stop.sample(stop.end_time)
+    assert end.flying_foot[2, 3] == pytest.approx(0.0, abs=1e-9)
+    assert np.allclose(end.trunk[:2, 3], [0, -HALF], atol=1e-9)
+    assert min(s.flying_foot[2, 3] for s in stop.samples(0.005)) > -1e-6   # never below the ground
