@@ -28,9 +28,9 @@ class KickParams:
     windup_distance: float = 0.16
     follow_through: float = 0.03
     corridor_width: float = 0.20
-    trunk_height: float = 0.42
+    trunk_height: float = 0.39
     trunk_pitch: float = 0.0
-    trunk_speed: float = 0.12
+    trunk_speed: float = 0.2
     foot_speed: float = 0.6
     min_phase_time: float = 0.08
     settle_time: float = 0.2

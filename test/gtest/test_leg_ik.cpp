@@ -4,6 +4,7 @@
 #include <urdf/model.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -110,6 +111,8 @@ TEST_F(KidHumanoid, ClosedFormAvailable) {
 TEST_F(KidHumanoid, RoundTripTenThousandPosesPerLeg) {
   for (Side side : {Side::Left, Side::Right}) {
     const RoundTripStats s = roundTrip(*ik, side, 10000, side == Side::Left ? 1 : 2, randomKickConfig);
+    std::printf("  %s leg: %d/%d solved within 1 mm and 0.01 rad; worst %.2e m, %.2e rad\n",
+                dynamic_kick::sideName(side), s.within, s.n, s.worst_pos, s.worst_rot);
     EXPECT_GE(s.within, static_cast<int>(0.999 * s.n))
         << dynamic_kick::sideName(side) << ": " << s.within << "/" << s.n << " within 1 mm, 0.01 rad";
     EXPECT_EQ(s.ok, s.within) << "a solve reported ok outside the tolerance";
@@ -348,4 +351,9 @@ TEST(OtherLegs, NoClosedFormFallsBackToIterative) {
   far.translation() << 0, 0.06, -1.2;
   EXPECT_FALSE(ik.solveLeg(Side::Left, far, res));
   EXPECT_FALSE(res.reason.empty());
+}
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }
