@@ -10,7 +10,8 @@ PY    := /usr/bin/python3
 SUDO  := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 # Debian's ROS tools call whatever python3 is first on PATH: make it the system one.
 export PATH := /usr/bin:$(PATH)
-# Every ROS command runs with the workspace sourced and the venv's python3 (it sees Debian's packages).
+# Every ROS command runs with the workspace sourced and the venv's python3 (made from /usr/bin/python3
+# with --system-site-packages, it sees Debian's ROS packages and pybullet); catkin builds with it too.
 ENV   := source $(WS)/devel/setup.bash && export PATH=$(VENV)/bin:$$PATH
 
 .PHONY: setup build test demo benchmark clean
@@ -34,8 +35,13 @@ $(VENV)/.stamp: tools/requirements.txt $(BUILD)/.debian.stamp
 	@touch $@
 
 build: setup
-	@mkdir -p $(WS)/src && ln -sfn $(ROOT) $(WS)/src/dynamic_kick
-	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(PY) -DCMAKE_BUILD_TYPE=Release > $(BUILD)/build.log 2>&1 \
+	@# The package in the workspace is a folder of links to the repository's top-level entries (not a
+	@# link to the repository itself, which holds build/ and would make a loop for roslaunch's search).
+	@[ ! -L $(WS)/src/dynamic_kick ] || rm $(WS)/src/dynamic_kick
+	@mkdir -p $(WS)/src/dynamic_kick
+	@for f in $(ROOT)/* $(ROOT)/.ci; do [ "$$f" = $(BUILD) ] || ln -sfn $$f $(WS)/src/dynamic_kick/; done
+	@for l in $(WS)/src/dynamic_kick/*; do [ -e "$$l" ] || rm -f "$$l"; done
+	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python3 -DCMAKE_BUILD_TYPE=Release > $(BUILD)/build.log 2>&1 \
 	  || { tail -n 60 $(BUILD)/build.log; echo "build failed; full log: $(BUILD)/build.log"; exit 1; }
 	@echo "built: $(WS) (log: $(BUILD)/build.log)"
 

@@ -3,7 +3,10 @@
 //   from dynamic_kick._leg_ik import LegIK
 //   ik = LegIK(urdf_xml, "base_link", "l_sole", "r_sole", left_joints, right_joints)
 //   ok, left, right, reason = ik.solve("left", trunk_in_support_4x4, flying_in_support_4x4)
-#include <pybind11/eigen.h>
+//
+// Matrices go in through the buffer protocol (or any 4x4 nested sequence) and come out as
+// numpy.array(nested list), not through pybind11/eigen.h: pybind11 2.10's numpy C-API casters crash
+// with NumPy 2 (seen with a pyenv python3 + numpy 2.4 on PATH), this way works with any NumPy.
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -26,7 +29,49 @@ Side side(const std::string& name) {
   }
 }
 
-Eigen::Isometry3d toIsometry(const Eigen::Matrix4d& m, const char* what) {
+Eigen::Matrix4d toMatrix4(const py::handle& obj, const char* what) {
+  Eigen::Matrix4d m;
+  if (PyObject_CheckBuffer(obj.ptr())) {
+    const py::buffer_info info = py::reinterpret_borrow<py::buffer>(obj).request();
+    if (info.ndim == 2 && info.shape[0] == 4 && info.shape[1] == 4 &&
+        info.itemsize == sizeof(double) && (info.format == "d" || info.format == "<d" || info.format == "=d")) {
+      const char* base = static_cast<const char*>(info.ptr);
+      for (int i = 0; i < 4; ++i)
+        for (int j = 0; j < 4; ++j)
+          m(i, j) = *reinterpret_cast<const double*>(base + i * info.strides[0] + j * info.strides[1]);
+      return m;
+    }
+  }
+  try {  // any other 4x4 nested sequence of numbers (lists, float32/int arrays, ...)
+    const py::sequence rows = py::reinterpret_borrow<py::sequence>(obj);
+    if (!PySequence_Check(obj.ptr()) || py::len(rows) != 4) throw py::value_error("");
+    for (int i = 0; i < 4; ++i) {
+      const py::sequence row = rows[i];
+      if (py::len(row) != 4) throw py::value_error("");
+      for (int j = 0; j < 4; ++j) m(i, j) = py::cast<double>(row[j]);
+    }
+  } catch (const py::error_already_set&) {
+    throw py::value_error(std::string(what) + " must be a 4x4 matrix");
+  } catch (const py::cast_error&) {
+    throw py::value_error(std::string(what) + " must be a 4x4 matrix of numbers");
+  } catch (const py::value_error&) {
+    throw py::value_error(std::string(what) + " must be a 4x4 matrix");
+  }
+  return m;
+}
+
+py::object toNumpy(const Eigen::Matrix4d& m) {
+  py::list rows;
+  for (int i = 0; i < 4; ++i) {
+    py::list row;
+    for (int j = 0; j < 4; ++j) row.append(m(i, j));
+    rows.append(row);
+  }
+  return py::module_::import("numpy").attr("array")(rows);
+}
+
+Eigen::Isometry3d toIsometry(const py::handle& obj, const char* what) {
+  const Eigen::Matrix4d m = toMatrix4(obj, what);
   const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
   if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0 ||
       !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
@@ -75,7 +120,7 @@ PYBIND11_MODULE(_leg_ik, m) {
            "not match the chains base_link -> sole (hip to ankle).")
       .def(
           "solve",
-          [](PyLegIK& s, const std::string& support, const Eigen::Matrix4d& trunk, const Eigen::Matrix4d& flying) {
+          [](PyLegIK& s, const std::string& support, const py::object& trunk, const py::object& flying) {
             const Side sup = side(support);
             const auto T = toIsometry(trunk, "trunk_in_support"), F = toIsometry(flying, "flying_in_support");
             const bool ok = s.ik->solve(sup, T, F, s.result);
@@ -86,7 +131,7 @@ PYBIND11_MODULE(_leg_ik, m) {
           "Returns (ok, left[6], right[6], reason); on failure the joints are the best effort.")
       .def(
           "solve_leg",
-          [](PyLegIK& s, const std::string& name, const Eigen::Matrix4d& sole) {
+          [](PyLegIK& s, const std::string& name, const py::object& sole) {
             const bool ok = s.ik->solveLeg(side(name), toIsometry(sole, "sole_in_base"), s.leg_result);
             return py::make_tuple(ok, toList(s.leg_result.q), s.leg_result.reason);
           },
@@ -97,7 +142,7 @@ PYBIND11_MODULE(_leg_ik, m) {
             if (q.size() != LegIK::kLegJoints) throw py::value_error("forward: q needs 6 joint angles");
             LegIK::LegJoints a;
             std::copy(q.begin(), q.end(), a.begin());
-            return Eigen::Matrix4d(s.ik->forward(side(name), a).matrix());
+            return toNumpy(s.ik->forward(side(name), a).matrix());
           },
           py::arg("side"), py::arg("q"), "The sole's pose in base_link (4x4) for the leg's 6 joint angles.")
       .def(
@@ -110,7 +155,7 @@ PYBIND11_MODULE(_leg_ik, m) {
           "((x, y, z) in base_link, total mass) over the whole URDF; missing joints stand at 0.")
       .def(
           "check_trajectory",
-          [](PyLegIK& s, const std::vector<std::tuple<std::string, Eigen::Matrix4d, Eigen::Matrix4d>>& samples) {
+          [](PyLegIK& s, const std::vector<std::tuple<std::string, py::object, py::object>>& samples) {
             s.ik->resetWarmStart(*s.check_state);
             for (size_t i = 0; i < samples.size(); ++i) {
               const auto& [sup, trunk, flying] = samples[i];

@@ -183,7 +183,7 @@ def build():
     # ---- legs ----
     for side, sy in (("L", 1), ("R", -1)):
         s = side.lower()
-        roll = (-0.35, 0.6) if sy > 0 else (-0.6, 0.35)   # outward (abduction) wider
+        roll = (-0.5, 0.9) if sy > 0 else (-0.9, 0.5)   # outward (abduction) wider
         u.joint(side + "HipYaw", "base_link", s + "_hip_1", (0, sy * HIP_Y, HIP_Z), (0, 0, 1),
                 (-1.0, 1.0), MX106)
         u.box_link(s + "_hip_1", 0.15, (0.05, 0.04, 0.03), (0, 0, -0.02), "dark", collision=False)
@@ -200,7 +200,7 @@ def build():
         u.joint(side + "AnklePitch", s + "_lower_leg", s + "_ankle", (0, 0, -SHANK), (0, 1, 0),
                 (-1.2, 1.0), MX106)
         u.box_link(s + "_ankle", 0.15, (0.05, 0.05, 0.03), (0, 0, 0), "dark", collision=False)
-        u.joint(side + "AnkleRoll", s + "_ankle", s + "_foot", (0, 0, 0), (1, 0, 0), (-0.6, 0.6), MX106)
+        u.joint(side + "AnkleRoll", s + "_ankle", s + "_foot", (0, 0, 0), (1, 0, 0), (-0.8, 0.8), MX106)
         plate = (SOLE_LENGTH, SOLE_WIDTH, PLATE_THICK)
         plate_c = (0, 0, -ANKLE_TO_SOLE + PLATE_BOTTOM + PLATE_THICK / 2)
         u.link(s + "_foot", 0.25, plate_c, box_inertia(0.25, plate),

@@ -302,7 +302,7 @@
     <child link="l_hip_2"/>
     <origin xyz="0 0 -0.042" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.35" upper="0.6" effort="8.4" velocity="5.5"/>
+    <limit lower="-0.5" upper="0.9" effort="8.4" velocity="5.5"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="l_hip_2">
@@ -395,7 +395,7 @@
     <child link="l_foot"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="0.6" effort="8.4" velocity="5.5"/>
+    <limit lower="-0.8" upper="0.8" effort="8.4" velocity="5.5"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="l_foot">
@@ -552,7 +552,7 @@
     <child link="r_hip_2"/>
     <origin xyz="0 0 -0.042" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="0.35" effort="8.4" velocity="5.5"/>
+    <limit lower="-0.9" upper="0.5" effort="8.4" velocity="5.5"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="r_hip_2">
@@ -645,7 +645,7 @@
     <child link="r_foot"/>
     <origin xyz="0 0 0" rpy="0 0 0"/>
     <axis xyz="1 0 0"/>
-    <limit lower="-0.6" upper="0.6" effort="8.4" velocity="5.5"/>
+    <limit lower="-0.8" upper="0.8" effort="8.4" velocity="5.5"/>
     <dynamics damping="0" friction="0"/>
   </joint>
   <link name="r_foot">

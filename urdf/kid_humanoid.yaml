@@ -46,3 +46,37 @@ standing:
     RShoulderRoll: -0.15
     LElbow: -0.6
     RElbow: -0.6
+
+# Kick defaults: every engine and stabilizer parameter (cfg/DynamicKick.cfg documents each one);
+# dynamic_reconfigure starts from these.
+kick:
+  engine_rate: 500
+  foot_rise: 0.05
+  foot_distance: 0.16
+  windup_distance: 0.13
+  follow_through: 0.03
+  corridor_width: 0.20
+  trunk_height: 0.39
+  trunk_pitch: 0.0
+  trunk_speed: 0.2
+  foot_speed: 0.6
+  min_phase_time: 0.08
+  settle_time: 0.2
+  kick_speed_gain: 1.0
+  max_kick_speed: 2.0
+  stabilizer: open_loop
+  stabilizing_point_x: 0.0
+  stabilizing_point_y: 0.0
+  com_gain: 0.003
+  cop_x_p: 0.4
+  cop_x_i: 0.5
+  cop_x_d: 0.0
+  cop_y_p: 0.5
+  cop_y_i: 0.8
+  cop_y_d: 0.0
+  pid_limit: 0.03
+  cop_filter_hz: 10.0
+  pressure_timeout: 0.05
+  use_imu: true
+  imu_angle_gain: 0.05
+  imu_rate_gain: 0.005

@@ -60,6 +60,7 @@ class KickController:
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
         self.plan: Optional[KickPlan] = None
         self.last: Optional[Command] = None
+        self.com_bias = np.zeros(2)
 
     @property
     def active(self):
@@ -68,10 +69,24 @@ class KickController:
     def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
         """Plan a kick from the robot's measured stance (raises GoalRejected / GoalUnreachable)."""
         left, right = self.kinematics.soles_in_base(sensors.joints)
-        plan = self.engine.plan(goal, left, right, t0=sensors.t)
+        # CoM relative to base_link (in the sole frame's axes): the plan puts the CoM over the
+        # stabilizing point; the stabilizer corrects what this static estimate misses
+        support = self._likely_support(goal)
+        sole = left if support == "left" else right
+        com = self.kinematics.com_in_support(support, sensors.joints)
+        trunk_xy = np.linalg.inv(sole)[:2, 3]
+        bias = com[:2] - trunk_xy
+        plan = self.engine.plan(goal, left, right, t0=sensors.t, com_bias=bias)
         self.plan = plan
+        self.com_bias = bias
         self.stabilizer.reset()
         return plan
+
+    def _likely_support(self, goal):
+        from .foot_selection import select_kicking_foot
+        kicking = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw,
+                                      self.engine.params.corridor_width)
+        return "right" if kicking == "left" else "left"
 
     def retarget(self, goal: KickGoal, t: float) -> KickPlan:
         """Re-aim the running kick at a new goal (raises when it is too late or out of reach)."""
@@ -100,7 +115,8 @@ class KickController:
             rates = np.array([w[0], w[1]])
         measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
                                    cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates)
-        trunk = self.stabilizer.update(sample.trunk, measured, fade=self._fade(plan, s.t))
+        trunk = self.stabilizer.update(sample.trunk, measured, fade=self._fade(plan, s.t),
+                                       com_bias=self.com_bias)
         cmd = Command(t=s.t, phase=sample.phase, support=support, trunk=trunk,
                       flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,

@@ -25,7 +25,7 @@ class KickParams:
     """Engine parameters (the dynamic_reconfigure `engine` group; defaults from the robot YAML)."""
     foot_rise: float = 0.05
     foot_distance: float = 0.16
-    windup_distance: float = 0.16
+    windup_distance: float = 0.13
     follow_through: float = 0.03
     corridor_width: float = 0.20
     trunk_height: float = 0.39
@@ -34,14 +34,15 @@ class KickParams:
     foot_speed: float = 0.6
     min_phase_time: float = 0.08
     settle_time: float = 0.2
-    kick_speed_gain: float = 1.3
-    max_kick_speed: float = 3.0
+    kick_speed_gain: float = 1.0
+    max_kick_speed: float = 2.0
     max_foot_speed: float = 1.6          # the leg servos' limit at the foot
     stabilizing_point_x: float = 0.0
     stabilizing_point_y: float = 0.0
-    kick_height: float = 0.012           # sole height above the ground while kicking
+    kick_height: float = 0.03            # sole height above the ground while kicking
     ball_radius: float = 0.07
-    contact_margin: float = 0.02         # the foot runs at constant speed this far either side of contact
+    contact_radius: float = 0.065        # ball centre to the foot's edge at contact, horizontally
+    contact_margin: float = 0.04         # the foot runs at constant speed this far either side of contact
     collision_margin: float = 0.001      # clearance kept between the soles (they stand 4 mm apart)
     kickable_x: Tuple[float, float] = (-0.05, 0.40)
     kickable_y: float = 0.30
@@ -166,8 +167,11 @@ class KickEngine:
 
     # ---------------------------------------------------------------- planning
     def plan(self, goal: KickGoal, left_in_base: np.ndarray, right_in_base: np.ndarray,
-             t0: float = 0.0) -> KickPlan:
-        """Plan a kick from standing. left/right_in_base: the soles in base_link now (from FK)."""
+             t0: float = 0.0, com_bias=(0.0, 0.0)) -> KickPlan:
+        """Plan a kick from standing. left/right_in_base: the soles in base_link now (from FK).
+        com_bias: where the centre of mass lies relative to base_link (x, y), so the planned trunk
+        puts the CoM, not base_link, over the stabilizing point."""
+        self.com_bias = np.asarray(com_bias, float)
         self.validate_goal(goal)
         footprint_in_base = footprint_from_soles(left_in_base, right_in_base)
         preferred = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, self.params.corridor_width)
@@ -191,7 +195,7 @@ class KickEngine:
         """The configured windup distance first, then shorter ones down to a minimal run-up: a ball
         close to the support foot can often only be kicked with a short windup."""
         p = self.params
-        shortest = p.ball_radius + p.contact_margin + self.min_run_up
+        shortest = p.contact_radius + p.contact_margin + self.min_run_up
         if p.windup_distance <= shortest:
             return [p.windup_distance]
         return list(np.linspace(p.windup_distance, shortest, 4))
@@ -243,7 +247,7 @@ class KickEngine:
         contact_offset = R @ np.array(k)
 
         ready_point = ball - windup * d                                # Eq. (2)
-        contact_point = ball - p.ball_radius * d
+        contact_point = ball - p.contact_radius * d
         v = goal.kick_speed / p.kick_speed_gain
 
         def foot_at(surface_point, z):
@@ -255,8 +259,9 @@ class KickEngine:
         final_foot = np.array([0.0, side_sign * p.foot_distance, 0.0, 0.0, 0.0, 0.0])
         raised_final = final_foot + [0, 0, p.foot_rise, 0, 0, 0]
         trunk_start = trunk_frames[0][1]
-        over_support = np.array([p.stabilizing_point_x, p.stabilizing_point_y, p.trunk_height,
-                                 0.0, p.trunk_pitch, 0.0])
+        bias = getattr(self, "com_bias", np.zeros(2))
+        over_support = np.array([p.stabilizing_point_x - bias[0], p.stabilizing_point_y - bias[1],
+                                 p.trunk_height, 0.0, p.trunk_pitch, 0.0])
         final_trunk = np.array([0.0, side_sign * p.foot_distance / 2, trunk_start[2] if first_phase == 0
                                 else p.trunk_height, 0.0, 0.0, 0.0])
 
@@ -294,7 +299,7 @@ class KickEngine:
         foot.append((phase("windup", T), ready))
         # 4. kick: accelerate along the kick direction, constant speed through the contact, stop
         t_kick = t
-        s_accel = max(windup - p.ball_radius - p.contact_margin, 0.005)
+        s_accel = max(windup - p.contact_radius - p.contact_margin, 0.005)
         T_acc = max(2 * s_accel / v, p.min_phase_time / 2)
         T_const = 2 * p.contact_margin / v
         T_stop = max(2 * max(p.follow_through, 0.005) / v, p.min_phase_time / 2)

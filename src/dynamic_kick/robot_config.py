@@ -9,7 +9,7 @@ from typing import Dict, List
 
 import yaml
 
-PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 DEFAULT_URDF = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.urdf")
 DEFAULT_YAML = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.yaml")
 

@@ -186,23 +186,23 @@ class KidSim:
         self._index_robot()
 
     def _index_robot(self):
+        # Built in locals and assigned at the end: validate_joint_goals may read the limits from
+        # another thread (sim_node's subscriber) while reset() rebuilds the world.
         p = self._p
-        self.joint_names = []
-        self._joint_idx = []
-        self.link_index = {p.getBodyInfo(self.body)[0].decode(): -1}
-        self.limits = {}     # name -> (lower, upper)
-        self.effort = {}
-        self.velocity_limit = {}
+        names, idx, limits, effort, vlim = [], [], {}, {}, {}
+        link_index = {p.getBodyInfo(self.body)[0].decode(): -1}
         for i in range(p.getNumJoints(self.body)):
             info = p.getJointInfo(self.body, i)
-            self.link_index[info[12].decode()] = i
+            link_index[info[12].decode()] = i
             if info[2] == pybullet.JOINT_REVOLUTE:
                 name = info[1].decode()
-                self.joint_names.append(name)
-                self._joint_idx.append(i)
-                self.limits[name] = (info[8], info[9])
-                self.effort[name] = info[10]
-                self.velocity_limit[name] = info[11]
+                names.append(name)
+                idx.append(i)
+                limits[name] = (info[8], info[9])
+                effort[name] = info[10]
+                vlim[name] = info[11]
+        self.joint_names, self._joint_idx, self.link_index = names, idx, link_index
+        self.limits, self.effort, self.velocity_limit = limits, effort, vlim  # name -> (lower, upper)
         self._name_to_idx = dict(zip(self.joint_names, self._joint_idx))
         cfg = self.robot_config
         self._cleat_slot = {}  # link index -> (foot 0/1, cleat 0..3)

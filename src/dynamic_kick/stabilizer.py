@@ -18,8 +18,8 @@ MODES = ("none", "open_loop", "closed_loop")
 
 @dataclass
 class StabilizerParams:
-    stabilizer: str = "closed_loop"
-    com_gain: float = 0.05
+    stabilizer: str = "open_loop"
+    com_gain: float = 0.003
     cop_x_p: float = 0.4
     cop_x_i: float = 0.5
     cop_x_d: float = 0.0
@@ -125,7 +125,8 @@ class Stabilizer:
         self.target = np.zeros(2)
         self.filtered_cop = None
 
-    def update(self, planned_trunk: np.ndarray, m: StabilizerInput, fade: float = 1.0) -> np.ndarray:
+    def update(self, planned_trunk: np.ndarray, m: StabilizerInput, fade: float = 1.0,
+               com_bias=(0.0, 0.0)) -> np.ndarray:
         """The trunk pose (4x4, support sole frame) to command instead of the planned one. `fade`
         (1 -> 0) hands the trunk back to the plan as the kick ends, so the robot ends in its default
         pose."""
@@ -133,7 +134,8 @@ class Stabilizer:
         dt = 0.0 if self.last_t is None else m.t - self.last_t
         self.last_t = m.t
         planned_xy = planned_trunk[:2, 3]
-        self.target = planned_xy.copy()
+        planned_com = planned_xy + np.asarray(com_bias, float)   # where the plan expects the CoM
+        self.target = planned_com.copy()
         if p.stabilizer == "none":
             self.mode_in_use = "none"
             return planned_trunk
@@ -149,8 +151,8 @@ class Stabilizer:
                 cop = self.cop_filter.update(m.cop, dt)
                 self.filtered_cop = cop
                 # CoP ahead of the CoM target -> move the CoM back (static: CoP = CoM projection)
-                correction += [self.pid_x.update(planned_xy[0], cop[0], dt),
-                               self.pid_y.update(planned_xy[1], cop[1], dt)]
+                correction += [self.pid_x.update(planned_com[0], cop[0], dt),
+                               self.pid_y.update(planned_com[1], cop[1], dt)]
         else:
             self.pressure_stale = False
         if not closed:
@@ -169,7 +171,7 @@ class Stabilizer:
             "open_loop (pressure stale)" if self.pressure_stale else "open_loop")
 
         # open loop: integrate the CoM error so the CoM (not base_link) reaches the target
-        self.target = planned_xy + correction
+        self.target = planned_com + correction
         self.com_offset += p.com_gain * (self.target - m.com[:2])
         self.com_offset = np.clip(self.com_offset, -p.max_com_offset, p.max_com_offset)
         out = planned_trunk.copy()

@@ -1,0 +1,32 @@
+<launch>
+  <!-- The simulated robot ready to kick: pybullet simulation (headless; gui:=true for a window) plus the
+       kick, so a client can send goals to `dynamic_kick` right away. The simulation steps in lockstep
+       with the controller on sim time. -->
+  <arg name="gui" default="false"/>
+  <arg name="ball_x" default="0.2"/>
+  <arg name="ball_y" default="-0.09"/>
+  <arg name="real_time_factor" default="1.0" doc="pace while no kick runs; 0 = as fast as possible"/>
+  <arg name="imu_noise" default="true"/>
+  <arg name="ground_friction" default="1.0"/>
+  <arg name="stabilizer" default=""/>
+  <arg name="rviz" default="false"/>
+  <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
+  <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
+
+  <include file="$(find dynamic_kick)/launch/sim_only.launch">
+    <arg name="gui" value="$(arg gui)"/>
+    <arg name="ball_x" value="$(arg ball_x)"/>
+    <arg name="ball_y" value="$(arg ball_y)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="imu_noise" value="$(arg imu_noise)"/>
+    <arg name="ground_friction" value="$(arg ground_friction)"/>
+    <arg name="urdf" value="$(arg urdf)"/>
+    <arg name="robot_yaml" value="$(arg robot_yaml)"/>
+  </include>
+  <include file="$(find dynamic_kick)/launch/dynamic_kick.launch">
+    <arg name="load_robot" value="false"/>
+    <arg name="drive" value="joint_states"/>
+    <arg name="stabilizer" value="$(arg stabilizer)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+  </include>
+</launch>
