@@ -25,9 +25,14 @@ def count(path):
                 skipped += 1
             else:
                 passed += 1
-        if not cases and (int(suite.get("errors", 0)) or int(suite.get("failures", 0))):
-            failed += 1
-            failures.append(str(path))
+        # rosunit counts unittest subTest failures in the suite only: trust the larger count
+        reported = int(suite.get("errors", 0)) + int(suite.get("failures", 0))
+        counted = sum(1 for c in cases if c.find("failure") is not None or c.find("error") is not None)
+        if reported > counted:
+            extra = reported - counted if cases else max(reported, 1)
+            failed += extra
+            passed -= min(extra, passed - 0) if cases else 0
+            failures.append("%s (%d failures reported by the suite)" % (path, reported))
     return passed, failed, skipped, failures
 
 

@@ -36,7 +36,7 @@ class KickParams:
     settle_time: float = 0.2
     kick_speed_gain: float = 1.0
     max_kick_speed: float = 2.0
-    max_foot_speed: float = 1.6          # the leg servos' limit at the foot
+    max_foot_speed: float = 2.0          # the leg servos' limit at the foot
     stabilizing_point_x: float = 0.0
     stabilizing_point_y: float = 0.0
     kick_height: float = 0.03            # sole height above the ground while kicking

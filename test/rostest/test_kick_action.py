@@ -1,0 +1,168 @@
+#!/usr/bin/env python3
+"""The kick as a behaviour node uses it: goals through actionlib, the simulated ball and robot watched
+through sim/ball and sim/robot (ground truth)."""
+import contextlib
+import math
+import unittest
+
+import actionlib
+import numpy as np
+import rospy
+import rostest
+from actionlib_msgs.msg import GoalStatus
+from dynamic_reconfigure.client import Client as ReconfigureClient
+from geometry_msgs.msg import Pose2D, Point, Vector3
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import JointState
+
+from dynamic_kick.msg import KickAction, KickGoal, KickResult
+from dynamic_kick.srv import ResetSim
+
+BALL_Y = 0.09
+# A 1.2 m/s kick rolls the simulated ball about 0.7 to 0.9 m (it first slides, losing speed to spin).
+ROLL = 0.5
+
+
+@contextlib.contextmanager
+def collect(errors, label):
+    """Run one case of a table; record its failure and go on with the next (rosunit's XML drops
+    unittest's subTest details)."""
+    try:
+        yield
+    except AssertionError as e:
+        errors.append("%s: %s" % (label, e))
+
+
+def tilt_of(q):
+    # angle between the torso's z axis and the world's z axis
+    x, y, z, w = q.x, q.y, q.z, q.w
+    return math.acos(max(-1.0, min(1.0, 1 - 2 * (x * x + y * y))))
+
+
+class KickActionTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_kick_action")
+        cls.client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
+        assert cls.client.wait_for_server(rospy.Duration(120)), "no dynamic_kick action server"
+        rospy.wait_for_service("sim/reset", 60)
+        cls.reset_srv = rospy.ServiceProxy("sim/reset", ResetSim)
+        cls.ball = cls.robot = None
+        rospy.Subscriber("sim/ball", Odometry, lambda m: setattr(cls, "ball", m), queue_size=1)
+        rospy.Subscriber("sim/robot", Odometry, cls.on_robot, queue_size=1)
+        cls.max_tilt = 0.0
+
+    @classmethod
+    def on_robot(cls, msg):
+        cls.robot = msg
+        cls.max_tilt = max(cls.max_tilt, tilt_of(msg.pose.pose.orientation))
+
+    def reset(self, bx, by):
+        self.reset_srv(robot=Pose2D(0, 0, 0), ball_position=Point(bx, by, 0), ball_velocity=Vector3())
+        rospy.sleep(0.5)   # sim time: the robot settles
+        type(self).max_tilt = 0.0
+
+    def goal(self, bx, by, yaw_deg, speed, frame="base_footprint"):
+        g = KickGoal()
+        g.header.frame_id = frame
+        g.ball_position = Point(bx, by, 0.0)
+        yaw = math.radians(yaw_deg)
+        g.kick_direction.z, g.kick_direction.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        g.kick_speed = speed
+        return g
+
+    def send(self, goal, timeout=60.0):
+        feedback = []
+        self.client.send_goal(goal, feedback_cb=lambda f: feedback.append((rospy.get_time(), f)))
+        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), "no result")
+        return self.client.get_state(), self.client.get_result(), feedback
+
+    def ball_xy(self):
+        p = self.ball.pose.pose.position
+        return np.array([p.x, p.y])
+
+    def test_kicks_go_where_they_were_sent(self):
+        cases = [(-BALL_Y, 0), (-BALL_Y, 20), (BALL_Y, -20), (BALL_Y, 0)]
+        errors = []
+        for by, deg in cases:
+            with collect(errors, "ball y %.2f, %d deg" % (by, deg)):
+                self.reset(0.2, by)
+                start = self.ball_xy()
+                state, res, feedback = self.send(self.goal(0.2, by, deg, 1.2))
+                self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
+                self.assertEqual(res.code, KickResult.SUCCESS)
+                # feedback at 10 Hz or more while the kick ran
+                span = feedback[-1][0] - feedback[0][0]
+                self.assertGreaterEqual(len(feedback), 10 * span, "feedback too rare")
+                self.assertTrue(all(f.kicking_foot in ("left", "right") for _, f in feedback))
+                # the robot stays up until 2 s after the kick ends, and the ball rolls ROLL metres
+                end = rospy.get_time() + 2.0
+                while rospy.get_time() < end + 6.0:
+                    moved = self.ball_xy() - start
+                    if rospy.get_time() > end and np.hypot(*moved) >= ROLL:
+                        break
+                    rospy.sleep(0.05)
+                self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
+                moved = self.ball_xy() - start
+                self.assertGreaterEqual(np.hypot(*moved), ROLL, "the ball rolled only %.2f m" % np.hypot(*moved))
+                err = math.degrees(math.atan2(moved[1], moved[0])) - deg
+                self.assertLess(abs(err), 15.0, "ball went %.1f deg off" % err)
+        self.assertFalse(errors, "\n".join(errors))
+
+    def test_unreachable_goal_moves_nothing(self):
+        self.reset(0.38, 0.28)
+        before = rospy.wait_for_message("joint_states", JointState, 10)
+        ball_before = self.ball_xy()
+        state, res, _ = self.send(self.goal(0.38, 0.28, -86, 1.0))
+        self.assertEqual(res.code, KickResult.UNREACHABLE, res.reason)
+        self.assertEqual(state, GoalStatus.REJECTED)
+        self.assertIn("reach", res.reason)
+        rospy.sleep(0.5)
+        after = rospy.wait_for_message("joint_states", JointState, 10)
+        self.assertLess(np.abs(np.array(after.position) - np.array(before.position)).max(), 0.01)
+        self.assertLess(np.hypot(*(self.ball_xy() - ball_before)), 0.005)
+
+    def test_bad_goals_are_rejected_with_a_reason(self):
+        nan = float("nan")
+        zero_q = self.goal(0.2, 0.09, 0, 1.0)
+        zero_q.kick_direction.z = zero_q.kick_direction.w = 0.0
+        long_q = self.goal(0.2, 0.09, 0, 1.0)
+        long_q.kick_direction.w = 2.0
+        cases = {
+            "nan": (self.goal(nan, 0.09, 0, 1.0), "NaN"),
+            "inf speed": (self.goal(0.2, 0.09, 0, float("inf")), "NaN or infinite"),
+            "zero quaternion": (zero_q, "unit quaternion"),
+            "non-unit quaternion": (long_q, "unit quaternion"),
+            "negative speed": (self.goal(0.2, 0.09, 0, -1.0), "positive"),
+            "too fast": (self.goal(0.2, 0.09, 0, 30.0), "max_kick_speed"),
+            "unknown frame": (self.goal(0.2, 0.09, 0, 1.0, frame="no_such_frame"), "no_such_frame"),
+            "out of area": (self.goal(2.0, 0.0, 0, 1.0), "kickable area"),
+            "backwards": (self.goal(0.2, 0.09, 180, 1.0), "backwards"),
+        }
+        errors = []
+        for name, (goal, words) in cases.items():
+            with collect(errors, name):
+                state, res, _ = self.send(goal, timeout=10)
+                self.assertEqual(state, GoalStatus.REJECTED)
+                self.assertEqual(res.code, KickResult.REJECTED)
+                self.assertIn(words, res.reason)
+        self.assertFalse(errors, "\n".join(errors))
+
+    def test_reconfigure_changes_the_next_kick(self):
+        # a shorter foot_speed makes the next kick last longer: dynparam takes effect
+        rc = ReconfigureClient("dynamic_kick", timeout=10)
+        durations = []
+        for foot_speed in (0.6, 0.3):
+            rc.update_configuration({"foot_speed": foot_speed})
+            self.reset(0.2, -BALL_Y)
+            t0 = rospy.get_time()
+            state, res, _ = self.send(self.goal(0.2, -BALL_Y, 0, 1.0))
+            self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
+            durations.append(rospy.get_time() - t0)
+            rospy.sleep(1.0)
+        rc.update_configuration({"foot_speed": 0.6})
+        self.assertGreater(durations[1], durations[0] + 0.2)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("dynamic_kick", "test_kick_action", KickActionTest)
