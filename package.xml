@@ -38,6 +38,7 @@
   <depend>tf2_geometry_msgs</depend>
 
   <exec_depend>robot_state_publisher</exec_depend>
+  <exec_depend>rosbash</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>urdfdom_tools</exec_depend>

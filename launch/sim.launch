@@ -9,7 +9,6 @@
   <arg name="imu_noise" default="true"/>
   <arg name="ground_friction" default="1.0"/>
   <arg name="stabilizer" default=""/>
-  <arg name="rviz" default="false"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
   <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
 
@@ -27,6 +26,5 @@
     <arg name="load_robot" value="false"/>
     <arg name="drive" value="joint_states"/>
     <arg name="stabilizer" value="$(arg stabilizer)"/>
-    <arg name="rviz" value="$(arg rviz)"/>
   </include>
 </launch>

@@ -34,6 +34,7 @@ DEBIAN = {
     "tf2_ros": ["libtf2-ros-dev", "python3-tf2-ros"],
     "tf2_geometry_msgs": ["python3-tf2-geometry-msgs"],
     "robot_state_publisher": ["ros-robot-state-publisher"],
+    "rosbash": ["rosbash"],
     "python3-numpy": ["python3-numpy"],
     "python3-yaml": ["python3-yaml"],
     "rostest": ["python3-rostest", "librostest-dev"],
