@@ -25,13 +25,15 @@ def count(path):
                 skipped += 1
             else:
                 passed += 1
-        # rosunit counts unittest subTest failures in the suite only: trust the larger count
+        # A suite may report more failures than its test cases carry (rosunit drops the details of
+        # subTest failures; a crashed gtest leaves a suite without cases): trust the larger count.
         reported = int(suite.get("errors", 0)) + int(suite.get("failures", 0))
         counted = sum(1 for c in cases if c.find("failure") is not None or c.find("error") is not None)
-        if reported > counted:
-            extra = reported - counted if cases else max(reported, 1)
+        extra = reported - counted
+        if extra > 0:
+            moved = min(extra, passed)      # those were counted as passed above
+            passed -= moved
             failed += extra
-            passed -= min(extra, passed - 0) if cases else 0
             failures.append("%s (%d failures reported by the suite)" % (path, reported))
     return passed, failed, skipped, failures
 

@@ -5,13 +5,12 @@ same code. Plain Python; the kinematics object is dynamic_kick.kinematics.Kinema
 with the same methods.
 """
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Dict, Optional
 
 import numpy as np
 
 from .engine import KickEngine, KickGoal, KickParams, KickPlan, stop_plan
-from .geometry import yaw_of_quaternion
 from .pressure import centre_of_pressure
 from .robot_config import RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
@@ -59,8 +58,6 @@ class KickController:
                                  reachability=reachability or getattr(kinematics, "check", None))
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
         self.plan: Optional[KickPlan] = None
-        self.last: Optional[Command] = None
-        self.com_bias = np.zeros(2)
 
     @property
     def active(self):
@@ -69,24 +66,13 @@ class KickController:
     def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
         """Plan a kick from the robot's measured stance (raises GoalRejected / GoalUnreachable)."""
         left, right = self.kinematics.soles_in_base(sensors.joints)
-        # CoM relative to base_link (in the sole frame's axes): the plan puts the CoM over the
-        # stabilizing point; the stabilizer corrects what this static estimate misses
-        support = self._likely_support(goal)
-        sole = left if support == "left" else right
-        com = self.kinematics.com_in_support(support, sensors.joints)
-        trunk_xy = np.linalg.inv(sole)[:2, 3]
-        bias = com[:2] - trunk_xy
-        plan = self.engine.plan(goal, left, right, t0=sensors.t, com_bias=bias)
-        self.plan = plan
-        self.com_bias = bias
+        # CoM relative to base_link, in the soles' axes (they are parallel when standing): the plan
+        # puts the CoM over the stabilizing point, the stabilizer corrects what this estimate misses
+        bias = (self.kinematics.com_in_support("left", sensors.joints)[:2]
+                - np.linalg.inv(left)[:2, 3])
+        self.plan = self.engine.plan(goal, left, right, t0=sensors.t, com_bias=bias)
         self.stabilizer.reset()
-        return plan
-
-    def _likely_support(self, goal):
-        from .foot_selection import select_kicking_foot
-        kicking = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw,
-                                      self.engine.params.corridor_width)
-        return "right" if kicking == "left" else "left"
+        return self.plan
 
     def retarget(self, goal: KickGoal, t: float) -> KickPlan:
         """Re-aim the running kick at a new goal (raises when it is too late or out of reach)."""
@@ -116,12 +102,11 @@ class KickController:
         measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
                                    cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates)
         trunk = self.stabilizer.update(sample.trunk, measured, fade=self._fade(plan, s.t),
-                                       com_bias=self.com_bias)
+                                       com_bias=plan.com_bias)
         cmd = Command(t=s.t, phase=sample.phase, support=support, trunk=trunk,
                       flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,
                       done=sample.done)
-        self.last = cmd
         if sample.done:
             self.plan = None
         return cmd
@@ -143,8 +128,3 @@ class KickController:
         return (plan.phase_at(t), 100.0 * min(1.0, (t - plan.start_time) / total), plan.kicking_foot,
                 max(0.0, plan.t_contact - t))
 
-
-def goal_from_numbers(ball_x, ball_y, qx, qy, qz, qw, kick_speed):
-    """A KickGoal from the action's numbers; the quaternion must be a unit one (checked by caller)."""
-    return KickGoal(ball_x=ball_x, ball_y=ball_y, kick_yaw=yaw_of_quaternion(qx, qy, qz, qw),
-                    kick_speed=kick_speed)

@@ -95,6 +95,7 @@ class KickPlan:
     kick_ready_point: np.ndarray     # Eq. (2), support sole frame
     foot_velocity: float             # flying foot speed through the contact
     footprint: np.ndarray = field(default=None)   # base_footprint in the support sole frame (4x4)
+    com_bias: np.ndarray = field(default_factory=lambda: np.zeros(2))  # CoM - base_link (x, y)
 
     @property
     def start_time(self):
@@ -171,7 +172,7 @@ class KickEngine:
         """Plan a kick from standing. left/right_in_base: the soles in base_link now (from FK).
         com_bias: where the centre of mass lies relative to base_link (x, y), so the planned trunk
         puts the CoM, not base_link, over the stabilizing point."""
-        self.com_bias = np.asarray(com_bias, float)
+        com_bias = np.asarray(com_bias, float)
         self.validate_goal(goal)
         footprint_in_base = footprint_from_soles(left_in_base, right_in_base)
         preferred = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, self.params.corridor_width)
@@ -185,7 +186,7 @@ class KickEngine:
             start_foot = matrix_pose(to_support @ flying_in_base)
             ok, result = self._first_feasible(goal, kicking, lambda w, s: self._build(
                 goal, kicking, to_support @ footprint_in_base, t0, [(t0, start_trunk)], [(t0, start_foot)],
-                first_phase=0, windup=w, along=s))
+                first_phase=0, windup=w, along=s, com_bias=com_bias))
             if ok:
                 return result
             reasons.append("%s foot: %s" % (kicking, result))
@@ -225,13 +226,13 @@ class KickEngine:
         foot0 = [(t, plan.foot.sample(t), plan.foot.sample(t, 1), plan.foot.sample(t, 2))]
         ok, result = self._first_feasible(goal, plan.kicking_foot, lambda w, s: self._build(
             goal, plan.kicking_foot, plan.footprint, t, trunk0, foot0, first_phase=PHASES.index(phase),
-            windup=w, along=s))
+            windup=w, along=s, com_bias=plan.com_bias))
         if not ok:
             raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
                                   % (plan.kicking_foot, result))
         return result
 
-    def _build(self, goal, kicking, footprint, t0, trunk_frames, foot_frames, first_phase, windup, along):
+    def _build(self, goal, kicking, footprint, t0, trunk_frames, foot_frames, first_phase, windup, along, com_bias):
         """Append the keyframes of the phases from `first_phase` on to the given start keyframes."""
         p = self.params
         support = other_side(kicking)
@@ -259,8 +260,7 @@ class KickEngine:
         final_foot = np.array([0.0, side_sign * p.foot_distance, 0.0, 0.0, 0.0, 0.0])
         raised_final = final_foot + [0, 0, p.foot_rise, 0, 0, 0]
         trunk_start = trunk_frames[0][1]
-        bias = getattr(self, "com_bias", np.zeros(2))
-        over_support = np.array([p.stabilizing_point_x - bias[0], p.stabilizing_point_y - bias[1],
+        over_support = np.array([p.stabilizing_point_x - com_bias[0], p.stabilizing_point_y - com_bias[1],
                                  p.trunk_height, 0.0, p.trunk_pitch, 0.0])
         final_trunk = np.array([0.0, side_sign * p.foot_distance / 2, trunk_start[2] if first_phase == 0
                                 else p.trunk_height, 0.0, 0.0, 0.0])
@@ -269,7 +269,6 @@ class KickEngine:
         t = t0
         foot = list(foot_frames)
         trunk = list(trunk_frames)
-        vel6 = np.zeros(6)
 
         def phase(name, duration):
             nonlocal t
@@ -323,7 +322,7 @@ class KickEngine:
         return KickPlan(goal=goal, support=support, kicking_foot=kicking,
                         trunk=PoseSpline(_dedupe(trunk)), foot=PoseSpline(_dedupe(foot)), phases=phases,
                         t_contact=t_contact, ball=ball, direction=d, kick_ready_point=ready_point,
-                        foot_velocity=v, footprint=footprint)
+                        foot_velocity=v, footprint=footprint, com_bias=com_bias)
 
     # ---------------------------------------------------------------- checks
     def self_collision(self, plan: KickPlan, samples=None):
@@ -397,4 +396,4 @@ def stop_plan(engine: KickEngine, plan: KickPlan, t: float) -> KickPlan:
                     trunk=PoseSpline(_dedupe(trunk)), foot=PoseSpline(_dedupe(foot)), phases=phases,
                     t_contact=plan.t_contact, ball=plan.ball, direction=plan.direction,
                     kick_ready_point=plan.kick_ready_point, foot_velocity=plan.foot_velocity,
-                    footprint=plan.footprint)
+                    footprint=plan.footprint, com_bias=plan.com_bias)

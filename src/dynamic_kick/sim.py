@@ -18,6 +18,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pybullet
 
+from dynamic_kick.pressure import centre_of_pressure
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
 
 GRAVITY = 9.81
@@ -42,7 +43,6 @@ GYRO_NOISE = 0.005        # rad/s
 ACCEL_NOISE = 0.05        # m/s^2
 ORIENTATION_NOISE = 0.002  # rad (small random rotation)
 
-COP_THRESHOLD = 5.0       # N: below this a foot has no centre of pressure
 ROOT_MASS = 1e-3          # kg: the massless URDF root gets this (pybullet would make it 1 kg)
 
 
@@ -378,12 +378,8 @@ class KidSim:
 
     def cop(self, side):
         """Centre of pressure (x, y) in that sole frame, or None when the foot carries < 5 N."""
-        f = self._pressure()[0 if side == "left" else 1]
-        total = f.sum()
-        if total < COP_THRESHOLD:
-            return None
-        xy = f @ self._cleat_xy / total
-        return float(xy[0]), float(xy[1])
+        xy = centre_of_pressure(self._pressure()[0 if side == "left" else 1], self._cleat_xy)
+        return None if xy is None else (float(xy[0]), float(xy[1]))
 
     def imu(self):
         """(orientation xyzw of the imu link in the world, angular velocity in the imu frame (rad/s),

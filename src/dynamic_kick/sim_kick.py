@@ -3,7 +3,7 @@ its binding) as the ROS nodes, without ROS transport, so hundreds of kicks take 
 steps in lockstep with the controller, so the outcome does not depend on the machine's load."""
 import math
 from dataclasses import asdict, dataclass, field
-from typing import List, Optional
+from typing import List
 
 import numpy as np
 
@@ -43,7 +43,7 @@ class KickOutcome:
         return d
 
 
-def sensors_of(sim, joint_names=None):
+def sensors_of(sim):
     names, pos, _vel, _eff = sim.joint_states()
     left, right = sim.foot_pressure()
     q, gyro, _acc = sim.imu()

@@ -123,7 +123,6 @@ class Stabilizer:
         self.mode_in_use = self.params.stabilizer
         self.pressure_stale = False
         self.target = np.zeros(2)
-        self.filtered_cop = None
 
     def update(self, planned_trunk: np.ndarray, m: StabilizerInput, fade: float = 1.0,
                com_bias=(0.0, 0.0)) -> np.ndarray:
@@ -149,7 +148,6 @@ class Stabilizer:
                 closed = False
             else:
                 cop = self.cop_filter.update(m.cop, dt)
-                self.filtered_cop = cop
                 # CoP ahead of the CoM target -> move the CoM back (static: CoP = CoM projection)
                 correction += [self.pid_x.update(planned_com[0], cop[0], dt),
                                self.pid_y.update(planned_com[1], cop[1], dt)]

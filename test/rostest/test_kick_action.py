@@ -3,6 +3,7 @@
 through sim/ball and sim/robot (ground truth)."""
 import contextlib
 import math
+import time
 import unittest
 
 import actionlib
@@ -35,7 +36,7 @@ def collect(errors, label):
 
 def tilt_of(q):
     # angle between the torso's z axis and the world's z axis
-    x, y, z, w = q.x, q.y, q.z, q.w
+    x, y = q.x, q.y
     return math.acos(max(-1.0, min(1.0, 1 - 2 * (x * x + y * y))))
 
 
@@ -72,9 +73,15 @@ class KickActionTest(unittest.TestCase):
         return g
 
     def send(self, goal, timeout=60.0):
+        """Send a goal and wait for its result; `timeout` is in wall seconds, since sim time races
+        while no kick runs and would make the wait depend on the machine's load."""
         feedback = []
         self.client.send_goal(goal, feedback_cb=lambda f: feedback.append((rospy.get_time(), f)))
-        self.assertTrue(self.client.wait_for_result(rospy.Duration(timeout)), "no result")
+        deadline = time.monotonic() + timeout
+        done = False
+        while not done and time.monotonic() < deadline and not rospy.is_shutdown():
+            done = self.client.wait_for_result(rospy.Duration(0.05))
+        self.assertTrue(done, "no result within %.0f s" % timeout)
         return self.client.get_state(), self.client.get_result(), feedback
 
     def ball_xy(self):

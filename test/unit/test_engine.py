@@ -10,7 +10,7 @@ from dynamic_kick.foot_selection import (contact_point_in_foot, eq1_foot, foot_y
                                          select_kicking_foot)
 from dynamic_kick.geometry import pose_matrix, rectangle_corners, rectangles_overlap
 from dynamic_kick.robot_config import load_robot_yaml
-from dynamic_kick.spline import Keyframe, PoseSpline, QuinticSpline
+from dynamic_kick.spline import Keyframe, QuinticSpline
 
 ROBOT = load_robot_yaml()
 HALF = ROBOT.foot_distance / 2
