@@ -63,7 +63,11 @@ kick:
   min_phase_time: 0.08
   settle_time: 0.2
   kick_speed_gain: 1.0
-  max_kick_speed: 2.0
+  max_kick_speed: 1.5
+  max_foot_speed: 2.0
+  kick_height: 0.058
+  contact_radius: 0.07
+  contact_margin: 0.04
   stabilizer: open_loop
   stabilizing_point_x: 0.0
   stabilizing_point_y: 0.0

@@ -55,7 +55,8 @@ class KickController:
         self.robot = robot
         self.kinematics = kinematics
         self.engine = KickEngine(robot, engine_params,
-                                 reachability=reachability or getattr(kinematics, "check", None))
+                                 reachability=reachability or getattr(kinematics, "check", None),
+                                 com_model=getattr(kinematics, "com_for_poses", None))
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
         self.plan: Optional[KickPlan] = None
 
@@ -102,7 +103,7 @@ class KickController:
         measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
                                    cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates)
         trunk = self.stabilizer.update(sample.trunk, measured, fade=self._fade(plan, s.t),
-                                       com_bias=plan.com_bias)
+                                       com_bias=plan.com_bias_at(s.t))
         cmd = Command(t=s.t, phase=sample.phase, support=support, trunk=trunk,
                       flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,

@@ -35,13 +35,13 @@ class KickParams:
     min_phase_time: float = 0.08
     settle_time: float = 0.2
     kick_speed_gain: float = 1.0
-    max_kick_speed: float = 2.0
+    max_kick_speed: float = 1.5          # the fastest ball the robot's servos manage (simulation)
     max_foot_speed: float = 2.0          # the leg servos' limit at the foot
     stabilizing_point_x: float = 0.0
     stabilizing_point_y: float = 0.0
-    kick_height: float = 0.03            # sole height above the ground while kicking
+    kick_height: float = 0.058           # sole height while kicking: the toe's face meets the ball's equator
     ball_radius: float = 0.07
-    contact_radius: float = 0.065        # ball centre to the foot's edge at contact, horizontally
+    contact_radius: float = 0.07         # ball centre to the foot's edge at contact, horizontally
     contact_margin: float = 0.04         # the foot runs at constant speed this far either side of contact
     collision_margin: float = 0.001      # clearance kept between the soles (they stand 4 mm apart)
     kickable_x: Tuple[float, float] = (-0.05, 0.40)
@@ -95,7 +95,9 @@ class KickPlan:
     kick_ready_point: np.ndarray     # Eq. (2), support sole frame
     foot_velocity: float             # flying foot speed through the contact
     footprint: np.ndarray = field(default=None)   # base_footprint in the support sole frame (4x4)
-    com_bias: np.ndarray = field(default_factory=lambda: np.zeros(2))  # CoM - base_link (x, y)
+    # where the plan expects the CoM relative to base_link (x, y), as (t, xy) keyframes: the
+    # stabilizer drives the measured CoM to trunk(t) + com_bias_at(t)
+    com_bias_frames: List[Tuple[float, np.ndarray]] = field(default_factory=list)
 
     @property
     def start_time(self):
@@ -110,6 +112,13 @@ class KickPlan:
             if t < t1:
                 return name
         return "done"
+
+    def com_bias_at(self, t) -> np.ndarray:
+        if not self.com_bias_frames:
+            return np.zeros(2)
+        ts = [f[0] for f in self.com_bias_frames]
+        xy = np.array([f[1] for f in self.com_bias_frames])
+        return np.array([np.interp(t, ts, xy[:, 0]), np.interp(t, ts, xy[:, 1])])
 
     def sample(self, t) -> KickSample:
         return KickSample(t=t, phase=self.phase_at(t), support=self.support,
@@ -132,13 +141,41 @@ def _unwrap_to(a, reference):
 
 class KickEngine:
     """Plans kicks. `reachability(samples)` -> (ok, reason) checks a planned trajectory with the IK;
-    without it only the engine's own checks (kickable area, self-collision) apply."""
+    without it only the engine's own checks (kickable area, self-collision) apply.
+    `com_model(support, trunk, flying_foot)` -> the CoM (x, y) in the support sole frame for those
+    poses (4x4), or None: with it the planned trunk balances the swinging leg at every keyframe, so
+    the plan that the reachability check passes is the one the stabilizer then needs to correct least;
+    without it the trunk carries a constant CoM bias."""
 
     def __init__(self, robot: RobotConfig, params: KickParams = None,
-                 reachability: Optional[Callable[[Sequence[KickSample]], Tuple[bool, str]]] = None):
+                 reachability: Optional[Callable[[Sequence[KickSample]], Tuple[bool, str]]] = None,
+                 com_model: Optional[Callable[[str, np.ndarray, np.ndarray], Optional[np.ndarray]]] = None):
         self.robot = robot
         self.params = params or KickParams.from_dict(robot.kick_defaults)
         self.reachability = reachability
+        self.com_model = com_model
+
+    def balanced_trunk(self, support, trunk, foot, fallback_bias):
+        """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing
+        point with the flying foot at `foot`, and the CoM's offset from base_link there."""
+        p = self.params
+        target = np.array([p.stabilizing_point_x, p.stabilizing_point_y])
+        trunk = np.array(trunk, float)
+        bias = np.asarray(fallback_bias, float)
+        trunk[:2] = target - bias
+        if self.com_model is None:
+            return trunk, bias
+        foot_m = pose_matrix(foot)
+        for _ in range(4):   # the CoM moves nearly rigidly with the trunk: converges in 2-3 steps
+            com = self.com_model(support, pose_matrix(trunk), foot_m)
+            if com is None:
+                break
+            bias = np.asarray(com[:2], float) - trunk[:2]
+            error = target - np.asarray(com[:2], float)
+            trunk[:2] += error
+            if np.linalg.norm(error) < 5e-4:
+                break
+        return trunk, bias
 
     # ---------------------------------------------------------------- goal checks
     def validate_goal(self, goal: KickGoal):
@@ -226,14 +263,16 @@ class KickEngine:
         foot0 = [(t, plan.foot.sample(t), plan.foot.sample(t, 1), plan.foot.sample(t, 2))]
         ok, result = self._first_feasible(goal, plan.kicking_foot, lambda w, s: self._build(
             goal, plan.kicking_foot, plan.footprint, t, trunk0, foot0, first_phase=PHASES.index(phase),
-            windup=w, along=s, com_bias=plan.com_bias))
+            windup=w, along=s, com_bias=plan.com_bias_frames[-1][1], bias_now=plan.com_bias_at(t)))
         if not ok:
             raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
                                   % (plan.kicking_foot, result))
         return result
 
-    def _build(self, goal, kicking, footprint, t0, trunk_frames, foot_frames, first_phase, windup, along, com_bias):
-        """Append the keyframes of the phases from `first_phase` on to the given start keyframes."""
+    def _build(self, goal, kicking, footprint, t0, trunk_frames, foot_frames, first_phase, windup, along,
+               com_bias, bias_now=None):
+        """Append the keyframes of the phases from `first_phase` on to the given start keyframes.
+        com_bias: the CoM's offset from base_link when standing; bias_now: at t0 (default: the same)."""
         p = self.params
         support = other_side(kicking)
         side_sign = 1.0 if kicking == "left" else -1.0   # the flying foot's side of the support foot
@@ -260,8 +299,7 @@ class KickEngine:
         final_foot = np.array([0.0, side_sign * p.foot_distance, 0.0, 0.0, 0.0, 0.0])
         raised_final = final_foot + [0, 0, p.foot_rise, 0, 0, 0]
         trunk_start = trunk_frames[0][1]
-        over_support = np.array([p.stabilizing_point_x - com_bias[0], p.stabilizing_point_y - com_bias[1],
-                                 p.trunk_height, 0.0, p.trunk_pitch, 0.0])
+        over_support = np.array([0.0, 0.0, p.trunk_height, 0.0, p.trunk_pitch, 0.0])
         final_trunk = np.array([0.0, side_sign * p.foot_distance / 2, trunk_start[2] if first_phase == 0
                                 else p.trunk_height, 0.0, 0.0, 0.0])
 
@@ -269,6 +307,15 @@ class KickEngine:
         t = t0
         foot = list(foot_frames)
         trunk = list(trunk_frames)
+        bias_frames = [(t0, np.asarray(com_bias if bias_now is None else bias_now, float))]
+
+        def balance(foot_pose, *times):
+            """Trunk keyframes at `times` that balance the flying foot at foot_pose."""
+            pose, bias = self.balanced_trunk(support, over_support, foot_pose, com_bias)
+            for tk in times:
+                trunk.append((tk, pose))
+                bias_frames.append((tk, bias))
+            return pose
 
         def phase(name, duration):
             nonlocal t
@@ -278,9 +325,12 @@ class KickEngine:
 
         # 1. trunk over the support foot (the flying foot stays down), then settle there
         if first_phase <= 0:
-            dist = np.linalg.norm(over_support[:2] - np.asarray(trunk[-1][1][:2]))
-            T = _rest_time(dist, p.trunk_speed, p.min_phase_time)
-            trunk.append((t + T, over_support))
+            pose, bias = self.balanced_trunk(support, over_support, last_foot, com_bias)
+            T = _rest_time(np.linalg.norm(pose[:2] - np.asarray(trunk[-1][1][:2])), p.trunk_speed,
+                           p.min_phase_time)
+            for tk in (t + T, t + T + p.settle_time):
+                trunk.append((tk, pose))
+                bias_frames.append((tk, bias))
             phase("trunk_to_support", T + p.settle_time)
             foot.append((t, np.asarray(last_foot)))
         # the trunk holds over the support foot until the flying foot is down again
@@ -290,12 +340,14 @@ class KickEngine:
             raised[2] = p.foot_rise
             T = _rest_time(max(p.foot_rise - foot[-1][1][2], 0.0), p.foot_speed, p.min_phase_time)
             foot.append((phase("raise_foot", T), raised))
+            balance(raised, t)
         # 3. windup: to the kick-ready point, the foot turned by the 45 degree rule
         ready = foot_at(ready_point, p.kick_height)
         ready[5] = _unwrap_to(ready[5], start_yaw)
         dist = np.linalg.norm(ready[:3] - np.asarray(foot[-1][1][:3])) + 0.1 * abs(ready[5] - foot[-1][1][5])
         T = _rest_time(dist, p.foot_speed, p.min_phase_time)
         foot.append((phase("windup", T), ready))
+        t_ready = t
         # 4. kick: accelerate along the kick direction, constant speed through the contact, stop
         t_kick = t
         s_accel = max(windup - p.contact_radius - p.contact_margin, 0.005)
@@ -309,20 +361,24 @@ class KickEngine:
         end_kick = foot_at(contact_point + (p.contact_margin + p.follow_through) * d, p.kick_height)
         foot.append((phase("kick", T_acc + T_const + T_stop), end_kick))
         t_contact = t_kick + T_acc + T_const / 2
+        # the trunk balances the leg at the kick-ready point and holds through the short kick
+        balance(ready, t_ready, t)
         # 5. move back above the foot's place in the default stance, 6. lower it
         dist = np.linalg.norm(raised_final[:3] - end_kick[:3]) + 0.1 * abs(end_kick[5])
         foot.append((phase("move_back", _rest_time(dist, p.foot_speed, p.min_phase_time)), raised_final))
+        balance(raised_final, t)
         foot.append((phase("lower_foot", _rest_time(p.foot_rise, p.foot_speed, p.min_phase_time)), final_foot))
+        last_trunk = balance(final_foot, t)
         # 7. trunk back between the feet
-        trunk.append((t, over_support))
-        dist = np.linalg.norm(final_trunk[:2] - over_support[:2])
+        dist = np.linalg.norm(final_trunk[:2] - last_trunk[:2])
         trunk.append((phase("trunk_back", _rest_time(dist, p.trunk_speed, p.min_phase_time)), final_trunk))
+        bias_frames.append((t, np.asarray(com_bias, float)))
         foot.append((t, final_foot))
 
         return KickPlan(goal=goal, support=support, kicking_foot=kicking,
                         trunk=PoseSpline(_dedupe(trunk)), foot=PoseSpline(_dedupe(foot)), phases=phases,
                         t_contact=t_contact, ball=ball, direction=d, kick_ready_point=ready_point,
-                        foot_velocity=v, footprint=footprint, com_bias=com_bias)
+                        foot_velocity=v, footprint=footprint, com_bias_frames=_dedupe(bias_frames))
 
     # ---------------------------------------------------------------- checks
     def self_collision(self, plan: KickPlan, samples=None):
@@ -372,6 +428,8 @@ def stop_plan(engine: KickEngine, plan: KickPlan, t: float) -> KickPlan:
     foot = [(t, foot_now, plan.foot.sample(t, 1), plan.foot.sample(t, 2))]
     phases = []
     tt = t
+    # the CoM bias holds while the foot comes down, then returns to the standing one
+    bias = [(t, plan.com_bias_at(t))]
     if phase in ("trunk_to_support",) or foot_now[2] < 1e-3 and phase in ("trunk_back", "done"):
         pass  # the flying foot is still (or again) on the ground: only the trunk moves back
     else:
@@ -385,15 +443,17 @@ def stop_plan(engine: KickEngine, plan: KickPlan, t: float) -> KickPlan:
         phases.append(("lower_foot", t1, tt))
         foot.append((tt, final_foot))
         trunk.append((tt, np.array(trunk_now)))
+        bias.append((tt, bias[0][1]))
     final_trunk = np.array([0.0, side_sign * p.foot_distance / 2, trunk_now[2], 0.0, 0.0, 0.0])
     t1 = tt
     tt += _rest_time(np.linalg.norm(final_trunk[:2] - trunk_now[:2]), p.trunk_speed, p.min_phase_time)
     phases.append(("trunk_back", t1, tt))
     trunk.append((tt, final_trunk))
+    bias.append((tt, plan.com_bias_frames[-1][1] if plan.com_bias_frames else np.zeros(2)))
     if len(foot) == 1:
         foot.append((tt, foot_now))
     return KickPlan(goal=plan.goal, support=plan.support, kicking_foot=plan.kicking_foot,
                     trunk=PoseSpline(_dedupe(trunk)), foot=PoseSpline(_dedupe(foot)), phases=phases,
                     t_contact=plan.t_contact, ball=plan.ball, direction=plan.direction,
                     kick_ready_point=plan.kick_ready_point, foot_velocity=plan.foot_velocity,
-                    footprint=plan.footprint, com_bias=plan.com_bias)
+                    footprint=plan.footprint, com_bias_frames=_dedupe(bias))

@@ -16,8 +16,12 @@ class Kinematics:
     def __init__(self, robot: RobotConfig, urdf_xml: str):
         from ._leg_ik import LegIK  # built by catkin into the devel space's dynamic_kick package
         self.robot = robot
-        self.ik = LegIK(urdf_xml, robot.base_link, robot.legs["left"].sole, robot.legs["right"].sole,
-                        robot.legs["left"].joints, robot.legs["right"].joints)
+        def solver():
+            return LegIK(urdf_xml, robot.base_link, robot.legs["left"].sole, robot.legs["right"].sole,
+                         robot.legs["left"].joints, robot.legs["right"].joints)
+        self.ik = solver()
+        # planning solves poses far from the running kick's: its own solver keeps their warm starts apart
+        self._planning_ik = solver()
 
     def leg_angles(self, side: str, joints: Dict[str, float]):
         return [joints.get(n, 0.0) for n in self.robot.legs[side].joints]
@@ -43,6 +47,17 @@ class Kinematics:
             raise IKError(reason)
         names = self.robot.legs["left"].joints + self.robot.legs["right"].joints
         return dict(zip(names, list(left) + list(right)))
+
+    def com_for_poses(self, support: str, trunk: np.ndarray, flying: np.ndarray):
+        """The CoM (x, y, z) in the support sole frame with the legs at these poses (support sole
+        frame), or None when the legs cannot reach them."""
+        ok, left, right, _reason = self._planning_ik.solve(support, np.ascontiguousarray(trunk),
+                                                           np.ascontiguousarray(flying))
+        if not ok:
+            return None
+        names = self.robot.legs["left"].joints + self.robot.legs["right"].joints
+        com, _mass = self._planning_ik.centre_of_mass(dict(zip(names, list(left) + list(right))))
+        return (trunk @ np.array([com[0], com[1], com[2], 1.0]))[:3]
 
     def check(self, samples: Sequence) -> tuple:
         """(ok, reason) for a planned trajectory, solved with its own warm start."""
