@@ -8,6 +8,7 @@
   <arg name="drive" default="timer" doc="timer (real robot, engine_rate Hz) or joint_states (simulation lockstep)"/>
   <arg name="base_footprint" default="true" doc="publish base_link -> base_footprint from the joint angles"/>
   <arg name="stabilizer" default="" doc="none, open_loop or closed_loop; empty: the YAML's default"/>
+  <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz (robot, tf, kick/markers)"/>
 
   <group if="$(arg load_robot)">
     <param name="robot_description" textfile="$(arg urdf)"/>
@@ -21,4 +22,5 @@
   </node>
   <node if="$(arg base_footprint)" pkg="dynamic_kick" type="base_footprint_publisher"
         name="base_footprint_publisher"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find dynamic_kick)/launch/dynamic_kick.rviz"/>
 </launch>

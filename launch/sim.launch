@@ -9,6 +9,7 @@
   <arg name="imu_noise" default="true"/>
   <arg name="ground_friction" default="1.0"/>
   <arg name="stabilizer" default=""/>
+  <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
   <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
 
@@ -26,5 +27,6 @@
     <arg name="load_robot" value="false"/>
     <arg name="drive" value="joint_states"/>
     <arg name="stabilizer" value="$(arg stabilizer)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
   </include>
 </launch>

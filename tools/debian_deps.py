@@ -35,6 +35,7 @@ DEBIAN = {
     "tf2_geometry_msgs": ["python3-tf2-geometry-msgs"],
     "robot_state_publisher": ["ros-robot-state-publisher"],
     "rosbash": ["rosbash"],
+    "rviz": ["rviz"],
     "python3-numpy": ["python3-numpy"],
     "python3-yaml": ["python3-yaml"],
     "rostest": ["python3-rostest", "librostest-dev"],

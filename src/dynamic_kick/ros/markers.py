@@ -17,6 +17,9 @@ def _marker(frame, stamp, mid, mtype, rgba, scale):
     m.header.frame_id, m.header.stamp = frame, stamp
     m.ns, m.id, m.type, m.action = NS, mid, mtype, Marker.ADD
     m.pose.orientation.w = 1.0
+    # re-transformed at every rviz frame: the markers stay on the support sole although the fixed
+    # frame base_footprint (midway between the soles) moves while the flying foot swings
+    m.frame_locked = True
     m.color = ColorRGBA(*rgba)
     m.scale = Vector3(*scale)
     return m
@@ -37,7 +40,7 @@ def plan_markers(plan, frame, stamp, robot):
     ready.pose.position = point_msg([plan.kick_ready_point[0], plan.kick_ready_point[1], 0.012])
     out.markers.append(ready)
     for mid, spline, rgba in ((3, plan.foot, (0.0, 0.9, 0.2, 1.0)), (4, plan.trunk, (0.8, 0.2, 0.9, 1.0))):
-        line = _marker(frame, stamp, mid, Marker.LINE_STRIP, rgba, (0.004, 0, 0))
+        line = _marker(frame, stamp, mid, Marker.LINE_STRIP, rgba, (0.006, 0, 0))
         line.points = [point_msg(spline.sample(t)[:3])
                        for t in np.linspace(plan.start_time, plan.end_time, 120)]
         out.markers.append(line)
@@ -57,7 +60,7 @@ def live_markers(cmd, frame, stamp):
     out = MarkerArray()
     for mid, xy, rgba in ((10, cmd.com, (0.0, 1.0, 1.0, 1.0)), (11, cmd.cop, (1.0, 0.0, 1.0, 1.0)),
                           (12, cmd.stabilizer_target, (1.0, 1.0, 1.0, 1.0))):
-        m = _marker(frame, stamp, mid, Marker.SPHERE, rgba, (0.015, 0.015, 0.015))
+        m = _marker(frame, stamp, mid, Marker.SPHERE, rgba, (0.02, 0.02, 0.02))
         if xy is None:
             m.action = Marker.DELETE
         else:
