@@ -7,6 +7,7 @@
 // Matrices go in through the buffer protocol (or any 4x4 nested sequence) and come out as
 // numpy.array(nested list), not through pybind11/eigen.h: pybind11 2.10's numpy C-API casters crash
 // with NumPy 2 (seen with a pyenv python3 + numpy 2.4 on PATH), this way works with any NumPy.
+#include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
@@ -169,6 +170,29 @@ PYBIND11_MODULE(_leg_ik, m) {
           py::arg("samples"),
           "Samples [(support, trunk4x4, flying4x4), ...] solved with their own warm start (the live one is "
           "untouched) -> (reachable, first_failure_index or -1, reason).")
+      .def(
+          "solve_trajectory",
+          [](PyLegIK& s, const std::vector<std::tuple<std::string, py::object, py::object>>& samples) {
+            // the check's own warm start, like check_trajectory; all 12 angles of every sample
+            s.ik->resetWarmStart(*s.check_state);
+            py::array_t<double> angles({static_cast<py::ssize_t>(samples.size()), py::ssize_t{12}});
+            auto a = angles.mutable_unchecked<2>();
+            for (size_t i = 0; i < samples.size(); ++i) {
+              const auto& [sup, trunk, flying] = samples[i];
+              const auto T = toIsometry(trunk, "trunk_in_support"), F = toIsometry(flying, "flying_in_support");
+              if (!s.ik->solve(side(sup), T, F, s.result, *s.check_state))
+                return py::make_tuple(false, static_cast<int>(i), "sample " + std::to_string(i) + ": " + s.result.reason,
+                                      angles);
+              for (size_t j = 0; j < 6; ++j) {
+                a(i, j) = s.result.left[j];
+                a(i, j + 6) = s.result.right[j];
+              }
+            }
+            return py::make_tuple(true, -1, std::string(), angles);
+          },
+          py::arg("samples"),
+          "Like check_trajectory, also returning the joints: (reachable, first_failure_index or -1, reason, "
+          "angles[N][12] left then right, hip to ankle).")
       .def(
           "joint_limits",
           [](const PyLegIK& s, const std::string& name) {

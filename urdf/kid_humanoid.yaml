@@ -23,6 +23,7 @@ legs:
 sole:
   length: 0.18
   width: 0.106
+  height: 0.016     # top of the foot plate above the sole plane
   cleat_x: 0.085
   cleat_y: 0.045
 

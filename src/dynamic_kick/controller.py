@@ -56,7 +56,8 @@ class KickController:
         self.kinematics = kinematics
         self.engine = KickEngine(robot, engine_params,
                                  reachability=reachability or getattr(kinematics, "check", None),
-                                 com_model=getattr(kinematics, "com_for_poses", None))
+                                 com_model=getattr(kinematics, "com_for_poses", None),
+                                 servos=kinematics if hasattr(kinematics, "trajectory_angles") else None)
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
         self.plan: Optional[KickPlan] = None
 

@@ -10,12 +10,14 @@ from typing import Callable, List, Optional, Sequence, Tuple
 import numpy as np
 
 from .foot_selection import contact_offsets, contact_point_in_foot, foot_yaw, select_kicking_foot
-from .geometry import (footprint_from_soles, inverse, matrix_pose, pose_matrix, rectangle_corners,
-                       rectangles_overlap, wrap_angle)
+from .geometry import (distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, pose_matrices,
+                       pose_matrix, rectangle_corners, rectangles_overlap, wrap_angle)
 from .robot_config import RobotConfig, other_side
 from .spline import PoseSpline
 
 PHASES = ("trunk_to_support", "raise_foot", "windup", "kick", "move_back", "lower_foot", "trunk_back")
+# How the flying foot gets to the kick-ready point, tried in this order (see KickEngine._build)
+WINDUP_PATHS = (None, "sideways_first", "forward_first")
 # Phases in which a new goal can still re-aim the flying foot (it has not touched the ball yet).
 REPLANNABLE_PHASES = PHASES[:3]
 
@@ -44,6 +46,9 @@ class KickParams:
     contact_radius: float = 0.07         # ball centre to the foot's edge at contact, horizontally
     contact_margin: float = 0.04         # the foot runs at constant speed this far either side of contact
     collision_margin: float = 0.001      # clearance kept between the soles (they stand 4 mm apart)
+    ball_clearance: float = 0.01         # the lifted foot keeps this far from the ball until the kick
+    servo_speed_fraction: float = 0.9    # joints may move at most this fraction of their speed limit
+    min_contact_speed_fraction: float = 0.8  # reject kicks whose foot the servos slow more at contact
     kickable_x: Tuple[float, float] = (-0.05, 0.40)
     kickable_y: float = 0.30
 
@@ -125,9 +130,19 @@ class KickPlan:
                           trunk=pose_matrix(self.trunk.sample(t)),
                           flying_foot=pose_matrix(self.foot.sample(t)), done=t >= self.end_time)
 
-    def samples(self, step=0.02):
-        ts = np.arange(self.start_time, self.end_time, step).tolist() + [self.end_time]
-        return [self.sample(t) for t in ts]
+    def samples(self, step=0.02, ts=None):
+        """Samples every `step` s from start to end (or at the times ts)."""
+        if ts is None:
+            ts = np.arange(self.start_time, self.end_time, step).tolist() + [self.end_time]
+        ts = np.asarray(ts, float)
+        trunks = pose_matrices(self.trunk.sample_array(ts))
+        feet = pose_matrices(self.foot.sample_array(ts))
+        ends = np.array([t1 for _name, _t0, t1 in self.phases])
+        names = [name for name, _t0, _t1 in self.phases] + ["done"]
+        phase_index = np.searchsorted(ends, ts, side="right")
+        return [KickSample(t=float(t), phase=names[i], support=self.support, trunk=trunk, flying_foot=foot,
+                           done=t >= self.end_time)
+                for t, i, trunk, foot in zip(ts, phase_index, trunks, feet)]
 
 
 def _rest_time(distance, speed, minimum):
@@ -149,11 +164,16 @@ class KickEngine:
 
     def __init__(self, robot: RobotConfig, params: KickParams = None,
                  reachability: Optional[Callable[[Sequence[KickSample]], Tuple[bool, str]]] = None,
-                 com_model: Optional[Callable[[str, np.ndarray, np.ndarray], Optional[np.ndarray]]] = None):
+                 com_model: Optional[Callable[[str, np.ndarray, np.ndarray], Optional[np.ndarray]]] = None,
+                 servos=None):
         self.robot = robot
         self.params = params or KickParams.from_dict(robot.kick_defaults)
         self.reachability = reachability
         self.com_model = com_model
+        # servos: joint_names, speed_limits (rad/s), trajectory_angles(samples) -> (N, 12) leg angles
+        # or None, flying_in_support(support, angles) (dynamic_kick.kinematics.Kinematics); phases
+        # are slowed down until every joint stays within its speed limit
+        self.servos = servos
 
     def balanced_trunk(self, support, trunk, foot, fallback_bias):
         """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing
@@ -212,6 +232,7 @@ class KickEngine:
         com_bias = np.asarray(com_bias, float)
         self.validate_goal(goal)
         footprint_in_base = footprint_from_soles(left_in_base, right_in_base)
+        self._reject_ball_inside_feet(goal, footprint_in_base, left_in_base, right_in_base)
         preferred = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, self.params.corridor_width)
         reasons = []
         for kicking in (preferred, other_side(preferred)):
@@ -221,37 +242,111 @@ class KickEngine:
             to_support = inverse(support_in_base)
             start_trunk = matrix_pose(to_support)
             start_foot = matrix_pose(to_support @ flying_in_base)
-            ok, result = self._first_feasible(goal, kicking, lambda w, s: self._build(
+            ok, result = self._first_feasible(goal, kicking, lambda w, s, slow, via: self._build(
                 goal, kicking, to_support @ footprint_in_base, t0, [(t0, start_trunk)], [(t0, start_foot)],
-                first_phase=0, windup=w, along=s, com_bias=com_bias))
+                first_phase=0, windup=w, along=s, com_bias=com_bias, slow=slow, via=via))
             if ok:
                 return result
             reasons.append("%s foot: %s" % (kicking, result))
         raise GoalUnreachable("; ".join(reasons))
 
+    def _reject_ball_inside_feet(self, goal, footprint_in_base, left_in_base, right_in_base):
+        ball = (footprint_in_base @ np.array([goal.ball_x, goal.ball_y, 0.0, 1.0]))[:2]
+        for side, sole in (("left", left_in_base), ("right", right_in_base)):
+            d = distance_to_rectangle(ball, sole, self.robot.sole_length, self.robot.sole_width)
+            if d < self.ball_reach(0.0) - 0.002:
+                raise GoalRejected("the ball at (%.3f, %.3f) m would overlap the %s foot (its centre %.3f m "
+                                   "from the sole's edge): no ball can lie there"
+                                   % (goal.ball_x, goal.ball_y, side, d))
+
     def windup_candidates(self):
-        """The configured windup distance first, then shorter ones down to a minimal run-up: a ball
-        close to the support foot can often only be kicked with a short windup."""
+        """The configured windup distance first, then others from a minimal run-up to twice it,
+        nearest first: a ball close to the support foot often needs a short windup, a far one a
+        long windup (the trunk leans less far while the foot waits further back)."""
         p = self.params
         shortest = p.contact_radius + p.contact_margin + self.min_run_up
-        if p.windup_distance <= shortest:
-            return [p.windup_distance]
-        return list(np.linspace(p.windup_distance, shortest, 4))
+        others = np.linspace(shortest, max(2.0 * p.windup_distance, shortest), 6)
+        return [p.windup_distance] + sorted((w for w in others if abs(w - p.windup_distance) > 0.005),
+                                            key=lambda w: abs(w - p.windup_distance))
 
     min_run_up = 0.02
 
     def _first_feasible(self, goal, kicking, build):
         """The first plan that passes the checks, trying the configured windup and the toe's middle
-        first; (False, reason of the last failure) when none does."""
-        reason = ""
+        first; (False, why that first candidate failed) when none passes. A plan whose joints would outrun
+        their servos is slowed down in the phases where they do; in the kick itself the foot speed is
+        the goal, so there the candidate fails when the servos cannot give the foot that speed."""
+        reasons = []
         offsets = contact_offsets(goal.kick_yaw, kicking, self.robot.sole_length, self.robot.sole_width)
-        for w in self.windup_candidates():
-            for s in offsets:
-                plan = build(w, s)
-                ok, reason = self.check(plan)
-                if ok:
-                    return True, plan
-        return False, reason
+        for w, s, via in ((w, s, via) for w in self.windup_candidates() for s in offsets
+                          for via in WINDUP_PATHS):
+                slow = {}
+                for _ in range(4):
+                    plan = build(w, s, slow, via)
+                    ok, reason = self.check(plan)
+                    if not ok:
+                        break
+                    reached, joint = self.contact_speed_fraction(plan)
+                    if reached < self.params.min_contact_speed_fraction:
+                        ok, reason = False, (
+                            "the servos would move the foot at only %.0f%% of the %.2f m/s the kick needs "
+                            "there (%s is at its speed limit)" % (100 * reached, plan.foot_velocity, joint))
+                        break
+                    over = self.servo_overload(plan)
+                    if not over:
+                        return True, plan
+                    for name, (ratio, _joint) in over.items():
+                        slow[name] = slow.get(name, 1.0) * ratio * 1.05
+                else:
+                    reason = "the servos cannot follow the plan even slowed down"
+                reasons.append(reason)
+        return False, reasons[0]
+
+    def servo_overload(self, plan: "KickPlan", step=0.01):
+        """{phase: (ratio, joint)} for the phases besides the kick in which a joint would move faster
+        than servo_speed_fraction of its limit (ratio > 1: how much too fast); {} when none does."""
+        if self.servos is None:
+            return {}
+        limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
+        names = self.servos.joint_names
+        over = {}
+        samples = plan.samples(ts=np.arange(plan.start_time, plan.end_time + step / 2, step))
+        angles = self.servos.trajectory_angles(samples)
+        if angles is None:
+            return {}   # out of reach somewhere: the reachability check says where
+        ratios = np.abs(np.diff(angles, axis=0)) / step / limits
+        for s, r in zip(samples[1:], ratios):
+            i = int(np.argmax(r))
+            if s.phase != "kick" and r[i] > 1.0 and r[i] > over.get(s.phase, (0.0,))[0]:
+                over[s.phase] = (float(r[i]), names[i])
+        return over
+
+    def contact_speed_fraction(self, plan: "KickPlan", step=0.004):
+        """The smallest fraction of the planned foot speed that the servos can give the flying foot
+        while it runs through the contact (each joint clamped to its speed limit), and the joint
+        that limits it: (1.0, "") when they keep up."""
+        if self.servos is None:
+            return 1.0, ""
+        limits = np.asarray(self.servos.speed_limits, float) * step
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        worst, joint = 1.0, ""
+        samples = plan.samples(ts=np.arange(plan.t_contact - half, plan.t_contact + half + step / 2, step))
+        angles = self.servos.trajectory_angles(samples)
+        if angles is None:
+            return 0.0, "the IK"
+        for s, prev, q in zip(samples[1:], angles[:-1], angles[1:]):
+            dq = q - prev
+            if np.any(np.abs(dq) > limits):
+                # the foot's step with every joint clamped to its speed limit, against the planned step
+                clamped = prev + np.clip(dq, -limits, limits)
+                start = self.servos.flying_in_support(s.support, prev)[:3, 3]
+                want = self.servos.flying_in_support(s.support, q)[:3, 3] - start
+                got = self.servos.flying_in_support(s.support, clamped)[:3, 3] - start
+                fraction = float(np.dot(got, want) / max(np.dot(want, want), 1e-12))
+                if fraction < worst:
+                    worst = fraction
+                    joint = self.servos.joint_names[int(np.argmax(np.abs(dq) / limits))]
+        return worst, joint
 
     def replan(self, goal: KickGoal, plan: KickPlan, t: float) -> KickPlan:
         """Re-aim a running kick at a new goal from its state at time t (same support foot)."""
@@ -261,19 +356,23 @@ class KickEngine:
             raise GoalRejected("the kick is past its windup (phase %s); it finishes first" % phase)
         trunk0 = [(t, plan.trunk.sample(t), plan.trunk.sample(t, 1), plan.trunk.sample(t, 2))]
         foot0 = [(t, plan.foot.sample(t), plan.foot.sample(t, 1), plan.foot.sample(t, 2))]
-        ok, result = self._first_feasible(goal, plan.kicking_foot, lambda w, s: self._build(
+        ok, result = self._first_feasible(goal, plan.kicking_foot, lambda w, s, slow, via: self._build(
             goal, plan.kicking_foot, plan.footprint, t, trunk0, foot0, first_phase=PHASES.index(phase),
-            windup=w, along=s, com_bias=plan.com_bias_frames[-1][1], bias_now=plan.com_bias_at(t)))
+            windup=w, along=s, com_bias=plan.com_bias_frames[-1][1], bias_now=plan.com_bias_at(t),
+            slow=slow, via=via))
         if not ok:
             raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
                                   % (plan.kicking_foot, result))
         return result
 
     def _build(self, goal, kicking, footprint, t0, trunk_frames, foot_frames, first_phase, windup, along,
-               com_bias, bias_now=None):
+               com_bias, bias_now=None, slow=None, via=None):
         """Append the keyframes of the phases from `first_phase` on to the given start keyframes.
-        com_bias: the CoM's offset from base_link when standing; bias_now: at t0 (default: the same)."""
+        com_bias: the CoM's offset from base_link when standing; bias_now: at t0 (default: the same).
+        slow: {phase: factor} stretches those phases' durations (servo speed limits).
+        via: None (straight to the kick-ready point), "sideways_first" or "forward_first"."""
         p = self.params
+        slow = slow or {}
         support = other_side(kicking)
         side_sign = 1.0 if kicking == "left" else -1.0   # the flying foot's side of the support foot
         fp_yaw = math.atan2(footprint[1, 0], footprint[0, 0])
@@ -317,6 +416,9 @@ class KickEngine:
                 bias_frames.append((tk, bias))
             return pose
 
+        def rest_time(name, distance, speed):
+            return _rest_time(distance, speed, p.min_phase_time) * slow.get(name, 1.0)
+
         def phase(name, duration):
             nonlocal t
             phases.append((name, t, t + duration))
@@ -326,8 +428,8 @@ class KickEngine:
         # 1. trunk over the support foot (the flying foot stays down), then settle there
         if first_phase <= 0:
             pose, bias = self.balanced_trunk(support, over_support, last_foot, com_bias)
-            T = _rest_time(np.linalg.norm(pose[:2] - np.asarray(trunk[-1][1][:2])), p.trunk_speed,
-                           p.min_phase_time)
+            T = rest_time("trunk_to_support", np.linalg.norm(pose[:2] - np.asarray(trunk[-1][1][:2])),
+                          p.trunk_speed)
             for tk in (t + T, t + T + p.settle_time):
                 trunk.append((tk, pose))
                 bias_frames.append((tk, bias))
@@ -338,15 +440,28 @@ class KickEngine:
         if first_phase <= 1:
             raised = np.array(foot[-1][1], float).copy()
             raised[2] = p.foot_rise
-            T = _rest_time(max(p.foot_rise - foot[-1][1][2], 0.0), p.foot_speed, p.min_phase_time)
+            raised[:2] = self._clear_of_ball(raised, ball)
+            T = rest_time("raise_foot", max(p.foot_rise - foot[-1][1][2], 0.0), p.foot_speed)
             foot.append((phase("raise_foot", T), raised))
             balance(raised, t)
         # 3. windup: to the kick-ready point, the foot turned by the 45 degree rule
         ready = foot_at(ready_point, p.kick_height)
         ready[5] = _unwrap_to(ready[5], start_yaw)
-        dist = np.linalg.norm(ready[:3] - np.asarray(foot[-1][1][:3])) + 0.1 * abs(ready[5] - foot[-1][1][5])
-        T = _rest_time(dist, p.foot_speed, p.min_phase_time)
-        foot.append((phase("windup", T), ready))
+        legs = [ready]
+        if via is not None:
+            # around the ball: sideways first, or forward/back first, then to the kick-ready point
+            here = np.asarray(foot[-1][1], float)
+            waypoint = ready.copy()
+            waypoint[2] = max(p.foot_rise, p.kick_height)
+            waypoint[0 if via == "sideways_first" else 1] = here[0 if via == "sideways_first" else 1]
+            legs = [waypoint, ready]
+        T = 0.0
+        for target in legs:
+            here = np.asarray(foot[-1][1], float)
+            dist = np.linalg.norm(target[:3] - here[:3]) + 0.1 * abs(target[5] - here[5])
+            T += rest_time("windup", dist, p.foot_speed)
+            foot.append((t + T, target))
+        phase("windup", T)
         t_ready = t
         # 4. kick: accelerate along the kick direction, constant speed through the contact, stop
         t_kick = t
@@ -365,13 +480,13 @@ class KickEngine:
         balance(ready, t_ready, t)
         # 5. move back above the foot's place in the default stance, 6. lower it
         dist = np.linalg.norm(raised_final[:3] - end_kick[:3]) + 0.1 * abs(end_kick[5])
-        foot.append((phase("move_back", _rest_time(dist, p.foot_speed, p.min_phase_time)), raised_final))
+        foot.append((phase("move_back", rest_time("move_back", dist, p.foot_speed)), raised_final))
         balance(raised_final, t)
-        foot.append((phase("lower_foot", _rest_time(p.foot_rise, p.foot_speed, p.min_phase_time)), final_foot))
+        foot.append((phase("lower_foot", rest_time("lower_foot", p.foot_rise, p.foot_speed)), final_foot))
         last_trunk = balance(final_foot, t)
         # 7. trunk back between the feet
         dist = np.linalg.norm(final_trunk[:2] - last_trunk[:2])
-        trunk.append((phase("trunk_back", _rest_time(dist, p.trunk_speed, p.min_phase_time)), final_trunk))
+        trunk.append((phase("trunk_back", rest_time("trunk_back", dist, p.trunk_speed)), final_trunk))
         bias_frames.append((t, np.asarray(com_bias, float)))
         foot.append((t, final_foot))
 
@@ -393,11 +508,49 @@ class KickEngine:
                 return s
         return None
 
+    def _clear_of_ball(self, foot_pose, ball):
+        """The foot's (x, y) moved back along its own axis until its sole keeps ball_clearance from
+        the ball (a ball just in front of the toe would be pushed by the rising foot)."""
+        r, p = self.robot, self.params
+        xy = np.array(foot_pose[:2], float)
+        back = -np.array([math.cos(foot_pose[5]), math.sin(foot_pose[5])])
+        for _ in range(20):
+            T = pose_matrix(np.concatenate([xy, foot_pose[2:]]))
+            gap = distance_to_rectangle(ball, T, r.sole_length, r.sole_width) - p.contact_radius
+            if gap >= p.ball_clearance:
+                break
+            xy = xy + back * (p.ball_clearance - gap + 1e-3)
+        return xy
+
+    def ball_reach(self, sole_z):
+        """How far from its centre, horizontally, the ball reaches at the height of a foot plate
+        whose sole is sole_z above the ground (the ball is round: less far near the ground)."""
+        R = self.params.ball_radius
+        h = min(sole_z + self.robot.sole_height, R)
+        return math.sqrt(max(R * R - (R - h) ** 2, 0.0))
+
+    def ball_collision(self, plan: KickPlan, samples):
+        """First sample before the kick at which the lifted flying foot touches the ball, or None
+        (the foot on the ground where the robot stands does not count)."""
+        r = self.robot
+        for s in samples:
+            if s.phase == "kick":
+                return None
+            z = s.flying_foot[2, 3]
+            if z > 0.002 and distance_to_rectangle(plan.ball, s.flying_foot, r.sole_length,
+                                                    r.sole_width) < self.ball_reach(z):
+                return s
+        return None
+
     def check(self, plan: KickPlan):
         samples = plan.samples()
         hit = self.self_collision(plan, samples)
         if hit is not None:
             return False, ("the flying foot would hit the support foot in phase %s (t=%.2f s)"
+                           % (hit.phase, hit.t - plan.start_time))
+        hit = self.ball_collision(plan, samples)
+        if hit is not None:
+            return False, ("the flying foot would push the ball before the kick, in phase %s (t=%.2f s)"
                            % (hit.phase, hit.t - plan.start_time))
         if self.reachability is not None:
             return self.reachability(samples)

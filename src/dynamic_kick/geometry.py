@@ -24,6 +24,21 @@ def pose_matrix(pose6):
     return T
 
 
+def pose_matrices(poses) -> np.ndarray:
+    """(N, 4, 4) matrices of (N, 6) poses: pose_matrix for many poses at once."""
+    poses = np.asarray(poses, float)
+    cr, sr = np.cos(poses[:, 3]), np.sin(poses[:, 3])
+    cp, sp = np.cos(poses[:, 4]), np.sin(poses[:, 4])
+    cy, sy = np.cos(poses[:, 5]), np.sin(poses[:, 5])
+    T = np.zeros((len(poses), 4, 4))
+    T[:, 0, 0], T[:, 0, 1], T[:, 0, 2] = cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr
+    T[:, 1, 0], T[:, 1, 1], T[:, 1, 2] = sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr
+    T[:, 2, 0], T[:, 2, 1], T[:, 2, 2] = -sp, cp * sr, cp * cr
+    T[:, :3, 3] = poses[:, :3]
+    T[:, 3, 3] = 1.0
+    return T
+
+
 def matrix_pose(T):
     return np.array(list(T[:3, 3]) + list(matrix_rpy(T[:3, :3])))
 
@@ -79,3 +94,12 @@ def rectangles_overlap(a, b):
             if pa.max() < pb.min() or pb.max() < pa.min():
                 return False
     return True
+
+
+def distance_to_rectangle(point_xy, T, length, width):
+    """Distance from a point to a rectangle (length along x, width along y) at the pose T (4x4), in
+    the plane; 0 inside."""
+    local = inverse(T) @ np.array([point_xy[0], point_xy[1], 0.0, 1.0])
+    dx = max(abs(local[0]) - length / 2.0, 0.0)
+    dy = max(abs(local[1]) - width / 2.0, 0.0)
+    return float(np.hypot(dx, dy))

@@ -1,5 +1,6 @@
 """The robot's kinematics in Python, through the binding of the C++ IK library (one solver, not two):
 sole poses from joint angles, the centre of mass from the URDF's masses, leg IK and trajectory checks."""
+import xml.etree.ElementTree as ET
 from typing import Dict, Sequence
 
 import numpy as np
@@ -20,6 +21,10 @@ class Kinematics:
             return LegIK(urdf_xml, robot.base_link, robot.legs["left"].sole, robot.legs["right"].sole,
                          robot.legs["left"].joints, robot.legs["right"].joints)
         self.ik = solver()
+        self.joint_names = robot.legs["left"].joints + robot.legs["right"].joints
+        limits = {j.get("name"): float(j.find("limit").get("velocity", "inf"))
+                  for j in ET.fromstring(urdf_xml).iter("joint") if j.find("limit") is not None}
+        self.speed_limits = np.array([limits.get(n, float("inf")) for n in self.joint_names])
         # planning solves poses far from the running kick's: its own solver keeps their warm starts apart
         self._planning_ik = solver()
 
@@ -47,6 +52,20 @@ class Kinematics:
             raise IKError(reason)
         names = self.robot.legs["left"].joints + self.robot.legs["right"].joints
         return dict(zip(names, list(left) + list(right)))
+
+    def trajectory_angles(self, samples: Sequence):
+        """(N, 12) leg angles (joint_names order) of planned samples, or None if one is out of reach."""
+        ok, _index, _reason, angles = self._planning_ik.solve_trajectory(
+            [(s.support, np.ascontiguousarray(s.trunk), np.ascontiguousarray(s.flying_foot))
+             for s in samples])
+        return np.asarray(angles) if ok else None
+
+    def flying_in_support(self, support: str, angles) -> np.ndarray:
+        """The flying sole in the support sole's frame for 12 leg angles (joint_names order)."""
+        left, right = list(angles[:6]), list(angles[6:])
+        sole = {"left": np.asarray(self.ik.forward("left", left)),
+                "right": np.asarray(self.ik.forward("right", right))}
+        return inverse(sole[support]) @ sole["right" if support == "left" else "left"]
 
     def com_for_poses(self, support: str, trunk: np.ndarray, flying: np.ndarray):
         """The CoM (x, y, z) in the support sole frame with the legs at these poses (support sole

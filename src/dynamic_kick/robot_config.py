@@ -12,6 +12,8 @@ import yaml
 PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 DEFAULT_URDF = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.urdf")
 DEFAULT_YAML = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.yaml")
+# the benchmark's baseline, recorded by scripts/record_animation_kick (not part of the robot's description)
+DEFAULT_ANIMATION = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid_kick_animation.yaml")
 
 SIDES = ("left", "right")
 
@@ -37,6 +39,7 @@ class RobotConfig:
     legs: Dict[str, Leg]
     sole_length: float
     sole_width: float
+    sole_height: float      # top of the foot plate above the sole plane
     cleat_x: float
     cleat_y: float
     trunk_height: float
@@ -78,6 +81,7 @@ def load_robot_config(data) -> RobotConfig:
             legs=legs,
             sole_length=float(data["sole"]["length"]),
             sole_width=float(data["sole"]["width"]),
+            sole_height=float(data["sole"].get("height", 0.02)),
             cleat_x=float(data["sole"]["cleat_x"]),
             cleat_y=float(data["sole"]["cleat_y"]),
             trunk_height=float(data["standing"]["trunk_height"]),

@@ -56,39 +56,62 @@ def stand(sim, seconds):
         sim.step()
 
 
-def run_kick(sim, controller: KickController, goal: KickGoal, settle_before=0.5, after=2.0,
+class DynamicKick:
+    """The dynamic kick as a simulation run drives it: controller (engine + stabilizer) and the IK."""
+
+    def __init__(self, controller: KickController):
+        self.controller = controller
+        self.ik_failures = 0
+
+    def start(self, goal: KickGoal, sensors: Sensors):
+        """(kicking foot, duration); raises GoalRejected / GoalUnreachable."""
+        self.ik_failures = 0
+        plan = self.controller.start(goal, sensors)
+        return plan.kicking_foot, plan.end_time - plan.start_time
+
+    def joint_goals(self, sensors: Sensors):
+        """The leg joint goals for this tick, or None (nothing to send)."""
+        cmd = self.controller.step(sensors)
+        if cmd is None:
+            return None
+        try:
+            return self.controller.kinematics.solve(cmd.support, cmd.trunk, cmd.flying_foot)
+        except IKError:
+            self.ik_failures += 1   # the servos hold their last goals
+            return None
+
+
+def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
              ball_offset=(0.0, 0.0), push=None, render_every=None, render_prefix=None,
              roll_until=None) -> KickOutcome:
     """Reset the sim with the ball at the goal's position (plus ball_offset: the goal is wrong by that
     much), stand, kick, and watch `after` seconds past the kick's end (longer while the ball still rolls
-    and roll_until metres are not reached). push = (time after start, force xyz, duration)."""
+    and roll_until metres are not reached). push = (time after start, force xyz, duration).
+    `kick`: a KickController (the dynamic kick), or anything with start(goal, sensors) and
+    joint_goals(sensors) such as DynamicKick or animation.AnimationKick."""
+    if isinstance(kick, KickController):
+        kick = DynamicKick(kick)
     sim.reset(ball_position=(goal.ball_x + ball_offset[0], goal.ball_y + ball_offset[1]))
     stand(sim, settle_before)
     outcome = KickOutcome(goal=asdict(goal), status="kicked")
     ball0 = np.array(sim.ball_state()[0])
     fp_x, fp_y, fp_yaw = sim.base_footprint()
     try:
-        plan = controller.start(goal, sensors_of(sim))
+        outcome.kicking_foot, outcome.duration = kick.start(goal, sensors_of(sim))
     except GoalRejected as e:
         outcome.status, outcome.reason = "rejected", str(e)
         return outcome
     except GoalUnreachable as e:
         outcome.status, outcome.reason = "unreachable", str(e)
         return outcome
-    outcome.kicking_foot = plan.kicking_foot
-    outcome.duration = plan.end_time - plan.start_time
     t_start = sim.time
     t_end = t_start + outcome.duration + after
     frame = 0
     peak_speed = 0.0
     while True:
-        s = sensors_of(sim)
-        cmd = controller.step(s)
-        if cmd is not None:
-            try:
-                sim.set_joint_goals(controller.kinematics.solve(cmd.support, cmd.trunk, cmd.flying_foot))
-            except IKError:
-                outcome.ik_failures += 1   # the servos hold their last goals
+        goals = kick.joint_goals(sensors_of(sim))
+        if goals is not None:
+            sim.set_joint_goals(goals)
         if push is not None and abs(sim.time - t_start - push[0]) < sim.time_step / 2:
             sim.push(push[1], push[2])
         sim.step()
@@ -110,6 +133,7 @@ def run_kick(sim, controller: KickController, goal: KickGoal, settle_before=0.5,
             break
         if outcome.fell and sim.time > t_start + outcome.duration:
             break
+    outcome.ik_failures = getattr(kick, "ik_failures", 0)
     dist = math.hypot(moved[0], moved[1])
     outcome.ball_distance = dist
     outcome.ball_speed = peak_speed

@@ -41,6 +41,22 @@ class QuinticSpline:
         self.coeffs = [quintic_coefficients(a.pos, a.vel, a.acc, b.pos, b.vel, b.acc, b.t - a.t)
                        for a, b in zip(self.keyframes, self.keyframes[1:])]
 
+    def sample_array(self, ts) -> np.ndarray:
+        """Positions at many times at once (numpy; the plan's checks sample whole trajectories)."""
+        ts = np.asarray(ts, float)
+        first, last = self.keyframes[0], self.keyframes[-1]
+        if len(self.keyframes) == 1:
+            return np.full(ts.shape, first.pos)
+        if not hasattr(self, "_coeff_array"):
+            self._coeff_array = np.array(self.coeffs)
+            self._time_array = np.array(self.times)
+        i = np.clip(np.searchsorted(self._time_array, ts, side="right") - 1, 0, len(self.coeffs) - 1)
+        s = ts - self._time_array[i]
+        c = self._coeff_array[i]
+        out = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * (c[:, 3] + s * (c[:, 4] + s * c[:, 5]))))
+        out = np.where(ts <= first.t, first.pos, out)
+        return np.where(ts >= last.t, last.pos, out)
+
     def _segment(self, t):
         i = bisect.bisect_right(self.times, t) - 1
         return min(max(i, 0), len(self.coeffs) - 1)
@@ -83,3 +99,7 @@ class PoseSpline:
 
     def sample(self, t: float, derivative: int = 0) -> np.ndarray:
         return np.array([s.sample(t, derivative) for s in self.splines])
+
+    def sample_array(self, ts) -> np.ndarray:
+        """(len(ts), 6) poses."""
+        return np.stack([s.sample_array(ts) for s in self.splines], axis=1)

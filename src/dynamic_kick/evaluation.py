@@ -1,0 +1,197 @@
+"""Kick evaluation in simulation: run many kicks in-process (in parallel worker processes, each with
+its own pybullet world), summarize them. Used by scripts/kick_benchmark (the grid, dynamic kick against
+the animation baseline) and scripts/stabilizer_benchmark (stabilizer modes under disturbances).
+
+A task is a plain dict, so it crosses process boundaries and lands in the JSON as it is:
+  kick: "dynamic" or "animation"; goal: (ball x, ball y, kick yaw rad, speed m/s);
+  stabilizer: mode or None (the YAML's); friction; torso_offset: (kg, (x, y, z)) or None;
+  push: (s after start, (fx, fy, fz) N, duration s) or None; ball_offset: (dx, dy) m;
+  verify_rejection: for a goal the dynamic kick rejects as unreachable, search harder (more windups,
+  both feet) and kick any plan found, to tell a right rejection from a miss.
+"""
+import math
+import multiprocessing
+import os
+import statistics
+import sys
+import time
+from dataclasses import replace
+
+import numpy as np
+
+from .animation import Animation, AnimationKick
+from .controller import KickController
+from .engine import KickEngine, KickGoal, KickParams
+from .kinematics import Kinematics
+from .robot_config import DEFAULT_ANIMATION, DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
+from .sim import KidSim
+from .sim_kick import run_kick
+from .stabilizer import StabilizerParams
+
+
+def task(kick="dynamic", goal=(0.2, -0.09, 0.0, 1.0), **kw):
+    t = dict(kick=kick, goal=tuple(goal), stabilizer=None, friction=1.0, torso_offset=None, push=None,
+             ball_offset=(0.0, 0.0), verify_rejection=False)
+    t.update(kw)
+    return t
+
+
+class ExhaustiveEngine(KickEngine):
+    """The engine with a denser search (sixteen windups from the shortest to 2.5 times the configured):
+    finds a plan wherever the normal search could have missed one."""
+
+    def windup_candidates(self):
+        p = self.params
+        shortest = p.contact_radius + p.contact_margin + self.min_run_up
+        return list(np.linspace(shortest, max(p.windup_distance * 2.5, shortest), 16))
+
+
+class Worker:
+    """One process's robot, kinematics and simulation worlds (one per ground friction and torso mass)."""
+
+    def __init__(self, robot_yaml=DEFAULT_YAML, urdf=DEFAULT_URDF, animation=DEFAULT_ANIMATION):
+        self.robot = load_robot_yaml(robot_yaml)
+        self.urdf = urdf
+        self.kinematics = Kinematics(self.robot, open(urdf).read())
+        self.animation = Animation.load(animation) if os.path.exists(animation) else None
+        self.sims = {}
+
+    def sim(self, friction, torso_offset):
+        key = (friction, None if torso_offset is None else (torso_offset[0], tuple(torso_offset[1])))
+        if key not in self.sims:
+            self.sims[key] = KidSim(self.urdf, robot=self.robot, ground_friction=friction,
+                                    torso_mass_offset=torso_offset)
+        return self.sims[key]
+
+    def controller(self, t, engine_cls=KickEngine):
+        defaults = dict(self.robot.kick_defaults)
+        stab = StabilizerParams.from_dict(defaults)
+        if t["stabilizer"]:
+            stab = replace(stab, stabilizer=t["stabilizer"])
+        c = KickController(self.robot, self.kinematics, KickParams.from_dict(defaults), stab)
+        if engine_cls is not KickEngine:
+            c.engine = engine_cls(self.robot, c.engine.params, reachability=c.engine.reachability,
+                                  com_model=c.engine.com_model)
+        return c
+
+    def run(self, t):
+        started = time.perf_counter()
+        sim = self.sim(t["friction"], t["torso_offset"])
+        goal = KickGoal(*t["goal"])
+        if t["kick"] == "animation":
+            if self.animation is None:
+                raise RuntimeError("no animation baseline: run scripts/record_animation_kick")
+            kick = AnimationKick(self.animation)
+        else:
+            kick = self.controller(t)
+        push = t["push"]
+        o = run_kick(sim, kick, goal, ball_offset=t["ball_offset"], push=push)
+        d = o.as_dict()
+        d["task"] = t
+        d["wrongly_rejected"] = None
+        if o.status == "unreachable" and t["verify_rejection"]:
+            second = run_kick(sim, self.controller(t, ExhaustiveEngine), goal,
+                              ball_offset=t["ball_offset"], push=push)
+            d["wrongly_rejected"] = bool(second.success)
+        d["wall_time"] = time.perf_counter() - started
+        d["sim_time"] = sim.time
+        return d
+
+
+_worker = None
+
+
+def _init_worker(args):
+    global _worker
+    _worker = Worker(*args)
+
+
+def _run(t):
+    return _worker.run(t)
+
+
+def run_tasks(tasks, workers=None, progress=True, worker_args=()):
+    """Run the tasks (in order of the results) in `workers` processes, with a progress bar on stderr."""
+    workers = workers or os.cpu_count() or 1
+    results = []
+    started = time.time()
+    if workers == 1:
+        _init_worker(worker_args)
+        iterator = map(_run, tasks)
+        pool = None
+    else:
+        pool = multiprocessing.get_context("fork").Pool(workers, _init_worker, (worker_args,))
+        iterator = pool.imap(_run, tasks, chunksize=1)
+    try:
+        for r in iterator:
+            results.append(r)
+            if progress:
+                _progress(len(results), len(tasks), started)
+    finally:
+        if pool is not None:
+            pool.close()
+            pool.join()
+    if progress:
+        sys.stderr.write("\n")
+    return results
+
+
+def _progress(done, total, started, width=40):
+    elapsed = time.time() - started
+    eta = elapsed / done * (total - done)
+    filled = int(width * done / total)
+    sys.stderr.write("\r[%s%s] %d/%d  %.0f s, %.0f s left " % ("#" * filled, "." * (width - filled),
+                                                               done, total, elapsed, eta))
+    sys.stderr.flush()
+
+
+# ---------------------------------------------------------------------------- summaries
+def summarize(results):
+    """Figures of one set of kicks (one kick type, one condition)."""
+    n = len(results)
+    kicked = [r for r in results if r["status"] == "kicked"]
+    unreachable = [r for r in results if r["status"] == "unreachable"]
+    rejected = [r for r in results if r["status"] == "rejected"]
+    success = [r for r in kicked if r["success"]]
+    errors = [r["direction_error"] for r in kicked if r["ball_hit"]]
+    ratios = [r["ball_speed"] / r["goal"]["kick_speed"] for r in kicked if r["ball_hit"]]
+    verified = [r for r in unreachable if r["wrongly_rejected"] is not None]
+    return {
+        "goals": n,
+        "kicked": len(kicked),
+        "unreachable": len(unreachable),
+        "rejected": len(rejected),
+        "success": len(success),
+        "success_of_all": _ratio(len(success), n),
+        "success_of_kicked": _ratio(len(success), len(kicked)),
+        "fell": sum(r["fell"] for r in kicked),
+        "ball_hit": sum(r["ball_hit"] for r in kicked),
+        "median_direction_error": statistics.median(errors) if errors else float("nan"),
+        "speed_ratio_median": statistics.median(ratios) if ratios else float("nan"),
+        "speed_within_20pct": _ratio(sum(0.8 <= q <= 1.2 for q in ratios), len(ratios)),
+        "wrong_rejections": sum(bool(r["wrongly_rejected"]) for r in verified),
+        "rejections_verified": len(verified),
+        "ik_failures": sum(r["ik_failures"] for r in kicked),
+    }
+
+
+def _ratio(a, b):
+    return a / b if b else float("nan")
+
+
+def real_time_factor(results):
+    sim = sum(r["sim_time"] for r in results if r["status"] == "kicked")
+    wall = sum(r["wall_time"] for r in results if r["status"] == "kicked")
+    return sim / wall if wall else float("nan")
+
+
+def goal_grid(xs, ys, directions_deg, speeds):
+    return [(x, y, math.radians(d), v) for v in speeds for d in directions_deg for x in xs for y in ys]
+
+
+def random_goals(n, seed, x_range=(0.10, 0.30), y_range=(-0.20, 0.20), yaw_range=(-90.0, 90.0),
+                 speed_range=(0.5, 1.5)):
+    rng = np.random.default_rng(seed)
+    return [(float(rng.uniform(*x_range)), float(rng.uniform(*y_range)),
+             math.radians(float(rng.uniform(*yaw_range))), float(rng.uniform(*speed_range)))
+            for _ in range(n)]
