@@ -73,15 +73,16 @@ kick:
   stabilizing_point_x: 0.0
   stabilizing_point_y: 0.0
   com_gain: 0.003
-  cop_x_p: 0.4
-  cop_x_i: 0.5
+  cop_x_p: 0.02
+  cop_x_i: 0.05
   cop_x_d: 0.0
-  cop_y_p: 0.5
-  cop_y_i: 0.8
+  cop_y_p: 0.02
+  cop_y_i: 0.05
   cop_y_d: 0.0
   pid_limit: 0.03
-  cop_filter_hz: 10.0
+  cop_filter_hz: 2.0
   pressure_timeout: 0.05
   use_imu: true
   imu_angle_gain: 0.05
   imu_rate_gain: 0.005
+  imu_ankle_gain: 0.6

@@ -7,7 +7,8 @@ A task is a plain dict, so it crosses process boundaries and lands in the JSON a
   stabilizer: mode or None (the YAML's); friction; torso_offset: (kg, (x, y, z)) or None;
   push: (s after start, (fx, fy, fz) N, duration s) or None; ball_offset: (dx, dy) m;
   verify_rejection: for a goal the dynamic kick rejects as unreachable, search harder (more windups,
-  both feet) and kick any plan found, to tell a right rejection from a miss.
+  both feet) and kick any plan found, to tell a right rejection from a miss;
+  params: engine and stabilizer parameters that differ from the robot YAML's (tuning).
 """
 import math
 import multiprocessing
@@ -31,19 +32,19 @@ from .stabilizer import StabilizerParams
 
 def task(kick="dynamic", goal=(0.2, -0.09, 0.0, 1.0), **kw):
     t = dict(kick=kick, goal=tuple(goal), stabilizer=None, friction=1.0, torso_offset=None, push=None,
-             ball_offset=(0.0, 0.0), verify_rejection=False)
+             ball_offset=(0.0, 0.0), verify_rejection=False, params={})
     t.update(kw)
     return t
 
 
 class ExhaustiveEngine(KickEngine):
-    """The engine with a denser search (sixteen windups from the shortest to 2.5 times the configured):
+    """The engine with a denser search (sixteen windups from the shortest to 3 times the configured):
     finds a plan wherever the normal search could have missed one."""
 
     def windup_candidates(self):
         p = self.params
         shortest = p.contact_radius + p.contact_margin + self.min_run_up
-        return list(np.linspace(shortest, max(p.windup_distance * 2.5, shortest), 16))
+        return list(np.linspace(shortest, max(p.windup_distance * 3.0, shortest), 16))
 
 
 class Worker:
@@ -65,6 +66,7 @@ class Worker:
 
     def controller(self, t, engine_cls=KickEngine):
         defaults = dict(self.robot.kick_defaults)
+        defaults.update(t.get("params") or {})
         stab = StabilizerParams.from_dict(defaults)
         if t["stabilizer"]:
             stab = replace(stab, stabilizer=t["stabilizer"])

@@ -20,18 +20,19 @@ MODES = ("none", "open_loop", "closed_loop")
 class StabilizerParams:
     stabilizer: str = "open_loop"
     com_gain: float = 0.003
-    cop_x_p: float = 0.4
-    cop_x_i: float = 0.5
+    cop_x_p: float = 0.02
+    cop_x_i: float = 0.05
     cop_x_d: float = 0.0
-    cop_y_p: float = 0.5
-    cop_y_i: float = 0.8
+    cop_y_p: float = 0.02
+    cop_y_i: float = 0.05
     cop_y_d: float = 0.0
     pid_limit: float = 0.03
-    cop_filter_hz: float = 10.0
+    cop_filter_hz: float = 2.0
     pressure_timeout: float = 0.05
     use_imu: bool = True
     imu_angle_gain: float = 0.05
     imu_rate_gain: float = 0.005
+    imu_ankle_gain: float = 0.6      # fraction of the measured lean turned back by the support ankle
     max_com_offset: float = 0.06     # largest open-loop trunk shift relative to the plan (m)
 
     @classmethod
@@ -123,6 +124,7 @@ class Stabilizer:
         self.mode_in_use = self.params.stabilizer
         self.pressure_stale = False
         self.target = np.zeros(2)
+        self.correction = np.zeros(2)
 
     def update(self, planned_trunk: np.ndarray, m: StabilizerInput, fade: float = 1.0,
                com_bias=(0.0, 0.0)) -> np.ndarray:
@@ -157,10 +159,12 @@ class Stabilizer:
             self.pid_x.reset()
             self.pid_y.reset()
             self.cop_filter.reset()
-        if p.use_imu and m.trunk_rpy is not None and m.single_support:
+        lean = np.zeros(2)
+        if closed and p.use_imu and m.trunk_rpy is not None:
             planned_roll, planned_pitch = _roll_pitch(planned_trunk)
             pitch_err = m.trunk_rpy[1] - planned_pitch
             roll_err = m.trunk_rpy[0] - planned_roll
+            lean = np.array([roll_err, pitch_err])
             rates = m.trunk_rates if m.trunk_rates is not None else np.zeros(2)
             # leaning forward (pitch > 0) moves the trunk back; leaning right (roll > 0) moves it left
             correction += [-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
@@ -168,13 +172,27 @@ class Stabilizer:
         self.mode_in_use = "closed_loop" if closed else (
             "open_loop (pressure stale)" if self.pressure_stale else "open_loop")
 
-        # open loop: integrate the CoM error so the CoM (not base_link) reaches the target
-        self.target = planned_com + correction
-        self.com_offset += p.com_gain * (self.target - m.com[:2])
+        # open loop: integrate the CoM error slowly so the CoM (not base_link) reaches the plan's
+        # point; the feedback terms move the trunk at once, on top (the CoP and the lean react to
+        # what the model cannot see: pushes, mass it does not know, the ground)
+        self.com_offset += p.com_gain * (planned_com - m.com[:2])
         self.com_offset = np.clip(self.com_offset, -p.max_com_offset, p.max_com_offset)
+        self.correction = correction
+        self.target = planned_com + correction
         out = planned_trunk.copy()
-        out[:2, 3] = planned_xy + fade * self.com_offset
+        out[:2, 3] = planned_xy + fade * (self.com_offset + correction)
+        if p.imu_ankle_gain and np.any(lean):
+            # ankle strategy: a robot tipping over an edge of its support foot has that foot tilted by
+            # its lean; turning the trunk (in the foot's frame) with the lean flattens the foot again,
+            # and the sole's lifted edge pushes the robot back
+            roll, pitch = fade * p.imu_ankle_gain * np.clip(lean, -0.3, 0.3)
+            out[:3, :3] = _rotation(roll, pitch) @ planned_trunk[:3, :3]
         return out
+
+
+def _rotation(roll, pitch):
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    return np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])
 
 
 def _roll_pitch(T):
