@@ -69,7 +69,7 @@ kick:
   kick_height: 0.058
   contact_radius: 0.07
   contact_margin: 0.04
-  stabilizer: open_loop
+  stabilizer: closed_loop
   stabilizing_point_x: 0.0
   stabilizing_point_y: 0.0
   com_gain: 0.003

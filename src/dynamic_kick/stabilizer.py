@@ -18,7 +18,7 @@ MODES = ("none", "open_loop", "closed_loop")
 
 @dataclass
 class StabilizerParams:
-    stabilizer: str = "open_loop"
+    stabilizer: str = "closed_loop"
     com_gain: float = 0.003
     cop_x_p: float = 0.02
     cop_x_i: float = 0.05
