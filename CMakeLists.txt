@@ -57,7 +57,8 @@ target_compile_definitions(ik_benchmark PRIVATE
 install(TARGETS ik_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Install ----
-file(GLOB NODE_SCRIPTS ${PROJECT_SOURCE_DIR}/scripts/*)
+# files only: a __pycache__ left by importing a script is not a node
+file(GLOB NODE_SCRIPTS LIST_DIRECTORIES false ${PROJECT_SOURCE_DIR}/scripts/*)
 catkin_install_python(PROGRAMS ${NODE_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS dynamic_kick_ik ik_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -283,7 +283,10 @@ class KickEngine:
                 slow = {}
                 for _ in range(4):
                     plan = build(w, s, slow, via)
-                    ok, reason = self.check(plan)
+                    # candidates are screened with the in-process solver when there is one; the
+                    # configured reachability check (on a robot: the IK node's service) has the
+                    # last word on the one plan that passes
+                    ok, reason = self.check(plan, self.screen)
                     if not ok:
                         break
                     reached, joint = self.contact_speed_fraction(plan)
@@ -294,7 +297,11 @@ class KickEngine:
                         break
                     over = self.servo_overload(plan)
                     if not over:
-                        return True, plan
+                        if self.screen != self.reachability:   # bound methods: compare, not identity
+                            ok, reason = self.check(plan)
+                        if ok:
+                            return True, plan
+                        break
                     for name, (ratio, _joint) in over.items():
                         slow[name] = slow.get(name, 1.0) * ratio * 1.05
                 else:
@@ -542,7 +549,17 @@ class KickEngine:
                 return s
         return None
 
-    def check(self, plan: KickPlan):
+    @property
+    def screen(self):
+        """The reachability check used while searching candidates: the in-process solver's if the
+        engine has one, else the configured one."""
+        return getattr(self.servos, "check", None) or self.reachability
+
+    def check(self, plan: KickPlan, reachability="configured"):
+        """(ok, reason): the feet never cross, the lifted foot keeps off the ball, and the
+        reachability check (the configured one unless another is given) passes."""
+        if reachability == "configured":
+            reachability = self.reachability
         samples = plan.samples()
         hit = self.self_collision(plan, samples)
         if hit is not None:
@@ -552,8 +569,8 @@ class KickEngine:
         if hit is not None:
             return False, ("the flying foot would push the ball before the kick, in phase %s (t=%.2f s)"
                            % (hit.phase, hit.t - plan.start_time))
-        if self.reachability is not None:
-            return self.reachability(samples)
+        if reachability is not None:
+            return reachability(samples)
         return True, ""
 
 

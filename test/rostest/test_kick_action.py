@@ -3,6 +3,7 @@
 through sim/ball and sim/robot (ground truth)."""
 import contextlib
 import math
+import subprocess
 import time
 import unittest
 
@@ -20,8 +21,8 @@ from dynamic_kick.msg import KickAction, KickGoal, KickResult
 from dynamic_kick.srv import ResetSim
 
 BALL_Y = 0.09
-# A 1.2 m/s kick rolls the simulated ball about 0.7 to 0.9 m (it first slides, losing speed to spin).
-ROLL = 0.5
+KICK_SPEED = 1.4   # m/s: the simulated ball then rolls 1.1 to 1.4 m
+ROLL = 1.0
 
 
 @contextlib.contextmanager
@@ -89,13 +90,14 @@ class KickActionTest(unittest.TestCase):
         return np.array([p.x, p.y])
 
     def test_kicks_go_where_they_were_sent(self):
-        cases = [(-BALL_Y, 0), (-BALL_Y, 20), (BALL_Y, -20), (BALL_Y, 0)]
+        # straight, diagonal inward with each foot, 45 deg outward (Eq. 1 picks the other foot)
+        cases = [(-BALL_Y, 0), (BALL_Y, 0), (-BALL_Y, 15), (BALL_Y, -15), (-BALL_Y, -45), (BALL_Y, 45)]
         errors = []
         for by, deg in cases:
             with collect(errors, "ball y %.2f, %d deg" % (by, deg)):
                 self.reset(0.2, by)
                 start = self.ball_xy()
-                state, res, feedback = self.send(self.goal(0.2, by, deg, 1.2))
+                state, res, feedback = self.send(self.goal(0.2, by, deg, KICK_SPEED))
                 self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
                 self.assertEqual(res.code, KickResult.SUCCESS)
                 # feedback at 10 Hz or more while the kick ran
@@ -156,18 +158,19 @@ class KickActionTest(unittest.TestCase):
         self.assertFalse(errors, "\n".join(errors))
 
     def test_reconfigure_changes_the_next_kick(self):
-        # a shorter foot_speed makes the next kick last longer: dynparam takes effect
-        rc = ReconfigureClient("dynamic_kick", timeout=10)
+        # `dynparam set` of a slower foot_speed makes the next kick last longer
         durations = []
         for foot_speed in (0.6, 0.3):
-            rc.update_configuration({"foot_speed": foot_speed})
+            subprocess.run(["rosrun", "dynamic_reconfigure", "dynparam", "set", "/dynamic_kick", "foot_speed",
+                            str(foot_speed)], check=True, timeout=60)
+            self.assertAlmostEqual(rospy.get_param("/dynamic_kick/foot_speed"), foot_speed)
             self.reset(0.2, -BALL_Y)
             t0 = rospy.get_time()
             state, res, _ = self.send(self.goal(0.2, -BALL_Y, 0, 1.0))
             self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
             durations.append(rospy.get_time() - t0)
             rospy.sleep(1.0)
-        rc.update_configuration({"foot_speed": 0.6})
+        ReconfigureClient("dynamic_kick", timeout=10).update_configuration({"foot_speed": 0.6})
         self.assertGreater(durations[1], durations[0] + 0.2)
 
 
