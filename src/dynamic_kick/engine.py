@@ -119,11 +119,17 @@ class KickPlan:
         return "done"
 
     def com_bias_at(self, t) -> np.ndarray:
-        if not self.com_bias_frames:
+        """Linear between the keyframes, held outside them."""
+        frames = self.com_bias_frames
+        if not frames:
             return np.zeros(2)
-        ts = [f[0] for f in self.com_bias_frames]
-        xy = np.array([f[1] for f in self.com_bias_frames])
-        return np.array([np.interp(t, ts, xy[:, 0]), np.interp(t, ts, xy[:, 1])])
+        if t <= frames[0][0]:
+            return np.asarray(frames[0][1], float)
+        for (t0, a), (t1, b) in zip(frames, frames[1:]):
+            if t <= t1:
+                u = (t - t0) / (t1 - t0)
+                return np.asarray(a, float) + u * (np.asarray(b, float) - np.asarray(a, float))
+        return np.asarray(frames[-1][1], float)
 
     def sample(self, t) -> KickSample:
         return KickSample(t=t, phase=self.phase_at(t), support=self.support,
@@ -269,14 +275,14 @@ class KickEngine:
         return [p.windup_distance] + sorted((w for w in others if abs(w - p.windup_distance) > 0.005),
                                             key=lambda w: abs(w - p.windup_distance))
 
-    min_run_up = 0.02
+    min_run_up = 0.01
 
     def _first_feasible(self, goal, kicking, build):
         """The first plan that passes the checks, trying the configured windup and the toe's middle
         first; (False, why that first candidate failed) when none passes. A plan whose joints would outrun
         their servos is slowed down in the phases where they do; in the kick itself the foot speed is
         the goal, so there the candidate fails when the servos cannot give the foot that speed."""
-        reasons = []
+        reasons, final_reasons = [], []
         offsets = contact_offsets(goal.kick_yaw, kicking, self.robot.sole_length, self.robot.sole_width)
         for w, s, via in ((w, s, via) for w in self.windup_candidates() for s in offsets
                           for via in WINDUP_PATHS):
@@ -301,13 +307,14 @@ class KickEngine:
                             ok, reason = self.check(plan)
                         if ok:
                             return True, plan
+                        final_reasons.append(reason)   # the most telling: all else was fine
                         break
                     for name, (ratio, _joint) in over.items():
                         slow[name] = slow.get(name, 1.0) * ratio * 1.05
                 else:
                     reason = "the servos cannot follow the plan even slowed down"
                 reasons.append(reason)
-        return False, reasons[0]
+        return False, (final_reasons or reasons)[0]
 
     def servo_overload(self, plan: "KickPlan", step=0.01):
         """{phase: (ratio, joint)} for the phases besides the kick in which a joint would move faster

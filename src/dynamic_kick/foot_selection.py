@@ -4,6 +4,9 @@ The engine then checks that the chosen foot can really reach the kick (IK and se
 back to the other foot when it cannot — the original picked feet that could not reach."""
 import math
 
+# a direction given as a quaternion comes back a hair off 45 degrees: within this it counts as 45
+FRONT_KICK_LIMIT = math.pi / 4 + 1e-6
+
 
 def eq1_foot(alpha: float, beta: float) -> str:
     """Eq. (1): alpha is the angle of the ball's position vector, beta the kick direction's angle."""
@@ -21,7 +24,7 @@ def foot_yaw(kick_yaw: float) -> float:
     """Sect. 3.4, the 45 degree rule: within 45 degrees of the x axis the foot's front faces the kick
     direction (yaw = kick direction); beyond it a side of the foot faces the ball, so the foot turns by
     the kick direction minus (or plus) 90 degrees and never by more than 45 degrees."""
-    if abs(kick_yaw) <= math.pi / 4:
+    if abs(kick_yaw) <= FRONT_KICK_LIMIT:
         return kick_yaw
     return kick_yaw - math.copysign(math.pi / 2, kick_yaw)
 
@@ -31,7 +34,7 @@ def contact_point_in_foot(kick_yaw: float, sole_length: float, sole_width: float
     a front kick, on the side edge that faces the kick direction for a side kick. `along` moves it along
     that edge (a flat edge pushes the ball along its normal wherever it touches), so the foot can keep
     clear of the support foot."""
-    if abs(kick_yaw) <= math.pi / 4:
+    if abs(kick_yaw) <= FRONT_KICK_LIMIT:
         return (sole_length / 2.0, along)
     # kicking to the left (yaw > 0) pushes with the foot's left edge, to the right with its right edge
     return (along, math.copysign(sole_width / 2.0, kick_yaw))
@@ -41,7 +44,7 @@ def contact_offsets(kick_yaw: float, kicking_foot: str, sole_length: float, sole
     """Candidate `along` offsets, best first: the edge's middle, then towards the edge's end that moves
     the foot away from the support foot, then towards the other end (a foot that would reach too far
     out)."""
-    if abs(kick_yaw) <= math.pi / 4:
+    if abs(kick_yaw) <= FRONT_KICK_LIMIT:
         away = sole_width / 2.0 * (-1.0 if kicking_foot == "left" else 1.0)
         return [0.0, 0.5 * away, 0.85 * away, -0.5 * away, -0.85 * away]
     e = 0.6 * sole_length / 2.0

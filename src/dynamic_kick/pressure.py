@@ -7,11 +7,13 @@ MIN_LOAD = 5.0  # N: below this the foot is taken as unloaded (the readings are 
 def centre_of_pressure(forces, cleat_positions, min_load=MIN_LOAD):
     """(x, y) in the sole frame, clamped to the cleats' rectangle; None when the foot carries less than
     min_load newtons. forces and cleat_positions in FootPressure order (FL, FR, BL, BR)."""
-    f = np.clip(np.asarray(forces, float), 0.0, None)
-    total = f.sum()
+    # plain Python: four numbers, where numpy's per-call overhead would cost more than the sums
+    f = [max(float(v), 0.0) for v in forces]
+    total = sum(f)
     if total < min_load:
         return None
-    pos = np.asarray(cleat_positions, float)
-    cop = f @ pos / total
-    lo, hi = pos.min(axis=0), pos.max(axis=0)
-    return np.clip(cop, lo, hi)
+    xs = [c[0] for c in cleat_positions]
+    ys = [c[1] for c in cleat_positions]
+    x = sum(fi * xi for fi, xi in zip(f, xs)) / total
+    y = sum(fi * yi for fi, yi in zip(f, ys)) / total
+    return np.array([min(max(x, min(xs)), max(xs)), min(max(y, min(ys)), max(ys))])

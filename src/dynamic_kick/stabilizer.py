@@ -49,9 +49,9 @@ class LowPass:
         self.value = None
 
     def update(self, x, dt):
-        if self.value is None or dt <= 0:
+        if self.value is None:
             self.value = np.array(x, float)
-        else:
+        elif dt > 0:   # a repeated (or earlier) stamp brings no new information
             alpha = 1.0 - math.exp(-2 * math.pi * self.cutoff_hz * dt)
             self.value = self.value + alpha * (np.asarray(x, float) - self.value)
         return self.value
@@ -74,6 +74,7 @@ class PID:
 
     def update(self, setpoint, measurement, dt):
         error = setpoint - measurement
+        dt = max(dt, 0.0)   # time never runs backwards for the integral (a reset clock)
         derivative = 0.0
         if self.last_measurement is not None and dt > 0:
             derivative = -(measurement - self.last_measurement) / dt
@@ -176,7 +177,7 @@ class Stabilizer:
         # point; the feedback terms move the trunk at once, on top (the CoP and the lean react to
         # what the model cannot see: pushes, mass it does not know, the ground)
         self.com_offset += p.com_gain * (planned_com - m.com[:2])
-        self.com_offset = np.clip(self.com_offset, -p.max_com_offset, p.max_com_offset)
+        self.com_offset = np.minimum(np.maximum(self.com_offset, -p.max_com_offset), p.max_com_offset)
         self.correction = correction
         self.target = planned_com + correction
         out = planned_trunk.copy()
