@@ -119,13 +119,16 @@ class KickActionTest(unittest.TestCase):
         self.assertFalse(errors, "\n".join(errors))
 
     def test_unreachable_goal_moves_nothing(self):
-        self.reset(0.38, 0.28)
+        # inside the kickable area, but 29 cm past the toes: neither leg reaches the contact
+        self.reset(0.38, -0.05)
         before = rospy.wait_for_message("joint_states", JointState, 10)
         ball_before = self.ball_xy()
-        state, res, _ = self.send(self.goal(0.38, 0.28, -86, 1.0))
+        state, res, _ = self.send(self.goal(0.38, -0.05, 0, 1.0))
         self.assertEqual(res.code, KickResult.UNREACHABLE, res.reason)
         self.assertEqual(state, GoalStatus.REJECTED)
-        self.assertIn("reach", res.reason)
+        self.assertIn("cannot reach", res.reason)
+        self.assertIn("right foot", res.reason)
+        self.assertIn("left foot", res.reason)   # both feet were tried
         rospy.sleep(0.5)
         after = rospy.wait_for_message("joint_states", JointState, 10)
         self.assertLess(np.abs(np.array(after.position) - np.array(before.position)).max(), 0.01)
