@@ -10,7 +10,7 @@ from typing import Dict, Optional
 
 import numpy as np
 
-from .engine import KickEngine, KickGoal, KickParams, KickPlan, stop_plan
+from .engine import GoalRejected, KickEngine, KickGoal, KickParams, KickPlan, stop_plan
 from .pressure import centre_of_pressure
 from .robot_config import RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
@@ -60,33 +60,53 @@ class KickController:
                                  servos=kinematics if hasattr(kinematics, "trajectory_angles") else None)
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
         self.plan: Optional[KickPlan] = None
+        self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
 
     @property
     def active(self):
         return self.plan is not None
 
-    def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
-        """Plan a kick from the robot's measured stance (raises GoalRejected / GoalUnreachable)."""
+    def plan_kick(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
+        """A kick from the robot's measured stance, not started yet (raises GoalRejected /
+        GoalUnreachable). Reads no controller state: it may run beside the control loop."""
         left, right = self.kinematics.soles_in_base(sensors.joints)
         # CoM relative to base_link, in the soles' axes (they are parallel when standing): the plan
         # puts the CoM over the stabilizing point, the stabilizer corrects what this estimate misses
         bias = (self.kinematics.com_in_support("left", sensors.joints)[:2]
                 - np.linalg.inv(left)[:2, 3])
-        self.plan = self.engine.plan(goal, left, right, t0=sensors.t, com_bias=bias)
+        return self.engine.plan(goal, left, right, t0=sensors.t, com_bias=bias)
+
+    def begin(self, plan: KickPlan):
+        self.plan, self.next_plan = plan, None
         self.stabilizer.reset()
+
+    def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
+        """Plan a kick and start it."""
+        self.begin(self.plan_kick(goal, sensors))
         return self.plan
 
     def retarget(self, goal: KickGoal, t: float) -> KickPlan:
-        """Re-aim the running kick at a new goal (raises when it is too late or out of reach)."""
-        self.plan = self.engine.replan(goal, self.plan, t)
-        return self.plan
+        """Re-aim the running kick at a new goal from time t (raises when it is too late or out of
+        reach). t may lie ahead: the running plan goes on until then, so the replanning can run
+        beside the control loop (see switch_at)."""
+        plan = self.engine.replan(goal, self.plan, t)
+        self.switch_at(plan, self.plan)
+        return plan
+
+    def switch_at(self, plan: KickPlan, replanned_from: KickPlan):
+        """Take `plan` (replanned from `replanned_from`) over at its start time."""
+        if self.plan is not replanned_from:
+            raise GoalRejected("the kick changed while the new goal was planned; send it again")
+        self.next_plan = plan
 
     def cancel(self, t: float):
         """Bring the flying foot down and the trunk back, smoothly, from wherever the kick is."""
         if self.plan is not None:
-            self.plan = stop_plan(self.engine, self.plan, t)
+            self.plan, self.next_plan = stop_plan(self.engine, self.plan, t), None
 
     def step(self, s: Sensors) -> Optional[Command]:
+        if self.next_plan is not None and s.t >= self.next_plan.start_time:
+            self.plan, self.next_plan = self.next_plan, None
         plan = self.plan
         if plan is None:
             return None

@@ -118,6 +118,32 @@ class KickActionTest(unittest.TestCase):
                 self.assertLess(abs(err), 15.0, "ball went %.1f deg off" % err)
         self.assertFalse(errors, "\n".join(errors))
 
+    def test_new_goal_during_the_windup_replans(self):
+        # the behaviour changes its mind while the foot is lifted: the same ball, now 15 deg left
+        self.reset(0.2, -BALL_Y)
+        start = self.ball_xy()
+        first = actionlib.SimpleActionClient("dynamic_kick", KickAction)
+        self.assertTrue(first.wait_for_server(rospy.Duration(10)))
+        phases = []
+        first.send_goal(self.goal(0.2, -BALL_Y, 0, KICK_SPEED), feedback_cb=lambda f: phases.append(f.phase))
+        deadline = time.monotonic() + 60
+        while "raise_foot" not in phases and time.monotonic() < deadline:
+            rospy.sleep(0.01)
+        self.assertIn("raise_foot", phases, "the first kick never lifted its foot")
+        state, res, _ = self.send(self.goal(0.2, -BALL_Y, 15, KICK_SPEED))
+        self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
+        first.wait_for_result(rospy.Duration(5))
+        self.assertEqual(first.get_result().code, KickResult.ABORTED)
+        self.assertIn("replaced", first.get_result().reason)
+        end = rospy.get_time() + 3.0
+        while rospy.get_time() < end:
+            rospy.sleep(0.05)
+        moved = self.ball_xy() - start
+        self.assertGreater(np.hypot(*moved), 0.3)
+        err = math.degrees(math.atan2(moved[1], moved[0])) - 15
+        self.assertLess(abs(err), 15.0, "the ball went %.1f deg off the new goal" % err)
+        self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
+
     def test_unreachable_goal_moves_nothing(self):
         # inside the kickable area, but 29 cm past the toes: neither leg reaches the contact
         self.reset(0.38, -0.05)
