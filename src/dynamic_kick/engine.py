@@ -289,22 +289,35 @@ class KickEngine:
                 slow = {}
                 for _ in range(4):
                     plan = build(w, s, slow, via)
-                    # candidates are screened with the in-process solver when there is one; the
-                    # configured reachability check (on a robot: the IK node's service) has the
-                    # last word on the one plan that passes
-                    ok, reason = self.check(plan, self.screen)
+                    samples = plan.samples()
+                    ok, reason = self.geometry_check(plan, samples)
                     if not ok:
                         break
+                    # candidates are screened with the in-process solver when there is one (one
+                    # call: reachability and the joints for the servo check); the configured
+                    # reachability check (on a robot: the IK node's service) has the last word on
+                    # the one plan that passes
+                    angles = None
+                    if self.servos is not None:
+                        angles = self.servos.trajectory_angles(samples)
+                        if angles is None:
+                            ok, reason = self.servos.check(samples)
+                            break
+                    elif self.reachability is not None:
+                        ok, reason = self.reachability(samples)
+                        if not ok:
+                            break
                     reached, joint = self.contact_speed_fraction(plan)
                     if reached < self.params.min_contact_speed_fraction:
                         ok, reason = False, (
                             "the servos would move the foot at only %.0f%% of the %.2f m/s the kick needs "
                             "there (%s is at its speed limit)" % (100 * reached, plan.foot_velocity, joint))
                         break
-                    over = self.servo_overload(plan)
+                    over = self.servo_overload(samples, angles)
                     if not over:
-                        if self.screen != self.reachability:   # bound methods: compare, not identity
-                            ok, reason = self.check(plan)
+                        if self.servos is not None and self.reachability is not None \
+                                and self.reachability != self.servos.check:   # bound methods: ==
+                            ok, reason = self.reachability(samples)
                         if ok:
                             return True, plan
                         final_reasons.append(reason)   # the most telling: all else was fine
@@ -316,23 +329,35 @@ class KickEngine:
                 reasons.append(reason)
         return False, (final_reasons or reasons)[0]
 
-    def servo_overload(self, plan: "KickPlan", step=0.01):
-        """{phase: (ratio, joint)} for the phases besides the kick in which a joint would move faster
-        than servo_speed_fraction of its limit (ratio > 1: how much too fast); {} when none does."""
+    def servo_time(self, support, start, end):
+        """The shortest rest-to-rest quintic (peak speed 1.875 x mean) in which no leg joint moves
+        faster than servo_speed_fraction of its limit, from start to end: (trunk, flying foot)
+        6-vector poses in the support sole frame. 0 without servos or when a pose is out of reach
+        (the checks then say so)."""
         if self.servos is None:
+            return 0.0
+        q = self.servos.trajectory_angles([
+            KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
+                       done=False) for tr, ft in (start, end)])
+        if q is None:
+            return 0.0
+        limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
+        return float(1.875 * np.max(np.abs(q[1] - q[0]) / limits))
+
+    def servo_overload(self, samples, angles):
+        """{phase: (ratio, joint)} for the phases besides the kick in which a joint would move faster
+        than servo_speed_fraction of its limit (ratio > 1: how much too fast), from the samples'
+        joint angles; {} when none does or there are no servos."""
+        if self.servos is None or angles is None:
             return {}
         limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
-        names = self.servos.joint_names
+        dt = np.maximum(np.diff([s.t for s in samples]), 1e-6)
+        ratios = np.abs(np.diff(angles, axis=0)) / dt[:, None] / limits
         over = {}
-        samples = plan.samples(ts=np.arange(plan.start_time, plan.end_time + step / 2, step))
-        angles = self.servos.trajectory_angles(samples)
-        if angles is None:
-            return {}   # out of reach somewhere: the reachability check says where
-        ratios = np.abs(np.diff(angles, axis=0)) / step / limits
         for s, r in zip(samples[1:], ratios):
             i = int(np.argmax(r))
             if s.phase != "kick" and r[i] > 1.0 and r[i] > over.get(s.phase, (0.0,))[0]:
-                over[s.phase] = (float(r[i]), names[i])
+                over[s.phase] = (float(r[i]), self.servos.joint_names[i])
         return over
 
     def contact_speed_fraction(self, plan: "KickPlan", step=0.004):
@@ -422,16 +447,21 @@ class KickEngine:
         trunk = list(trunk_frames)
         bias_frames = [(t0, np.asarray(com_bias if bias_now is None else bias_now, float))]
 
-        def balance(foot_pose, *times):
-            """Trunk keyframes at `times` that balance the flying foot at foot_pose."""
-            pose, bias = self.balanced_trunk(support, over_support, foot_pose, com_bias)
+        def balanced(foot_pose):
+            return self.balanced_trunk(support, over_support, foot_pose, com_bias)
+
+        def hold(pose, bias, *times):
             for tk in times:
                 trunk.append((tk, pose))
                 bias_frames.append((tk, bias))
-            return pose
 
-        def rest_time(name, distance, speed):
-            return _rest_time(distance, speed, p.min_phase_time) * slow.get(name, 1.0)
+        def rest_time(name, distance, speed, start=None, end=None):
+            """From the distance and the speed limit, and (start, end: (trunk, foot) poses) no
+            shorter than the servos need for the joints' way; times `slow` of the phase."""
+            T = _rest_time(distance, speed, p.min_phase_time)
+            if start is not None:
+                T = max(T, self.servo_time(support, start, end))
+            return T * slow.get(name, 1.0)
 
         def phase(name, duration):
             nonlocal t
@@ -441,26 +471,28 @@ class KickEngine:
 
         # 1. trunk over the support foot (the flying foot stays down), then settle there
         if first_phase <= 0:
-            pose, bias = self.balanced_trunk(support, over_support, last_foot, com_bias)
+            pose, bias = balanced(last_foot)
             T = rest_time("trunk_to_support", np.linalg.norm(pose[:2] - np.asarray(trunk[-1][1][:2])),
-                          p.trunk_speed)
-            for tk in (t + T, t + T + p.settle_time):
-                trunk.append((tk, pose))
-                bias_frames.append((tk, bias))
+                          p.trunk_speed, (trunk[-1][1], last_foot), (pose, last_foot))
+            hold(pose, bias, t + T, t + T + p.settle_time)
             phase("trunk_to_support", T + p.settle_time)
             foot.append((t, np.asarray(last_foot)))
         # the trunk holds over the support foot until the flying foot is down again
         # 2. raise the flying foot
         if first_phase <= 1:
-            raised = np.array(foot[-1][1], float).copy()
+            here = np.asarray(foot[-1][1], float)
+            raised = here.copy()
             raised[2] = p.foot_rise
             raised[:2] = self._clear_of_ball(raised, ball)
-            T = rest_time("raise_foot", max(p.foot_rise - foot[-1][1][2], 0.0), p.foot_speed)
+            pose, bias = balanced(raised)
+            T = rest_time("raise_foot", np.linalg.norm(raised[:3] - here[:3]), p.foot_speed,
+                          (trunk[-1][1], here), (pose, raised))
             foot.append((phase("raise_foot", T), raised))
-            balance(raised, t)
+            hold(pose, bias, t)
         # 3. windup: to the kick-ready point, the foot turned by the 45 degree rule
         ready = foot_at(ready_point, p.kick_height)
         ready[5] = _unwrap_to(ready[5], start_yaw)
+        ready_trunk, ready_bias = balanced(ready)
         legs = [ready]
         if via is not None:
             # around the ball: sideways first, or forward/back first, then to the kick-ready point
@@ -470,10 +502,12 @@ class KickEngine:
             waypoint[0 if via == "sideways_first" else 1] = here[0 if via == "sideways_first" else 1]
             legs = [waypoint, ready]
         T = 0.0
+        trunk_before = trunk[-1][1]
         for target in legs:
             here = np.asarray(foot[-1][1], float)
             dist = np.linalg.norm(target[:3] - here[:3]) + 0.1 * abs(target[5] - here[5])
-            T += rest_time("windup", dist, p.foot_speed)
+            trunk_after = ready_trunk if target is ready else trunk_before
+            T += rest_time("windup", dist, p.foot_speed, (trunk_before, here), (trunk_after, target))
             foot.append((t + T, target))
         phase("windup", T)
         t_ready = t
@@ -491,16 +525,23 @@ class KickEngine:
         foot.append((phase("kick", T_acc + T_const + T_stop), end_kick))
         t_contact = t_kick + T_acc + T_const / 2
         # the trunk balances the leg at the kick-ready point and holds through the short kick
-        balance(ready, t_ready, t)
+        hold(ready_trunk, ready_bias, t_ready, t)
         # 5. move back above the foot's place in the default stance, 6. lower it
+        pose, bias = balanced(raised_final)
         dist = np.linalg.norm(raised_final[:3] - end_kick[:3]) + 0.1 * abs(end_kick[5])
-        foot.append((phase("move_back", rest_time("move_back", dist, p.foot_speed)), raised_final))
-        balance(raised_final, t)
-        foot.append((phase("lower_foot", rest_time("lower_foot", p.foot_rise, p.foot_speed)), final_foot))
-        last_trunk = balance(final_foot, t)
+        foot.append((phase("move_back", rest_time("move_back", dist, p.foot_speed, (ready_trunk, end_kick),
+                                                  (pose, raised_final))), raised_final))
+        hold(pose, bias, t)
+        last_trunk, bias = balanced(final_foot)
+        foot.append((phase("lower_foot", rest_time("lower_foot", p.foot_rise, p.foot_speed,
+                                                   (pose, raised_final), (last_trunk, final_foot))),
+                     final_foot))
+        hold(last_trunk, bias, t)
         # 7. trunk back between the feet
         dist = np.linalg.norm(final_trunk[:2] - last_trunk[:2])
-        trunk.append((phase("trunk_back", rest_time("trunk_back", dist, p.trunk_speed)), final_trunk))
+        trunk.append((phase("trunk_back", rest_time("trunk_back", dist, p.trunk_speed,
+                                                    (last_trunk, final_foot), (final_trunk, final_foot))),
+                       final_trunk))
         bias_frames.append((t, np.asarray(com_bias, float)))
         foot.append((t, final_foot))
 
@@ -511,16 +552,26 @@ class KickEngine:
 
     # ---------------------------------------------------------------- checks
     def self_collision(self, plan: KickPlan, samples=None):
-        """First sample at which the soles (plus a margin) overlap, or None. The feet never cross."""
+        """First sample at which the soles (plus a margin) overlap, or None. The feet never cross.
+        (Separating axes of two rectangles, for all samples at once.)"""
         r, m = self.robot, self.params.collision_margin
-        support_rect = rectangle_corners(np.eye(4), r.sole_length + 2 * m, r.sole_width + 2 * m)
+        samples = samples or plan.samples()
+        hx, hy = r.sole_length / 2 + m, r.sole_width / 2 + m          # the support sole, at the origin
+        support = np.array([[hx, hy], [hx, -hy], [-hx, -hy], [-hx, hy]])
+        T = np.array([s.flying_foot for s in samples])
+        centre, u, w = T[:, :2, 3], T[:, :2, 0], T[:, :2, 1]          # the flying sole's centre and axes
+        hl, hw = r.sole_length / 2, r.sole_width / 2
+        corners = centre[:, None, :] + np.array([[a * hl, b * hw] for a, b in
+                                                 ((1, 1), (1, -1), (-1, -1), (-1, 1))]) @ np.stack([u, w], 1)
+        separated = ((corners[:, :, 0].min(1) > hx) | (corners[:, :, 0].max(1) < -hx)
+                     | (corners[:, :, 1].min(1) > hy) | (corners[:, :, 1].max(1) < -hy))
+        for axis, half in ((u, hl), (w, hw)):
+            proj = support @ axis.T                                    # (4, N)
+            c = np.einsum("ij,ij->i", centre, axis)
+            separated |= (proj.max(0) < c - half) | (proj.min(0) > c + half)
         side_sign = 1.0 if plan.kicking_foot == "left" else -1.0
-        for s in samples or plan.samples():
-            foot = rectangle_corners(s.flying_foot, r.sole_length, r.sole_width)
-            # overlapping soles, or the flying foot's centre on the wrong side of the support foot
-            if rectangles_overlap(support_rect, foot) or side_sign * s.flying_foot[1, 3] < 0:
-                return s
-        return None
+        bad = ~separated | (side_sign * centre[:, 1] < 0)
+        return samples[int(np.argmax(bad))] if bad.any() else None
 
     def _clear_of_ball(self, foot_pose, ball):
         """The foot's (x, y) moved back along its own axis until its sole keeps ball_clearance from
@@ -545,29 +596,39 @@ class KickEngine:
 
     def ball_collision(self, plan: KickPlan, samples):
         """First sample before the kick at which the lifted flying foot touches the ball, or None
-        (the foot on the ground where the robot stands does not count)."""
+        (the foot on the ground where the robot stands does not count). All samples at once."""
         r = self.robot
+        before = []
         for s in samples:
             if s.phase == "kick":
-                return None
-            z = s.flying_foot[2, 3]
-            if z > 0.002 and distance_to_rectangle(plan.ball, s.flying_foot, r.sole_length,
-                                                    r.sole_width) < self.ball_reach(z):
-                return s
-        return None
+                break
+            before.append(s)
+        if not before:
+            return None
+        T = np.array([s.flying_foot for s in before])
+        offset = np.asarray(plan.ball, float)[None, :] - T[:, :2, 3]
+        local_x = np.einsum("ij,ij->i", offset, T[:, :2, 0])      # the ball in the sole's axes
+        local_y = np.einsum("ij,ij->i", offset, T[:, :2, 1])
+        gap = np.hypot(np.maximum(np.abs(local_x) - r.sole_length / 2, 0.0),
+                       np.maximum(np.abs(local_y) - r.sole_width / 2, 0.0))
+        z = T[:, 2, 3]
+        R = self.params.ball_radius
+        h = np.minimum(z + r.sole_height, R)
+        reach = np.sqrt(np.maximum(R * R - (R - h) ** 2, 0.0))   # the round ball at the plate's height
+        hit = (z > 0.002) & (gap < reach)
+        return before[int(np.argmax(hit))] if hit.any() else None
 
-    @property
-    def screen(self):
-        """The reachability check used while searching candidates: the in-process solver's if the
-        engine has one, else the configured one."""
-        return getattr(self.servos, "check", None) or self.reachability
-
-    def check(self, plan: KickPlan, reachability="configured"):
+    def check(self, plan: KickPlan):
         """(ok, reason): the feet never cross, the lifted foot keeps off the ball, and the
-        reachability check (the configured one unless another is given) passes."""
-        if reachability == "configured":
-            reachability = self.reachability
+        reachability check passes."""
         samples = plan.samples()
+        ok, reason = self.geometry_check(plan, samples)
+        if ok and self.reachability is not None:
+            return self.reachability(samples)
+        return ok, reason
+
+    def geometry_check(self, plan: KickPlan, samples):
+        """(ok, reason): the feet never cross and the lifted foot keeps off the ball."""
         hit = self.self_collision(plan, samples)
         if hit is not None:
             return False, ("the flying foot would hit the support foot in phase %s (t=%.2f s)"
@@ -576,8 +637,6 @@ class KickEngine:
         if hit is not None:
             return False, ("the flying foot would push the ball before the kick, in phase %s (t=%.2f s)"
                            % (hit.phase, hit.t - plan.start_time))
-        if reachability is not None:
-            return reachability(samples)
         return True, ""
 
 
