@@ -266,12 +266,12 @@ class KickEngine:
                                    % (goal.ball_x, goal.ball_y, side, d))
 
     def windup_candidates(self):
-        """The configured windup distance first, then others from a minimal run-up to 2.5 times it,
+        """The configured windup distance first, then others from a minimal run-up to 3 times it,
         nearest first: a ball close to the support foot often needs a short windup, a far one a
-        long windup (the trunk leans less far while the foot waits further back)."""
+        long windup (balancing the leg that waits far back, the trunk leans toward the ball)."""
         p = self.params
         shortest = p.contact_radius + p.contact_margin + self.min_run_up
-        others = np.linspace(shortest, max(2.5 * p.windup_distance, shortest), 7)
+        others = np.linspace(shortest, max(3.0 * p.windup_distance, shortest), 9)
         return [p.windup_distance] + sorted((w for w in others if abs(w - p.windup_distance) > 0.005),
                                             key=lambda w: abs(w - p.windup_distance))
 
