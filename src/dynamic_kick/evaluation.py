@@ -38,13 +38,13 @@ def task(kick="dynamic", goal=(0.2, -0.09, 0.0, 1.0), **kw):
 
 
 class ExhaustiveEngine(KickEngine):
-    """The engine with a denser search (fifteen windups from the shortest to 4 times the configured):
+    """The engine with a denser search (nineteen windups from the shortest to 5 times the configured):
     finds a plan wherever the normal search could have missed one."""
 
     def windup_candidates(self):
         p = self.params
         shortest = p.contact_radius + p.contact_margin + self.min_run_up
-        return list(np.linspace(shortest, max(p.windup_distance * 4.0, shortest), 15))
+        return list(np.linspace(shortest, max(p.windup_distance * 5.0, shortest), 19))
 
 
 class Worker:
