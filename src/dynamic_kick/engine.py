@@ -680,7 +680,8 @@ def stop_plan(engine: KickEngine, plan: KickPlan, t: float) -> KickPlan:
         foot.append((tt, final_foot))
         trunk.append((tt, np.array(trunk_now)))
         bias.append((tt, bias[0][1]))
-    final_trunk = np.array([0.0, side_sign * p.foot_distance / 2, trunk_now[2], 0.0, 0.0, 0.0])
+    # back to the pose the plan ends in: standing, at the standing height (not the kick's)
+    final_trunk = np.array(plan.trunk.sample(plan.end_time), float)
     t1 = tt
     tt += _rest_time(np.linalg.norm(final_trunk[:2] - trunk_now[:2]), p.trunk_speed, p.min_phase_time)
     phases.append(("trunk_back", t1, tt))

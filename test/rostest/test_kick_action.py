@@ -144,6 +144,31 @@ class KickActionTest(unittest.TestCase):
         self.assertLess(abs(err), 15.0, "the ball went %.1f deg off the new goal" % err)
         self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
 
+    def test_cancel_brings_the_foot_down(self):
+        self.reset(0.2, -BALL_Y)
+        before = rospy.wait_for_message("joint_states", JointState, 10)
+        phases = []
+        self.client.send_goal(self.goal(0.2, -BALL_Y, 0, KICK_SPEED), feedback_cb=lambda f: phases.append(f.phase))
+        deadline = time.monotonic() + 60
+        while "raise_foot" not in phases and time.monotonic() < deadline:
+            rospy.sleep(0.01)
+        self.assertIn("raise_foot", phases, "the kick never lifted its foot")
+        self.client.cancel_goal()
+        deadline = time.monotonic() + 60
+        while not self.client.wait_for_result(rospy.Duration(0.05)) and time.monotonic() < deadline:
+            pass
+        self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
+        self.assertEqual(self.client.get_result().code, KickResult.ABORTED)
+        self.assertIn("canceled", self.client.get_result().reason)
+        self.assertNotIn("kick", phases, "canceled while raising the foot, it kicked anyway")
+        rospy.sleep(1.0)
+        after = rospy.wait_for_message("joint_states", JointState, 10)
+        # standing on both feet in the default pose again, upright
+        legs = [i for i, n in enumerate(after.name) if "Hip" in n or "Knee" in n or "Ankle" in n]
+        diff = np.abs(np.array(after.position)[legs] - np.array(before.position)[legs]).max()
+        self.assertLess(diff, 0.05, "the legs ended %.3f rad from where they started" % diff)
+        self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
+
     def test_unreachable_goal_moves_nothing(self):
         # inside the kickable area, but 29 cm past the toes: neither leg reaches the contact
         self.reset(0.38, -0.05)

@@ -206,4 +206,7 @@ def test_stop_brings_foot_down_and_trunk_back():
     end = stop.sample(stop.end_time)
     assert end.flying_foot[2, 3] == pytest.approx(0.0, abs=1e-9)
     assert np.allclose(end.trunk[:2, 3], [0, -HALF], atol=1e-9)
+    # standing height again, not the crouch of the kick
+    assert end.trunk[2, 3] == pytest.approx(0.42, abs=1e-9)
+    assert plan.sample(t).trunk[2, 3] < 0.41
     assert min(s.flying_foot[2, 3] for s in stop.samples(0.005)) > -1e-6   # never below the ground
