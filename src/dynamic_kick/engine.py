@@ -133,8 +133,9 @@ class KickPlan:
 
     def sample(self, t) -> KickSample:
         return KickSample(t=t, phase=self.phase_at(t), support=self.support,
-                          trunk=pose_matrix(self.trunk.sample(t)),
-                          flying_foot=pose_matrix(self.foot.sample(t)), done=t >= self.end_time)
+                          trunk=pose_matrix([s.sample(t) for s in self.trunk.splines]),
+                          flying_foot=pose_matrix([s.sample(t) for s in self.foot.splines]),
+                          done=t >= self.end_time)
 
     def samples(self, step=0.02, ts=None):
         """Samples every `step` s from start to end (or at the times ts)."""

@@ -18,10 +18,14 @@ def matrix_rpy(R):
 
 
 def pose_matrix(pose6):
-    T = np.eye(4)
-    T[:3, :3] = rpy_matrix(*pose6[3:6])
-    T[:3, 3] = pose6[:3]
-    return T
+    x, y, z, roll, pitch, yaw = (float(v) for v in pose6[:6])
+    cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
+                              math.cos(yaw), math.sin(yaw))
+    # one array from a nested list: the control loop builds two of these per step
+    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x],
+                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y],
+                     [-sp, cp * sr, cp * cr, z],
+                     [0.0, 0.0, 0.0, 1.0]])
 
 
 def pose_matrices(poses) -> np.ndarray:
