@@ -61,6 +61,7 @@ class KickController:
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
         self.plan: Optional[KickPlan] = None
         self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
+        self.starting = False                        # begin() was called, no step since
 
     @property
     def active(self):
@@ -77,7 +78,10 @@ class KickController:
         return self.engine.plan(goal, left, right, t0=sensors.t, com_bias=bias)
 
     def begin(self, plan: KickPlan):
+        """Start a kick planned from standing: it begins at the next control step (the robot stood
+        still while it was planned, even if the clock ran on meanwhile)."""
         self.plan, self.next_plan = plan, None
+        self.starting = True
         self.stabilizer.reset()
 
     def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
@@ -110,6 +114,10 @@ class KickController:
         plan = self.plan
         if plan is None:
             return None
+        if self.starting:
+            self.starting = False
+            if s.t > plan.start_time:
+                plan.shift(s.t - plan.start_time)
         sample = plan.sample(s.t)
         support = plan.support
         com = self.kinematics.com_in_support(support, s.joints)

@@ -49,6 +49,8 @@ class KickParams:
     ball_clearance: float = 0.01         # the lifted foot keeps this far from the ball until the kick
     servo_speed_fraction: float = 0.9    # joints may move at most this fraction of their speed limit
     min_contact_speed_fraction: float = 0.8  # reject kicks whose foot the servos slow more at contact
+    joint_limit_margin: float = 0.05     # planned joints keep this far from their limits (rad): room
+                                         # for the stabilizer's corrections
     kickable_x: Tuple[float, float] = (-0.05, 0.40)
     kickable_y: float = 0.30
 
@@ -117,6 +119,15 @@ class KickPlan:
             if t < t1:
                 return name
         return "done"
+
+    def shift(self, dt: float):
+        """Move the whole plan dt later (a kick planned from a standing robot starts when the control
+        loop first runs it, however long the planning took)."""
+        self.trunk.shift(dt)
+        self.foot.shift(dt)
+        self.phases = [(name, t0 + dt, t1 + dt) for name, t0, t1 in self.phases]
+        self.t_contact += dt
+        self.com_bias_frames = [(t + dt, xy) for t, xy in self.com_bias_frames]
 
     def com_bias_at(self, t) -> np.ndarray:
         """Linear between the keyframes, held outside them."""
@@ -304,6 +315,9 @@ class KickEngine:
                         if angles is None:
                             ok, reason = self.servos.check(samples)
                             break
+                        ok, reason = self.limit_room(samples, angles)
+                        if not ok:
+                            break
                     elif self.reachability is not None:
                         ok, reason = self.reachability(samples)
                         if not ok:
@@ -329,6 +343,22 @@ class KickEngine:
                     reason = "the servos cannot follow the plan even slowed down"
                 reasons.append(reason)
         return False, (final_reasons or reasons)[0]
+
+    def limit_room(self, samples, angles):
+        """(ok, reason): every planned joint stays joint_limit_margin inside its limits, so the
+        stabilizer can still move the trunk (the IK would otherwise fail mid-kick and freeze the leg)."""
+        lower = getattr(self.servos, "lower_limits", None)
+        if lower is None:
+            return True, ""
+        m = self.params.joint_limit_margin
+        low = angles < np.asarray(lower) + m
+        high = angles > np.asarray(self.servos.upper_limits) - m
+        bad = low | high
+        if not bad.any():
+            return True, ""
+        i, j = np.argwhere(bad)[0]
+        return False, ("%s would come within %.2f rad of its limit in phase %s, leaving the stabilizer no "
+                       "room" % (self.servos.joint_names[j], m, samples[i].phase))
 
     def servo_time(self, support, start, end):
         """The shortest rest-to-rest quintic (peak speed 1.875 x mean) in which no leg joint moves

@@ -25,6 +25,9 @@ class Kinematics:
         limits = {j.get("name"): float(j.find("limit").get("velocity", "inf"))
                   for j in ET.fromstring(urdf_xml).iter("joint") if j.find("limit") is not None}
         self.speed_limits = np.array([limits.get(n, float("inf")) for n in self.joint_names])
+        lower_upper = [self.ik.joint_limits(side) for side in ("left", "right")]
+        self.lower_limits = np.array(list(lower_upper[0][0]) + list(lower_upper[1][0]))
+        self.upper_limits = np.array(list(lower_upper[0][1]) + list(lower_upper[1][1]))
         # planning solves poses far from the running kick's: its own solver keeps their warm starts apart
         self._planning_ik = solver()
 

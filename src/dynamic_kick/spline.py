@@ -41,6 +41,12 @@ class QuinticSpline:
         self.coeffs = [quintic_coefficients(a.pos, a.vel, a.acc, b.pos, b.vel, b.acc, b.t - a.t)
                        for a, b in zip(self.keyframes, self.keyframes[1:])]
 
+    def shift(self, dt: float):
+        """Move the whole spline dt later in time (the segments' shapes do not change)."""
+        self.keyframes = [Keyframe(k.t + dt, k.pos, k.vel, k.acc) for k in self.keyframes]
+        self.times = [t + dt for t in self.times]
+        self.__dict__.pop("_time_array", None)
+
     def sample_array(self, ts) -> np.ndarray:
         """Positions at many times at once (numpy; the plan's checks sample whole trajectories)."""
         ts = np.asarray(ts, float)
@@ -99,6 +105,12 @@ class PoseSpline:
 
     def sample(self, t: float, derivative: int = 0) -> np.ndarray:
         return np.array([s.sample(t, derivative) for s in self.splines])
+
+    def shift(self, dt: float):
+        for s in self.splines:
+            s.shift(dt)
+        self.start_time += dt
+        self.end_time += dt
 
     def sample_array(self, ts) -> np.ndarray:
         """(len(ts), 6) poses."""

@@ -210,3 +210,16 @@ def test_stop_brings_foot_down_and_trunk_back():
     assert end.trunk[2, 3] == pytest.approx(0.42, abs=1e-9)
     assert plan.sample(t).trunk[2, 3] < 0.41
     assert min(s.flying_foot[2, 3] for s in stop.samples(0.005)) > -1e-6   # never below the ground
+
+
+def test_shifted_plan_is_the_same_kick_later():
+    # a kick planned while the clock ran on starts from its beginning at the first control step
+    plan = engine().plan(KickGoal(0.2, -0.09, 0.2, 1.0), LEFT, RIGHT, t0=5.0)
+    ref = engine().plan(KickGoal(0.2, -0.09, 0.2, 1.0), LEFT, RIGHT, t0=5.0)
+    plan.shift(1.25)
+    assert plan.start_time == pytest.approx(6.25) and plan.t_contact == pytest.approx(ref.t_contact + 1.25)
+    for t in np.linspace(ref.start_time, ref.end_time, 37):
+        a, b = plan.sample(t + 1.25), ref.sample(t)
+        assert a.phase == b.phase
+        assert np.allclose(a.trunk, b.trunk) and np.allclose(a.flying_foot, b.flying_foot)
+        assert np.allclose(plan.com_bias_at(t + 1.25), ref.com_bias_at(t))
