@@ -1,0 +1,56 @@
+"""The control step as the kick node and the simulation runs drive it, with a stand-in kinematics."""
+import math
+
+import numpy as np
+import pytest
+
+from dynamic_kick.controller import KickController, Sensors
+from dynamic_kick.engine import KickGoal
+from dynamic_kick.geometry import pose_matrix
+from dynamic_kick.robot_config import load_robot_yaml
+
+ROBOT = load_robot_yaml()
+HALF = ROBOT.foot_distance / 2
+
+
+class StandingKinematics:
+    """Soles where the standing robot has them, the CoM just above base_link."""
+
+    def soles_in_base(self, joints):
+        return pose_matrix([0, HALF, -0.42, 0, 0, 0]), pose_matrix([0, -HALF, -0.42, 0, 0, 0])
+
+    def com_in_support(self, support, joints):
+        return np.array([0.0, -HALF if support == "left" else HALF, 0.45])
+
+
+def tilted(angle):
+    """IMU orientation (x, y, z, w) leaning by `angle` about x."""
+    return (math.sin(angle / 2), 0.0, 0.0, math.cos(angle / 2))
+
+
+def started(t0=0.0):
+    c = KickController(ROBOT, StandingKinematics())
+    c.start(KickGoal(0.2, -0.09, 0.0, 1.0), Sensors(t=t0, joints={}))
+    return c
+
+
+def test_upright_robot_keeps_kicking():
+    c = started()
+    cmd = c.step(Sensors(t=0.5, joints={}, imu_orientation=tilted(math.radians(5))))
+    assert not cmd.fell and not cmd.done and c.active
+
+
+def test_a_fallen_robot_gives_the_kick_up():
+    c = started()
+    c.step(Sensors(t=0.5, joints={}, imu_orientation=tilted(0.0)))
+    cmd = c.step(Sensors(t=0.6, joints={}, imu_orientation=tilted(math.radians(50))))
+    assert cmd.fell and cmd.done
+    assert not c.active and c.step(Sensors(t=0.7, joints={})) is None
+
+
+def test_kick_starts_at_the_first_step_however_late():
+    # planned at t=0, first run at t=2: it starts from its beginning (the trunk shift), not mid-windup
+    c = started(0.0)
+    cmd = c.step(Sensors(t=2.0, joints={}))
+    assert cmd.phase == "trunk_to_support"
+    assert c.plan.start_time == pytest.approx(2.0)
