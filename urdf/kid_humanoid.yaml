@@ -69,6 +69,8 @@ kick:
   kick_height: 0.058
   contact_radius: 0.07
   contact_margin: 0.04
+  joint_limit_margin: 0.05
+  fall_tilt: 0.6
   stabilizer: closed_loop
   stabilizing_point_x: 0.0
   stabilizing_point_y: 0.0

@@ -41,6 +41,15 @@ class Command:
     stabilizer_target: np.ndarray
     stabilizer_mode: str
     done: bool
+    fell: bool = False           # the torso tilted past fall_tilt: the kick was given up
+
+
+def _tilt_of(q):
+    """Angle (rad) between the IMU's z axis and the vertical; 0 without an IMU reading."""
+    if q is None:
+        return 0.0
+    x, y = q[0], q[1]
+    return math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
 
 
 def roll_pitch_of_quaternion(x, y, z, w):
@@ -137,6 +146,12 @@ class KickController:
                       flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,
                       done=sample.done)
+        tilt = _tilt_of(s.imu_orientation)
+        if tilt > self.engine.params.fall_tilt:
+            # nothing the kick can still do: give it up and say so (the behaviour gets up)
+            cmd.fell, cmd.done = True, True
+            self.plan = self.next_plan = None
+            return cmd
         if sample.done:
             self.plan = None
         return cmd
