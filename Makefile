@@ -52,7 +52,7 @@ demo: build
 	@$(ENV) && python3 scripts/kick_demo
 
 benchmark: build
-	@$(ENV) && python3 scripts/kick_benchmark
+	@$(ENV) && python3 scripts/kick_benchmark --ros 12 --json $(BUILD)/benchmark/kick_benchmark.json
 
 clean:
 	rm -rf $(BUILD)
