@@ -42,7 +42,7 @@ class Kinematics:
         """Centre of mass in the support sole's frame (x, y, z)."""
         com, _mass = self.ik.centre_of_mass(joints)
         sole = np.asarray(self.ik.forward(support, self.leg_angles(support, joints)))
-        return (inverse(sole) @ np.array([com[0], com[1], com[2], 1.0]))[:3]
+        return sole[:3, :3].T @ (np.asarray(com) - sole[:3, 3])
 
     def total_mass(self) -> float:
         return self.ik.centre_of_mass({})[1]

@@ -177,16 +177,18 @@ class Stabilizer:
         # point; the feedback terms move the trunk at once, on top (the CoP and the lean react to
         # what the model cannot see: pushes, mass it does not know, the ground)
         self.com_offset += p.com_gain * (planned_com - m.com[:2])
-        self.com_offset = np.minimum(np.maximum(self.com_offset, -p.max_com_offset), p.max_com_offset)
+        limit = p.max_com_offset
+        self.com_offset = np.array([min(max(float(v), -limit), limit) for v in self.com_offset])
         self.correction = correction
         self.target = planned_com + correction
         out = planned_trunk.copy()
         out[:2, 3] = planned_xy + fade * (self.com_offset + correction)
-        if p.imu_ankle_gain and np.any(lean):
+        if p.imu_ankle_gain and (lean[0] or lean[1]):
             # ankle strategy: a robot tipping over an edge of its support foot has that foot tilted by
             # its lean; turning the trunk (in the foot's frame) with the lean flattens the foot again,
             # and the sole's lifted edge pushes the robot back
-            roll, pitch = fade * p.imu_ankle_gain * np.clip(lean, -0.3, 0.3)
+            k = fade * p.imu_ankle_gain
+            roll, pitch = (k * min(max(float(a), -0.3), 0.3) for a in lean)
             out[:3, :3] = _rotation(roll, pitch) @ planned_trunk[:3, :3]
         return out
 
