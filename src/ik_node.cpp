@@ -123,28 +123,46 @@ class IkNode {
     pub_.publish(goal_);
   }
 
+  // A pose as the 12 numbers of its 3x4 [R | p] matrix, row by row (CheckTrajectory's flat format).
+  static bool fromRows(const std::vector<double>& v, size_t i, Eigen::Isometry3d& T) {
+    const double* r = v.data() + 12 * i;
+    for (int k = 0; k < 12; ++k)
+      if (!std::isfinite(r[k])) return false;
+    T.setIdentity();
+    T.linear() << r[0], r[1], r[2], r[4], r[5], r[6], r[8], r[9], r[10];
+    T.translation() << r[3], r[7], r[11];
+    return std::abs(T.linear().determinant() - 1.0) < 1e-3;
+  }
+
   bool onCheck(CheckTrajectory::Request& req, CheckTrajectory::Response& res) {
     ik_->resetWarmStart(*check_state_);
     res.reachable = true;
     res.first_unreachable = -1;
     res.reason.clear();
-    const ros::Time t0 = req.samples.empty() ? ros::Time() : req.samples[0].header.stamp;
-    for (size_t i = 0; i < req.samples.size(); ++i) {
-      const LegPoses& s = req.samples[i];
+    const size_t n = req.support_frames.size();
+    if (req.trunk.size() != 12 * n || req.flying_foot.size() != 12 * n ||
+        (!req.times.empty() && req.times.size() != n)) {
+      res.reachable = false;
+      res.reason = "malformed request: " + std::to_string(n) + " support frames but " +
+                   std::to_string(req.trunk.size()) + " trunk and " + std::to_string(req.flying_foot.size()) +
+                   " flying-foot numbers (12 per sample)";
+      return true;
+    }
+    for (size_t i = 0; i < n; ++i) {
       std::string problem;
       Side support;
       Eigen::Isometry3d trunk, flying;
-      if (!supportOf(s.header.frame_id, support))
-        problem = "frame_id '" + s.header.frame_id + "' is neither support sole (" + ik_->config().left_sole +
+      if (!supportOf(req.support_frames[i], support))
+        problem = "frame '" + req.support_frames[i] + "' is neither support sole (" + ik_->config().left_sole +
                   ", " + ik_->config().right_sole + ")";
-      else if (!toIsometry(s.trunk, trunk) || !toIsometry(s.flying_foot, flying))
-        problem = "zero or non-finite pose";
+      else if (!fromRows(req.trunk, i, trunk) || !fromRows(req.flying_foot, i, flying))
+        problem = "non-finite numbers or not a rotation";
       else if (!ik_->solve(support, trunk, flying, check_result_, *check_state_))
         problem = check_result_.reason;
       if (problem.empty()) continue;
       char where[96];
-      if (!s.header.stamp.isZero() && !t0.isZero())
-        std::snprintf(where, sizeof(where), "sample %zu (t≈%.3f s)", i, (s.header.stamp - t0).toSec());
+      if (!req.times.empty())
+        std::snprintf(where, sizeof(where), "sample %zu (t≈%.3f s)", i, req.times[i]);
       else
         std::snprintf(where, sizeof(where), "sample %zu", i);
       res.reachable = false;

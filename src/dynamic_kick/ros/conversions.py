@@ -26,3 +26,15 @@ def point_msg(xyz) -> Point:
 
 
 __all__ = ["pose_msg", "pose_matrix_of", "point_msg", "rpy_matrix"]
+
+
+def check_request(samples, sole_of):
+    """A CheckTrajectory request for planned samples (the flat format: 12 numbers per pose).
+    sole_of: side -> the sole's frame name."""
+    from ..srv import CheckTrajectoryRequest
+    t0 = samples[0].t if samples else 0.0
+    return CheckTrajectoryRequest(
+        support_frames=[sole_of[s.support] for s in samples],
+        times=[s.t - t0 for s in samples],
+        trunk=np.array([s.trunk[:3] for s in samples]).ravel().tolist(),
+        flying_foot=np.array([s.flying_foot[:3] for s in samples]).ravel().tolist())
