@@ -87,6 +87,7 @@ class Worker:
         else:
             kick = self.controller(t)
         push = t["push"]
+        sim_start = sim.time       # the simulation's clock runs on across resets
         o = run_kick(sim, kick, goal, ball_offset=t["ball_offset"], push=push)
         d = o.as_dict()
         d["task"] = t
@@ -96,7 +97,7 @@ class Worker:
                               ball_offset=t["ball_offset"], push=push)
             d["wrongly_rejected"] = bool(second.success)
         d["wall_time"] = time.perf_counter() - started
-        d["sim_time"] = sim.time
+        d["sim_time"] = sim.time - sim_start
         return d
 
 
