@@ -155,25 +155,9 @@ PYBIND11_MODULE(_leg_ik, m) {
           py::arg("joint_positions"),
           "((x, y, z) in base_link, total mass) over the whole URDF; missing joints stand at 0.")
       .def(
-          "check_trajectory",
-          [](PyLegIK& s, const std::vector<std::tuple<std::string, py::object, py::object>>& samples) {
-            s.ik->resetWarmStart(*s.check_state);
-            for (size_t i = 0; i < samples.size(); ++i) {
-              const auto& [sup, trunk, flying] = samples[i];
-              const Side sd = side(sup);
-              const auto T = toIsometry(trunk, "trunk_in_support"), F = toIsometry(flying, "flying_in_support");
-              if (!s.ik->solve(sd, T, F, s.result, *s.check_state))
-                return py::make_tuple(false, static_cast<int>(i), "sample " + std::to_string(i) + ": " + s.result.reason);
-            }
-            return py::make_tuple(true, -1, std::string());
-          },
-          py::arg("samples"),
-          "Samples [(support, trunk4x4, flying4x4), ...] solved with their own warm start (the live one is "
-          "untouched) -> (reachable, first_failure_index or -1, reason).")
-      .def(
           "solve_trajectory",
           [](PyLegIK& s, const std::vector<std::tuple<std::string, py::object, py::object>>& samples) {
-            // the check's own warm start, like check_trajectory; all 12 angles of every sample
+            // the check's own warm start (the live one is untouched); all 12 angles of every sample
             s.ik->resetWarmStart(*s.check_state);
             py::array_t<double> angles({static_cast<py::ssize_t>(samples.size()), py::ssize_t{12}});
             auto a = angles.mutable_unchecked<2>();
@@ -191,8 +175,9 @@ PYBIND11_MODULE(_leg_ik, m) {
             return py::make_tuple(true, -1, std::string(), angles);
           },
           py::arg("samples"),
-          "Like check_trajectory, also returning the joints: (reachable, first_failure_index or -1, reason, "
-          "angles[N][12] left then right, hip to ankle).")
+          "Samples [(support, trunk4x4, flying4x4), ...] solved with their own warm start (the live one is "
+          "untouched) -> (reachable, first_failure_index or -1, reason, angles[N][12] left then right, "
+          "hip to ankle).")
       .def(
           "joint_limits",
           [](const PyLegIK& s, const std::string& name) {

@@ -11,6 +11,7 @@ from typing import Dict, Optional
 import numpy as np
 
 from .engine import GoalRejected, KickEngine, KickGoal, KickParams, KickPlan, stop_plan
+from .geometry import inverse, tilt_of_quaternion
 from .pressure import centre_of_pressure
 from .robot_config import RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
@@ -44,14 +45,6 @@ class Command:
     fell: bool = False           # the torso tilted past fall_tilt: the kick was given up
 
 
-def _tilt_of(q):
-    """Angle (rad) between the IMU's z axis and the vertical; 0 without an IMU reading."""
-    if q is None:
-        return 0.0
-    x, y = q[0], q[1]
-    return math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
-
-
 def roll_pitch_of_quaternion(x, y, z, w):
     roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
     pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
@@ -68,6 +61,7 @@ class KickController:
                                  com_model=getattr(kinematics, "com_for_poses", None),
                                  servos=kinematics if hasattr(kinematics, "trajectory_angles") else None)
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
+        self.cleats = robot.cleat_positions()
         self.plan: Optional[KickPlan] = None
         self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
         self.starting = False                        # begin() was called, no step since
@@ -83,7 +77,7 @@ class KickController:
         # CoM relative to base_link, in the soles' axes (they are parallel when standing): the plan
         # puts the CoM over the stabilizing point, the stabilizer corrects what this estimate misses
         bias = (self.kinematics.com_in_support("left", sensors.joints)[:2]
-                - np.linalg.inv(left)[:2, 3])
+                - inverse(left)[:2, 3])
         return self.engine.plan(goal, left, right, t0=sensors.t, com_bias=bias)
 
     def begin(self, plan: KickPlan):
@@ -132,7 +126,7 @@ class KickController:
         com = self.kinematics.com_in_support(support, s.joints)
         cop = None
         if s.pressure is not None:
-            cop = centre_of_pressure(s.pressure[support], self.robot.cleat_positions())
+            cop = centre_of_pressure(s.pressure[support], self.cleats)
         rpy = rates = None
         if s.imu_orientation is not None:
             rpy = np.array(roll_pitch_of_quaternion(*s.imu_orientation))
@@ -146,8 +140,7 @@ class KickController:
                       flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,
                       done=sample.done)
-        tilt = _tilt_of(s.imu_orientation)
-        if tilt > self.engine.params.fall_tilt:
+        if s.imu_orientation is not None and tilt_of_quaternion(*s.imu_orientation) > self.engine.params.fall_tilt:
             # nothing the kick can still do: give it up and say so (the behaviour gets up)
             cmd.fell, cmd.done = True, True
             self.plan = self.next_plan = None

@@ -11,7 +11,7 @@ import numpy as np
 
 from .foot_selection import contact_offsets, contact_point_in_foot, foot_yaw, select_kicking_foot
 from .geometry import (distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, pose_matrices,
-                       pose_matrix, rectangle_corners, rectangles_overlap, wrap_angle)
+                       pose_matrix, wrap_angle)
 from .robot_config import RobotConfig, other_side
 from .spline import PoseSpline
 
@@ -621,10 +621,11 @@ class KickEngine:
 
     def ball_reach(self, sole_z):
         """How far from its centre, horizontally, the ball reaches at the height of a foot plate
-        whose sole is sole_z above the ground (the ball is round: less far near the ground)."""
+        whose sole is sole_z above the ground (the ball is round: less far near the ground).
+        sole_z may be an array."""
         R = self.params.ball_radius
-        h = min(sole_z + self.robot.sole_height, R)
-        return math.sqrt(max(R * R - (R - h) ** 2, 0.0))
+        h = np.minimum(np.asarray(sole_z) + self.robot.sole_height, R)
+        return np.sqrt(np.maximum(R * R - (R - h) ** 2, 0.0))
 
     def ball_collision(self, plan: KickPlan, samples):
         """First sample before the kick at which the lifted flying foot touches the ball, or None
@@ -644,10 +645,7 @@ class KickEngine:
         gap = np.hypot(np.maximum(np.abs(local_x) - r.sole_length / 2, 0.0),
                        np.maximum(np.abs(local_y) - r.sole_width / 2, 0.0))
         z = T[:, 2, 3]
-        R = self.params.ball_radius
-        h = np.minimum(z + r.sole_height, R)
-        reach = np.sqrt(np.maximum(R * R - (R - h) ** 2, 0.0))   # the round ball at the plate's height
-        hit = (z > 0.002) & (gap < reach)
+        hit = (z > 0.002) & (gap < self.ball_reach(z))
         return before[int(np.argmax(hit))] if hit.any() else None
 
     def check(self, plan: KickPlan):

@@ -54,6 +54,11 @@ def inverse(T):
     return Ti
 
 
+def tilt_of_quaternion(x, y, z, w):
+    """Angle (rad) between the rotated z axis and the vertical."""
+    return math.acos(max(-1.0, min(1.0, 1.0 - 2.0 * (x * x + y * y))))
+
+
 def yaw_of_quaternion(x, y, z, w):
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 

@@ -53,14 +53,17 @@ class Kinematics:
                                                 np.ascontiguousarray(flying))
         if not ok:
             raise IKError(reason)
-        names = self.robot.legs["left"].joints + self.robot.legs["right"].joints
-        return dict(zip(names, list(left) + list(right)))
+        return dict(zip(self.joint_names, list(left) + list(right)))
+
+    def _solve_trajectory(self, samples: Sequence):
+        """(ok, first failing index, reason, (N, 12) angles) with the planning solver's own warm start."""
+        return self._planning_ik.solve_trajectory(
+            [(s.support, np.ascontiguousarray(s.trunk), np.ascontiguousarray(s.flying_foot))
+             for s in samples])
 
     def trajectory_angles(self, samples: Sequence):
         """(N, 12) leg angles (joint_names order) of planned samples, or None if one is out of reach."""
-        ok, _index, _reason, angles = self._planning_ik.solve_trajectory(
-            [(s.support, np.ascontiguousarray(s.trunk), np.ascontiguousarray(s.flying_foot))
-             for s in samples])
+        ok, _index, _reason, angles = self._solve_trajectory(samples)
         return np.asarray(angles) if ok else None
 
     def flying_in_support(self, support: str, angles) -> np.ndarray:
@@ -77,15 +80,12 @@ class Kinematics:
                                                            np.ascontiguousarray(flying))
         if not ok:
             return None
-        names = self.robot.legs["left"].joints + self.robot.legs["right"].joints
-        com, _mass = self._planning_ik.centre_of_mass(dict(zip(names, list(left) + list(right))))
+        com, _mass = self._planning_ik.centre_of_mass(dict(zip(self.joint_names, list(left) + list(right))))
         return (trunk @ np.array([com[0], com[1], com[2], 1.0]))[:3]
 
     def check(self, samples: Sequence) -> tuple:
         """(ok, reason) for a planned trajectory, solved with its own warm start."""
-        ok, index, reason = self.ik.check_trajectory(
-            [(s.support, np.ascontiguousarray(s.trunk), np.ascontiguousarray(s.flying_foot))
-             for s in samples])
+        ok, index, reason, _angles = self._solve_trajectory(samples)
         if ok:
             return True, ""
         s = samples[index]
