@@ -143,19 +143,15 @@ class Stabilizer:
             return planned_trunk
 
         correction = np.zeros(2)
-        closed = p.stabilizer == "closed_loop" and m.single_support
+        # stale pressure is told in every phase (the node logs it once); the loop closes in single support
+        self.pressure_stale = p.stabilizer == "closed_loop" and (
+            m.cop is None or m.cop_stamp is None or m.t - m.cop_stamp > p.pressure_timeout)
+        closed = p.stabilizer == "closed_loop" and m.single_support and not self.pressure_stale
         if closed:
-            stale = m.cop is None or m.cop_stamp is None or m.t - m.cop_stamp > p.pressure_timeout
-            self.pressure_stale = stale
-            if stale:
-                closed = False
-            else:
-                cop = self.cop_filter.update(m.cop, dt)
-                # CoP ahead of the CoM target -> move the CoM back (static: CoP = CoM projection)
-                correction += [self.pid_x.update(planned_com[0], cop[0], dt),
-                               self.pid_y.update(planned_com[1], cop[1], dt)]
-        else:
-            self.pressure_stale = False
+            cop = self.cop_filter.update(m.cop, dt)
+            # CoP ahead of the CoM target -> move the CoM back (static: CoP = CoM projection)
+            correction += [self.pid_x.update(planned_com[0], cop[0], dt),
+                           self.pid_y.update(planned_com[1], cop[1], dt)]
         if not closed:
             self.pid_x.reset()
             self.pid_y.reset()
