@@ -41,7 +41,8 @@ build: setup
 	@mkdir -p $(WS)/src/dynamic_kick
 	@for f in $(ROOT)/* $(ROOT)/.ci; do [ "$$f" = $(BUILD) ] || ln -sfn $$f $(WS)/src/dynamic_kick/; done
 	@for l in $(WS)/src/dynamic_kick/*; do [ -e "$$l" ] || rm -f "$$l"; done
-	@cd $(WS) && catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python3 -DCMAKE_BUILD_TYPE=Release > $(BUILD)/build.log 2>&1 \
+	@# one build at a time: several shells (or helpers) may call make build at once
+	@cd $(WS) && flock $(BUILD)/.build.lock catkin_make -DPYTHON_EXECUTABLE=$(VENV)/bin/python3 -DCMAKE_BUILD_TYPE=Release > $(BUILD)/build.log 2>&1 \
 	  || { tail -n 60 $(BUILD)/build.log; echo "build failed; full log: $(BUILD)/build.log"; exit 1; }
 	@echo "built: $(WS) (log: $(BUILD)/build.log)"
 
