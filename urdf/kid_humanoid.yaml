@@ -88,3 +88,4 @@ kick:
   imu_angle_gain: 0.05
   imu_rate_gain: 0.005
   imu_ankle_gain: 0.6
+  feedback_ramp: 0.05

@@ -6,7 +6,10 @@
   its four strain gauges, low-pass filtered, derivative on the measurement, anti-windup, limited output;
 - IMU (beyond the paper): trunk pitch and roll error and their rates push the trunk against the lean.
 
-If the pressure readings go stale the closed loop falls back to open loop and says so. Plain Python.
+Every feedback source fades in and out over `feedback_ramp` seconds (bumpless switching): a change of
+mode -- single support beginning or ending, the pressure going stale or fresh again -- never makes a
+step in the command. Stale pressure drops only the CoP loop (its last output is held while it fades
+out, and it resumes from that output); the IMU keeps balancing the robot. Plain Python.
 """
 import math
 from dataclasses import dataclass, fields
@@ -34,6 +37,7 @@ class StabilizerParams:
     imu_rate_gain: float = 0.005
     imu_ankle_gain: float = 0.6      # fraction of the measured lean turned back by the support ankle
     max_com_offset: float = 0.06     # largest open-loop trunk shift relative to the plan (m)
+    feedback_ramp: float = 0.05      # s: a feedback source fades in or out over this long (bumpless)
 
     @classmethod
     def from_dict(cls, values):
@@ -71,6 +75,13 @@ class PID:
     def reset(self):
         self.integral = 0.0
         self.last_measurement = None
+
+    def resume(self, setpoint, measurement, output):
+        """Continue from `output` (the value held while the loop was out): the integral is set so that
+        the next update at this measurement gives it again, without a bump (bumpless transfer)."""
+        self.last_measurement = measurement
+        if self.ki > 0:
+            self.integral = (output - self.kp * (setpoint - measurement)) / self.ki
 
     def update(self, setpoint, measurement, dt):
         error = setpoint - measurement
@@ -126,6 +137,19 @@ class Stabilizer:
         self.pressure_stale = False
         self.target = np.zeros(2)
         self.correction = np.zeros(2)
+        # bumpless switching: each feedback source's weight (0..1) and the CoP loop's held output
+        self.cop_weight = 0.0
+        self.imu_weight = 0.0
+        self.cop_output = np.zeros(2)
+        self.cop_running = False     # the CoP PID ran at the last step (else its output is held)
+
+    def _ramp(self, weight, active, dt):
+        """The weight moved toward 1 (source active) or 0 at 1/feedback_ramp per second."""
+        ramp = self.params.feedback_ramp
+        if ramp <= 0:
+            return 1.0 if active else 0.0
+        step = dt / ramp
+        return min(1.0, weight + step) if active else max(0.0, weight - step)
 
     def update(self, planned_trunk: np.ndarray, m: StabilizerInput, fade: float = 1.0,
                com_bias=(0.0, 0.0)) -> np.ndarray:
@@ -133,7 +157,7 @@ class Stabilizer:
         (1 -> 0) hands the trunk back to the plan as the kick ends, so the robot ends in its default
         pose."""
         p = self.params
-        dt = 0.0 if self.last_t is None else m.t - self.last_t
+        dt = 0.0 if self.last_t is None else max(m.t - self.last_t, 0.0)
         self.last_t = m.t
         planned_xy = planned_trunk[:2, 3]
         planned_com = planned_xy + np.asarray(com_bias, float)   # where the plan expects the CoM
@@ -142,32 +166,56 @@ class Stabilizer:
             self.mode_in_use = "none"
             return planned_trunk
 
-        correction = np.zeros(2)
+        closed_mode = p.stabilizer == "closed_loop"
         # stale pressure is told in every phase (the node logs it once); the loop closes in single support
-        self.pressure_stale = p.stabilizer == "closed_loop" and (
+        self.pressure_stale = closed_mode and (
             m.cop is None or m.cop_stamp is None or m.t - m.cop_stamp > p.pressure_timeout)
-        closed = p.stabilizer == "closed_loop" and m.single_support and not self.pressure_stale
-        if closed:
-            cop = self.cop_filter.update(m.cop, dt)
+        cop_active = closed_mode and m.single_support and not self.pressure_stale
+        imu_active = closed_mode and m.single_support and p.use_imu and m.trunk_rpy is not None
+
+        # the CoP PID: runs while its pressure is fresh; while it is out its last output is held (and
+        # faded out), and it resumes from that output
+        if cop_active:
+            cop = np.asarray(m.cop, float)
+            if not self.cop_running:
+                self.cop_filter.value = cop.copy()
+                self.pid_x.resume(planned_com[0], cop[0], self.cop_output[0])
+                self.pid_y.resume(planned_com[1], cop[1], self.cop_output[1])
+            cop = self.cop_filter.update(cop, dt)
             # CoP ahead of the CoM target -> move the CoM back (static: CoP = CoM projection)
-            correction += [self.pid_x.update(planned_com[0], cop[0], dt),
-                           self.pid_y.update(planned_com[1], cop[1], dt)]
-        if not closed:
+            self.cop_output = np.array([self.pid_x.update(planned_com[0], cop[0], dt),
+                                        self.pid_y.update(planned_com[1], cop[1], dt)])
+        self.cop_running = cop_active
+        self.cop_weight = self._ramp(self.cop_weight, cop_active, dt)
+        if self.cop_weight == 0.0 and not cop_active:
+            self.cop_output = np.zeros(2)       # faded out completely: the next kick starts afresh
             self.pid_x.reset()
             self.pid_y.reset()
-            self.cop_filter.reset()
+        correction = self.cop_weight * self.cop_output
+
+        # the IMU: trunk shift against the lean and its rate, and the ankle strategy; it needs no
+        # pressure, so a dead or stale foot sensor does not switch it off
+        self.imu_weight = self._ramp(self.imu_weight, imu_active, dt)
         lean = np.zeros(2)
-        if closed and p.use_imu and m.trunk_rpy is not None:
+        if self.imu_weight > 0.0 and m.trunk_rpy is not None:
             planned_roll, planned_pitch = _roll_pitch(planned_trunk)
             pitch_err = m.trunk_rpy[1] - planned_pitch
             roll_err = m.trunk_rpy[0] - planned_roll
-            lean = np.array([roll_err, pitch_err])
+            lean = self.imu_weight * np.array([roll_err, pitch_err])
             rates = m.trunk_rates if m.trunk_rates is not None else np.zeros(2)
             # leaning forward (pitch > 0) moves the trunk back; leaning right (roll > 0) moves it left
-            correction += [-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
-                           p.imu_angle_gain * roll_err + p.imu_rate_gain * rates[0]]
-        self.mode_in_use = "closed_loop" if closed else (
-            "open_loop (pressure stale)" if self.pressure_stale else "open_loop")
+            correction += self.imu_weight * np.array([-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
+                                                      p.imu_angle_gain * roll_err + p.imu_rate_gain * rates[0]])
+        if not closed_mode:
+            self.mode_in_use = p.stabilizer
+        elif not m.single_support:
+            self.mode_in_use = "open_loop"          # both feet down: the feedback waits for single support
+        elif cop_active:
+            self.mode_in_use = "closed_loop"
+        elif imu_active:
+            self.mode_in_use = "closed_loop (pressure stale: IMU only)"
+        else:
+            self.mode_in_use = "open_loop (pressure stale)"
 
         # open loop: integrate the CoM error slowly so the CoM (not base_link) reaches the plan's
         # point; the feedback terms move the trunk at once, on top (the CoP and the lean react to

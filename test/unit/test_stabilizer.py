@@ -419,28 +419,52 @@ def test_pressure_within_timeout_is_fresh():
     assert xy_offsets(outs)[-1, 0] < 0
 
 
-def test_fresh_pressure_returns_to_closed_loop():
+def max_step(outs):
+    """The largest change of the commanded trunk position between two control steps (m)."""
+    xy = np.array([o[:2, 3] for o in outs])
+    return float(np.max(np.linalg.norm(np.diff(xy, axis=0), axis=1))) if len(xy) > 1 else 0.0
+
+
+def test_fresh_pressure_returns_to_closed_loop_without_a_bump():
     com = PLANNED_XY + [0.01, 0.0]
     cop = PLANNED_XY + [0.03, 0.0]
     s = make("closed_loop")
     ref = make("open_loop")
+    p = StabilizerParams()
     # fresh, then stale, then fresh again
     _, o1 = run(s, 0.3, com_xy=com, cop=cop)
     run(ref, 0.3, com_xy=com)
     assert s.mode_in_use == "closed_loop" and s.pressure_stale is False
+    held = s.correction.copy()
+    assert held[0] < -2e-4                               # the CoP ahead moved the trunk back
     _, o2 = run(s, 0.3, t0=0.3, com_xy=com, cop=cop, cop_age=0.2)
     _, r2 = run(ref, 0.3, t0=0.3, com_xy=com)
     assert "stale" in s.mode_in_use and s.pressure_stale is True
-    assert np.allclose(o2[-1], r2[-1], atol=1e-15)      # the PID's stored correction is dropped
+    # the held correction fades out over feedback_ramp, then the command is the open loop's
+    assert np.allclose(o2[-1], r2[-1], atol=1e-15)
+    # no step at the switch: the trunk moves at most the fade's share of the held correction per step
+    # (plus the open loop's own integration of the 1 cm CoM error)
+    fade_step = np.linalg.norm(held) * DT / p.feedback_ramp
+    open_loop_step = p.com_gain * 0.01
+    assert max_step([o1[-1]] + list(o2)) <= fade_step + open_loop_step + 1e-7
     _, o3 = run(s, 0.5, t0=0.6, com_xy=com, cop=cop)
     _, r3 = run(ref, 0.5, t0=0.6, com_xy=com)
     assert s.mode_in_use == "closed_loop" and s.pressure_stale is False
     assert o3[-1][0, 3] < r3[-1][0, 3] - 1e-4           # the CoP ahead moves the trunk back again
-    # it restarts fresh: the first correction is the P term (plus one step of I), nothing left over
-    # from before the outage
-    p = StabilizerParams()
-    e = 0.03
-    assert o3[0][0, 3] - r3[0][0, 3] == pytest.approx(-(p.cop_x_p * e + p.cop_x_i * e * DT), rel=1e-6)
+    assert max_step([o2[-1]] + list(o3)) < 2e-4          # and it comes back without a bump
+
+
+def test_a_short_outage_holds_the_cop_correction():
+    """Pressure stale for less than feedback_ramp: the PID's output is held, and the loop resumes from
+    it (bumpless transfer), not from zero."""
+    cop = PLANNED_XY + [0.03, 0.0]
+    s = make("closed_loop")
+    _, o1 = run(s, 0.3, cop=cop)
+    held = s.correction.copy()
+    _, o2 = run(s, 0.02, t0=0.3, cop=cop, cop_age=0.2)     # 20 ms outage (< 50 ms ramp)
+    _, o3 = run(s, 0.02, t0=0.32, cop=cop)
+    assert np.linalg.norm(s.correction) > 0.5 * np.linalg.norm(held)
+    assert max_step([o1[-1]] + list(o2) + list(o3)) < 2e-4
 
 
 def test_double_support_is_open_loop_not_stale():
@@ -529,10 +553,24 @@ def test_open_loop_ignores_the_imu():
     assert np.allclose(with_imu[:3, :3], np.eye(3))
 
 
-def test_stale_pressure_also_drops_the_imu():
-    # documented: stale pressure -> open loop, and the IMU acts in closed loop only
-    _, out = imu_run(rpy=(0.1, 0.1), cop_age=0.2)
-    assert np.allclose(out, planned_trunk(), atol=1e-15)
+def test_stale_pressure_keeps_the_imu():
+    # stale pressure drops the CoP loop only: the IMU still balances the robot
+    s, out = imu_run(rpy=(0.0, 0.1), cop_age=0.2)
+    assert s.pressure_stale is True and s.mode_in_use == "closed_loop (pressure stale: IMU only)"
+    off = out[:2, 3] - PLANNED_XY
+    assert off[0] == pytest.approx(-StabilizerParams().imu_angle_gain * 0.1, rel=1e-9)
+    assert not np.allclose(out[:3, :3], np.eye(3))        # the ankle strategy too
+
+
+def test_single_support_fades_the_feedback_in():
+    """The feedback starts when the flying foot lifts: over feedback_ramp, not in one step."""
+    p = StabilizerParams()
+    s = make("closed_loop")
+    run(s, 0.1, cop=PLANNED_XY, rpy=(0.0, 0.1), single_support=False)
+    _, outs = run(s, 0.2, t0=0.1, cop=PLANNED_XY, rpy=(0.0, 0.1))
+    full = p.imu_angle_gain * 0.1
+    assert max_step(outs) <= full * DT / p.feedback_ramp + 1e-9
+    assert outs[-1][0, 3] - PLANNED_XY[0] == pytest.approx(-full, rel=1e-6)
 
 
 # ============================================================================ open loop
