@@ -14,6 +14,11 @@ find_package(orocos_kdl REQUIRED)
 find_package(Eigen3 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
 find_package(pybind11 REQUIRED)
+# FCL 0.7 (the legs' self-collision). Its config sets FCL_INCLUDE_DIRS / FCL_LIBRARIES (the target
+# fcl); catkin_package(DEPENDS fcl) looks for the lower-case names.
+find_package(fcl REQUIRED)
+set(fcl_INCLUDE_DIRS ${FCL_INCLUDE_DIRS})
+set(fcl_LIBRARIES ${FCL_LIBRARIES})
 
 catkin_python_setup()
 
@@ -30,13 +35,13 @@ catkin_package(
   LIBRARIES dynamic_kick_ik
   CATKIN_DEPENDS roscpp rospy message_runtime std_msgs geometry_msgs sensor_msgs trajectory_msgs
     visualization_msgs nav_msgs actionlib_msgs dynamic_reconfigure kdl_parser
-  DEPENDS orocos_kdl)
+  DEPENDS orocos_kdl fcl)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 # ---- Inverse kinematics: one library, a roscpp node and a Python binding around it ----
-add_library(dynamic_kick_ik src/leg_ik.cpp)
-target_link_libraries(dynamic_kick_ik ${catkin_LIBRARIES} ${orocos_kdl_LIBRARIES})
+add_library(dynamic_kick_ik src/leg_ik.cpp src/self_collision.cpp src/trajectory_check.cpp)
+target_link_libraries(dynamic_kick_ik ${catkin_LIBRARIES} ${orocos_kdl_LIBRARIES} ${fcl_LIBRARIES})
 set_target_properties(dynamic_kick_ik PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(ik_node src/ik_node.cpp)
@@ -74,6 +79,10 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_leg_ik test/gtest/test_leg_ik.cpp)
   target_link_libraries(test_leg_ik dynamic_kick_ik ${catkin_LIBRARIES})
   target_compile_definitions(test_leg_ik PRIVATE
+    DYNAMIC_KICK_URDF="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.urdf")
+  catkin_add_gtest(test_self_collision test/gtest/test_self_collision.cpp)
+  target_link_libraries(test_self_collision dynamic_kick_ik ${catkin_LIBRARIES})
+  target_compile_definitions(test_self_collision PRIVATE
     DYNAMIC_KICK_URDF="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.urdf")
   file(GLOB ROSTESTS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
   foreach(t ${ROSTESTS})

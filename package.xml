@@ -34,6 +34,7 @@
   <depend>orocos_kdl</depend>
   <depend>kdl_parser</depend>
   <depend>urdfdom</depend>
+  <depend>fcl</depend>
   <depend>tf2_ros</depend>
   <depend>tf2_geometry_msgs</depend>
 

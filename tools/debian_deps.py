@@ -30,6 +30,7 @@ DEBIAN = {
     "orocos_kdl": ["liborocos-kdl-dev"],
     "kdl_parser": ["libkdl-parser-dev"],
     "urdfdom": ["liburdfdom-dev"],
+    "fcl": ["libfcl-dev"],
     "urdfdom_tools": ["liburdfdom-tools"],
     "tf2_ros": ["libtf2-ros-dev", "python3-tf2-ros"],
     "tf2_geometry_msgs": ["python3-tf2-geometry-msgs"],

@@ -1,0 +1,77 @@
+// One pass over a planned trajectory: IK (reach, joint limits) and the legs' self-collision per sample.
+// See include/dynamic_kick/trajectory_check.h.
+#include "dynamic_kick/trajectory_check.h"
+
+#include <cstdio>
+
+namespace dynamic_kick {
+
+const char* failureName(TrajectoryFailure failure) {
+  switch (failure) {
+    case TrajectoryFailure::IK: return "ik";
+    case TrajectoryFailure::Collision: return "collision";
+    default: return "";
+  }
+}
+
+LegTrajectoryChecker::LegTrajectoryChecker(const std::string& urdf_xml, const LegIKConfig& config,
+                                           const LegSelfCollision::Options& collision_options)
+    : ik_(std::make_unique<LegIK>(urdf_xml, config)),
+      collision_(std::make_unique<LegSelfCollision>(urdf_xml, config, collision_options)) {}
+
+LegTrajectoryChecker::~LegTrajectoryChecker() = default;
+
+std::shared_ptr<LegTrajectoryChecker::State> LegTrajectoryChecker::makeState() const {
+  return std::make_shared<State>(*this);
+}
+
+namespace {
+
+std::string where(const std::vector<TrajectorySample>& samples, size_t i) {
+  char buf[64];
+  if (std::isfinite(samples[i].t)) std::snprintf(buf, sizeof(buf), "sample %zu (t≈%.3f s): ", i, samples[i].t);
+  else std::snprintf(buf, sizeof(buf), "sample %zu: ", i);
+  return buf;
+}
+
+std::string collisionReason(const LegDistance& d, double min_leg_distance) {
+  char buf[256];
+  if (d.distance < 0)
+    std::snprintf(buf, sizeof(buf), "the legs would intersect by %.3f m (%s and %s; min_leg_distance %.3f m)",
+                  -d.distance, d.left_link.c_str(), d.right_link.c_str(), min_leg_distance);
+  else
+    std::snprintf(buf, sizeof(buf), "the legs would come within %.3f m of each other (%s and %s; min_leg_distance %.3f m)",
+                  d.distance, d.left_link.c_str(), d.right_link.c_str(), min_leg_distance);
+  return buf;
+}
+
+}  // namespace
+
+void LegTrajectoryChecker::check(const std::vector<TrajectorySample>& samples, double min_leg_distance,
+                                 TrajectoryVerdict& out, State& state) const {
+  ik_->resetWarmStart(*state.ik);
+  out = TrajectoryVerdict();
+  out.angles.reserve(samples.size());
+  LegDistance closest;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const TrajectorySample& s = samples[i];
+    if (!ik_->solve(s.support, s.trunk, s.flying, state.result, *state.ik)) {
+      out.failure = TrajectoryFailure::IK;
+      out.reason = where(samples, i) + state.result.reason;
+    } else {
+      LegAngles q;
+      std::copy(state.result.left.begin(), state.result.left.end(), q.begin());
+      std::copy(state.result.right.begin(), state.result.right.end(), q.begin() + LegIK::kLegJoints);
+      out.angles.push_back(q);
+      if (min_leg_distance < 0 || !collision_->closerThan(q, min_leg_distance, closest, *state.collision)) continue;
+      out.failure = TrajectoryFailure::Collision;
+      out.collision = closest;
+      out.reason = where(samples, i) + collisionReason(closest, min_leg_distance);
+    }
+    out.ok = false;
+    out.first_bad = static_cast<int>(i);
+    return;
+  }
+}
+
+}  // namespace dynamic_kick
