@@ -39,13 +39,3 @@ def contact_point_in_foot(kick_yaw: float, sole_length: float, sole_width: float
     # kicking to the left (yaw > 0) pushes with the foot's left edge, to the right with its right edge
     return (along, math.copysign(sole_width / 2.0, kick_yaw))
 
-
-def contact_offsets(kick_yaw: float, kicking_foot: str, sole_length: float, sole_width: float):
-    """Candidate `along` offsets, best first: the edge's middle, then towards the edge's end that moves
-    the foot away from the support foot, then towards the other end (a foot that would reach too far
-    out)."""
-    if abs(kick_yaw) <= FRONT_KICK_LIMIT:
-        away = sole_width / 2.0 * (-1.0 if kicking_foot == "left" else 1.0)
-        return [0.0, 0.5 * away, 0.85 * away, -0.5 * away, -0.85 * away]
-    e = 0.6 * sole_length / 2.0
-    return [0.0, -e, e]

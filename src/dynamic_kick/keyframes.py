@@ -1,0 +1,269 @@
+"""The keyframes of a kick, phase by phase: one table says what each of the seven phases moves where and
+what times it; KickKeyframes turns a candidate (candidates.py) into the splines of a KickPlan.
+
+Every pose is a 6-vector (x, y, z, roll, pitch, yaw) in the support sole's frame."""
+import math
+from dataclasses import dataclass
+from typing import Callable, Dict, Optional
+
+import numpy as np
+
+from .candidates import Candidate, windup_waypoints
+from .foot_selection import contact_point_in_foot, foot_yaw
+from .geometry import distance_to_rectangle, pose_matrix, wrap_angle
+from .kick_plan import PHASES, KickPlan, dedupe
+from .spline import PoseSpline
+
+
+@dataclass(frozen=True)
+class Phase:
+    name: str
+    foot: str      # the flying foot's target at the phase's end (FOOT_TARGETS below)
+    trunk: str     # "balanced": the CoM over the stabilizing point with the foot at its target;
+                   # "hold": where it was; "standing": back between the feet
+    timing: str    # "trunk_speed" / "foot_speed": rest to rest over the distance at that peak speed,
+                   # no shorter than the servos need; "kick_speed": the goal's foot speed at contact
+
+
+# The seven phases (Sect. 3.1 of the paper), in order. The windup is defined here and by the
+# candidate's path (candidates.windup_waypoints); the kick by Eq. (2) and the contact (KickGeometry).
+PHASE_TABLE = (
+    Phase("trunk_to_support", foot="start", trunk="balanced", timing="trunk_speed"),  # then settle_time
+    Phase("raise_foot", foot="raised", trunk="balanced", timing="foot_speed"),
+    Phase("windup", foot="kick_ready", trunk="balanced", timing="foot_speed"),     # via the path
+    Phase("kick", foot="follow_through", trunk="hold", timing="kick_speed"),       # through the ball
+    Phase("move_back", foot="raised_home", trunk="balanced", timing="foot_speed"),
+    Phase("lower_foot", foot="home", trunk="balanced", timing="foot_speed"),
+    Phase("trunk_back", foot="home", trunk="standing", timing="trunk_speed"),
+)
+FOOT_TARGETS = {
+    "start": "where the flying foot is when the phase starts (on the ground)",
+    "raised": "lifted to foot_rise, moved back along its axis until it keeps ball_clearance from the ball",
+    "kick_ready": "Eq. (2): the contact point windup behind the ball, at kick_height, turned by the 45 "
+                  "degree rule; through the candidate path's waypoints",
+    "follow_through": "accelerate along the kick direction, constant speed contact_margin either side "
+                      "of the contact, stop follow_through beyond it",
+    "raised_home": "foot_rise above its place in the stance",
+    "home": "its place in the stance (foot_distance beside the support foot)",
+}
+assert tuple(p.name for p in PHASE_TABLE) == PHASES
+
+
+def rest_time(distance, speed, minimum):
+    """Duration of a rest-to-rest quintic whose peak speed (1.875 d / T) is `speed`."""
+    return max(minimum, 1.875 * distance / max(speed, 1e-6))
+
+
+def foot_distance(a, b):
+    """How far the foot travels between two poses (m; a turn of 1 rad counts as 0.1 m)."""
+    return float(np.linalg.norm(np.asarray(b[:3]) - np.asarray(a[:3])) + 0.1 * abs(b[5] - a[5]))
+
+
+def ball_reach(sole_z, ball_radius, sole_height):
+    """How far from its centre, horizontally, the ball reaches at the height of a foot plate whose sole
+    is sole_z above the ground (the ball is round: less far near the ground). sole_z may be an array."""
+    R = ball_radius
+    h = np.minimum(np.asarray(sole_z) + sole_height, R)
+    return np.sqrt(np.maximum(R * R - (R - h) ** 2, 0.0))
+
+
+@dataclass
+class KickGeometry:
+    """The goal seen from the support sole for one candidate: ball, direction, the contact."""
+    ball: np.ndarray             # ball centre (x, y)
+    direction: np.ndarray        # unit kick direction
+    sole_yaw: float              # the flying sole's yaw through the kick (45 degree rule)
+    contact_offset: np.ndarray   # the contact point relative to the sole's origin, rotated
+    ready_point: np.ndarray      # Eq. (2)
+    contact_point: np.ndarray    # where the foot's edge meets the ball
+    foot_velocity: float
+
+    @classmethod
+    def of(cls, goal, candidate: Candidate, footprint, robot, params):
+        fp_yaw = math.atan2(footprint[1, 0], footprint[0, 0])
+        ball = (footprint @ np.array([goal.ball_x, goal.ball_y, 0.0, 1.0]))[:2]
+        yaw = fp_yaw + goal.kick_yaw
+        d = np.array([math.cos(yaw), math.sin(yaw)])
+        sole_yaw = fp_yaw + foot_yaw(goal.kick_yaw)
+        k = contact_point_in_foot(goal.kick_yaw, robot.sole_length, robot.sole_width, candidate.along)
+        R = np.array([[math.cos(sole_yaw), -math.sin(sole_yaw)], [math.sin(sole_yaw), math.cos(sole_yaw)]])
+        return cls(ball=ball, direction=d, sole_yaw=sole_yaw, contact_offset=R @ np.array(k),
+                   ready_point=ball - candidate.windup * d, contact_point=ball - params.contact_radius * d,
+                   foot_velocity=goal.kick_speed / params.kick_speed_gain)
+
+    def foot_at(self, surface_point, z):
+        """The sole's pose that puts the contact point at surface_point, the sole at height z."""
+        o = surface_point - self.contact_offset
+        return np.array([o[0], o[1], z, 0.0, 0.0, self.sole_yaw])
+
+
+def balanced_trunk(com_model, params, support, trunk, foot, fallback_bias):
+    """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing point with
+    the flying foot at `foot`, and the CoM's offset from base_link there. com_model(support, trunk4x4,
+    foot4x4) -> CoM in the support frame or None; without a model the bias stays fallback_bias."""
+    p = params
+    target = np.array([p.stabilizing_point_x, p.stabilizing_point_y])
+    trunk = np.array(trunk, float)
+    bias = np.asarray(fallback_bias, float)
+    trunk[:2] = target - bias
+    if com_model is None:
+        return trunk, bias
+    foot_m = pose_matrix(foot)
+    for _ in range(4):   # the CoM moves nearly rigidly with the trunk: converges in 2-3 steps
+        com = com_model(support, pose_matrix(trunk), foot_m)
+        if com is None:
+            break
+        bias = np.asarray(com[:2], float) - trunk[:2]
+        error = target - np.asarray(com[:2], float)
+        trunk[:2] += error
+        if np.linalg.norm(error) < 5e-4:
+            break
+    return trunk, bias
+
+
+class KickKeyframes:
+    """Keyframes of one candidate from a start state, phase by phase (PHASE_TABLE).
+
+    balance(foot_pose) -> (trunk pose, CoM bias) with the CoM balanced over the support foot;
+    servo_time(start, end) -> the shortest time (s) the servos need between two (trunk, foot) poses;
+    slow: {phase: factor} stretches those phases (a plan whose joints outran their servos)."""
+
+    def __init__(self, goal, candidate: Candidate, geometry: KickGeometry, footprint, robot, params,
+                 balance: Callable, servo_time: Callable, slow: Optional[Dict[str, float]] = None):
+        self.goal, self.candidate, self.g, self.footprint = goal, candidate, geometry, footprint
+        self.robot, self.params = robot, params
+        self.balance, self.servo_time, self.slow = balance, servo_time, slow or {}
+        side_sign = 1.0 if candidate.kicking == "left" else -1.0
+        self.home = np.array([0.0, side_sign * params.foot_distance, 0.0, 0.0, 0.0, 0.0])
+        self.raised_home = self.home + [0, 0, params.foot_rise, 0, 0, 0]
+        self.phases, self.foot, self.trunk, self.bias = [], [], [], []
+        self.t = 0.0
+        self.t_contact = None
+
+    def build(self, t0, trunk_frames, foot_frames, first_phase, com_bias, bias_now=None) -> KickPlan:
+        """The plan from t0: the given start keyframes, then the phases from first_phase on.
+        com_bias: the CoM's offset from base_link when standing; bias_now: at t0 (default: the same)."""
+        p = self.params
+        self.t = t0
+        self.foot, self.trunk = list(foot_frames), list(trunk_frames)
+        self.bias = [(t0, np.asarray(com_bias if bias_now is None else bias_now, float))]
+        self.com_bias = np.asarray(com_bias, float)
+        self.start_yaw = foot_frames[-1][1][5]
+        self.standing_trunk = np.array([0.0, self.home[1] / 2, trunk_frames[0][1][2] if first_phase == 0
+                                        else p.trunk_height, 0.0, 0.0, 0.0])
+        steps = {"trunk_to_support": self._trunk_to_support, "raise_foot": self._raise_foot,
+                 "windup": self._windup, "kick": self._kick, "move_back": self._move_back,
+                 "lower_foot": self._lower_foot, "trunk_back": self._trunk_back}
+        for phase in PHASE_TABLE[first_phase:]:
+            steps[phase.name](phase)
+        g = self.g
+        return KickPlan(goal=self.goal, support=self.candidate.support, kicking_foot=self.candidate.kicking,
+                        trunk=PoseSpline(dedupe(self.trunk)), foot=PoseSpline(dedupe(self.foot)),
+                        phases=self.phases, t_contact=self.t_contact, ball=g.ball, direction=g.direction,
+                        kick_ready_point=g.ready_point, foot_velocity=g.foot_velocity,
+                        footprint=self.footprint, com_bias_frames=dedupe(self.bias))
+
+    # ---- one method per phase of PHASE_TABLE
+    def _trunk_to_support(self, phase):
+        foot = np.asarray(self.foot[-1][1])
+        pose, bias = self.balance(foot)
+        T = self._time(phase, (self.trunk[-1][1], foot), (pose, foot))
+        self._trunk_at(pose, bias, self.t + T, self.t + T + self.params.settle_time)
+        self._end(phase, T + self.params.settle_time)
+        self.foot.append((self.t, foot))
+
+    def _raise_foot(self, phase):
+        here = np.asarray(self.foot[-1][1], float)
+        raised = here.copy()
+        raised[2] = self.params.foot_rise
+        raised[:2] = self._clear_of_ball(raised)
+        self._move_foot(phase, [raised])
+
+    def _windup(self, phase):
+        ready = self.g.foot_at(self.g.ready_point, self.params.kick_height)
+        ready[5] = self.start_yaw + wrap_angle(ready[5] - self.start_yaw)
+        here = np.asarray(self.foot[-1][1], float)
+        self._move_foot(phase, windup_waypoints(self.candidate.via, here, ready, self.params))
+        self.t_ready = self.t
+
+    def _kick(self, phase):
+        p, g, v, d = self.params, self.g, self.g.foot_velocity, self.g.direction
+        s_accel = max(self.candidate.windup - p.contact_radius - p.contact_margin, 0.005)
+        T_acc = max(2 * s_accel / v, p.min_phase_time / 2)
+        T_const = 2 * p.contact_margin / v
+        T_stop = max(2 * max(p.follow_through, 0.005) / v, p.min_phase_time / 2)
+        vel = np.concatenate([v * d, [0, 0, 0, 0]])
+        t = self.t
+        self.foot.append((t + T_acc, g.foot_at(g.contact_point - p.contact_margin * d, p.kick_height), vel))
+        self.foot.append((t + T_acc + T_const, g.foot_at(g.contact_point + p.contact_margin * d,
+                                                         p.kick_height), vel))
+        end = g.foot_at(g.contact_point + (p.contact_margin + p.follow_through) * d, p.kick_height)
+        self.t_contact = t + T_acc + T_const / 2
+        self._end(phase, T_acc + T_const + T_stop)
+        self.foot.append((self.t, end))
+        # the trunk balances the leg at the kick-ready point and holds through the short kick
+        pose, bias = self.trunk[-1][1], self.bias[-1][1]
+        self._trunk_at(pose, bias, self.t)
+
+    def _move_back(self, phase):
+        self._move_foot(phase, [self.raised_home])
+
+    def _lower_foot(self, phase):
+        self._move_foot(phase, [self.home])
+
+    def _trunk_back(self, phase):
+        foot = np.asarray(self.foot[-1][1])
+        T = self._time(phase, (self.trunk[-1][1], foot), (self.standing_trunk, foot))
+        self._end(phase, T)
+        self.trunk.append((self.t, self.standing_trunk))
+        self.bias.append((self.t, self.com_bias))
+        self.foot.append((self.t, foot))
+
+    # ---- shared steps
+    def _move_foot(self, phase, waypoints):
+        """The foot through the waypoints, the trunk balanced for the last one at the phase's end (it
+        keeps its place while the foot passes the others)."""
+        pose, bias = self.balance(waypoints[-1])
+        trunk_before = self.trunk[-1][1]
+        T = 0.0
+        for target in waypoints:
+            here = np.asarray(self.foot[-1][1], float)
+            trunk_after = pose if target is waypoints[-1] else trunk_before
+            T += self._time(phase, (trunk_before, here), (trunk_after, target))
+            self.foot.append((self.t + T, target))
+        self._end(phase, T)
+        self._trunk_at(pose, bias, self.t)
+
+    def _time(self, phase, start, end):
+        """A rest-to-rest move's duration from the distance and the phase's speed, no shorter than the
+        servos need for the joints' way ((trunk, foot) poses), times the phase's `slow` factor."""
+        p = self.params
+        if phase.timing == "trunk_speed":
+            distance, speed = float(np.linalg.norm(np.asarray(end[0][:2]) - np.asarray(start[0][:2]))), p.trunk_speed
+        else:
+            distance, speed = foot_distance(start[1], end[1]), p.foot_speed
+        T = max(rest_time(distance, speed, p.min_phase_time), self.servo_time(start, end))
+        return T * self.slow.get(phase.name, 1.0)
+
+    def _trunk_at(self, pose, bias, *times):
+        for t in times:
+            self.trunk.append((t, pose))
+            self.bias.append((t, bias))
+
+    def _end(self, phase, duration):
+        self.phases.append((phase.name, self.t, self.t + duration))
+        self.t += duration
+
+    def _clear_of_ball(self, foot_pose):
+        """The foot's (x, y) moved back along its own axis until its sole keeps ball_clearance from the
+        ball (a ball just in front of the toe would be pushed by the rising foot)."""
+        r, p = self.robot, self.params
+        xy = np.array(foot_pose[:2], float)
+        back = -np.array([math.cos(foot_pose[5]), math.sin(foot_pose[5])])
+        for _ in range(20):
+            T = pose_matrix(np.concatenate([xy, foot_pose[2:]]))
+            gap = distance_to_rectangle(self.g.ball, T, r.sole_length, r.sole_width) - p.contact_radius
+            if gap >= p.ball_clearance:
+                break
+            xy = xy + back * (p.ball_clearance - gap + 1e-3)
+        return xy

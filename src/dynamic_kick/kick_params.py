@@ -1,0 +1,43 @@
+"""The kick engine's parameters (the dynamic_reconfigure `engine` group; defaults from the robot YAML's
+`kick:` section)."""
+from dataclasses import dataclass, fields
+from typing import Tuple
+
+
+@dataclass
+class KickParams:
+    foot_rise: float = 0.05
+    foot_distance: float = 0.16
+    windup_distance: float = 0.13
+    follow_through: float = 0.03
+    corridor_width: float = 0.20
+    trunk_height: float = 0.39
+    trunk_pitch: float = 0.0
+    trunk_speed: float = 0.2
+    foot_speed: float = 0.6
+    min_phase_time: float = 0.08
+    settle_time: float = 0.2
+    kick_speed_gain: float = 1.0
+    max_kick_speed: float = 1.5          # the fastest ball the robot's servos manage (simulation)
+    max_foot_speed: float = 2.0          # the leg servos' limit at the foot
+    stabilizing_point_x: float = 0.0
+    stabilizing_point_y: float = 0.0
+    kick_height: float = 0.058           # sole height while kicking: the toe's face meets the ball's equator
+    ball_radius: float = 0.07
+    contact_radius: float = 0.07         # ball centre to the foot's edge at contact, horizontally
+    contact_margin: float = 0.04         # the foot runs at constant speed this far either side of contact
+    collision_margin: float = 0.001      # clearance kept between the soles (they stand 4 mm apart)
+    ball_clearance: float = 0.01         # the lifted foot keeps this far from the ball until the kick
+    servo_speed_fraction: float = 0.9    # joints may move at most this fraction of their speed limit
+    min_contact_speed_fraction: float = 0.8  # reject kicks whose foot the servos slow more at contact
+    fall_tilt: float = 0.6               # torso tilt (rad) at which a running kick is given up as fallen
+    joint_limit_margin: float = 0.05     # planned joints keep this far from their limits (rad): room
+                                         # for the stabilizer's corrections
+    kickable_x: Tuple[float, float] = (-0.05, 0.40)
+    kickable_y: float = 0.30
+
+    @classmethod
+    def from_dict(cls, values):
+        names = {f.name for f in fields(cls)}
+        kwargs = {k: (tuple(v) if isinstance(v, list) else v) for k, v in values.items() if k in names}
+        return cls(**kwargs)
