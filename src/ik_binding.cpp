@@ -3,6 +3,12 @@
 //   from dynamic_kick._leg_ik import LegIK
 //   ik = LegIK(urdf_xml, "base_link", "l_sole", "r_sole", left_joints, right_joints)
 //   ok, left, right, reason = ik.solve("left", trunk_in_support_4x4, flying_in_support_4x4)
+//   ok, index, reason, angles, kind, collision = ik.solve_trajectory(samples, min_leg_distance=0.01)
+//   distance, left_link, right_link = ik.leg_distance(joint_map_or_12_angles)
+//
+// One LegTrajectoryChecker (leg IK + the legs' collision model) per object. The trajectory check
+// releases the GIL around its C++ work (a kick of ~175 samples takes about a millisecond); a mutex
+// keeps two threads from sharing its warm start.
 //
 // Matrices go in through the buffer protocol (or any 4x4 nested sequence) and come out as
 // numpy.array(nested list), not through pybind11/eigen.h: pybind11 2.10's numpy C-API casters crash
@@ -11,14 +17,24 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
+#include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include "dynamic_kick/leg_ik.h"
+#include "dynamic_kick/trajectory_check.h"
 
 namespace py = pybind11;
+using dynamic_kick::LegAngles;
+using dynamic_kick::LegDistance;
 using dynamic_kick::LegIK;
 using dynamic_kick::LegIKConfig;
+using dynamic_kick::LegSelfCollision;
+using dynamic_kick::LegTrajectoryChecker;
 using dynamic_kick::Side;
+using dynamic_kick::TrajectorySample;
+using dynamic_kick::TrajectoryVerdict;
 
 namespace {
 
@@ -85,40 +101,80 @@ Eigen::Isometry3d toIsometry(const py::handle& obj, const char* what) {
 
 std::vector<double> toList(const LegIK::LegJoints& q) { return std::vector<double>(q.begin(), q.end()); }
 
-// Owns the solver and a separate warm-start state for trajectory checking.
+py::tuple distanceTuple(const LegDistance& d) { return py::make_tuple(d.distance, d.left_link, d.right_link); }
+
+// Owns the solver and collision model, a separate warm-start state for trajectory checking.
 struct PyLegIK {
-  PyLegIK(const std::string& urdf, const std::string& base, const std::string& left_sole,
-          const std::string& right_sole, const std::vector<std::string>& left_joints,
-          const std::vector<std::string>& right_joints, double position_tolerance, double orientation_tolerance) {
-    LegIKConfig c;
-    c.base_link = base;
-    c.left_sole = left_sole;
-    c.right_sole = right_sole;
-    c.left_joints = left_joints;
-    c.right_joints = right_joints;
-    c.position_tolerance = position_tolerance;
-    c.orientation_tolerance = orientation_tolerance;
-    ik = std::make_unique<LegIK>(urdf, c);  // std::runtime_error -> RuntimeError
-    check_state = ik->makeState();
-  }
-  std::unique_ptr<LegIK> ik;
-  std::shared_ptr<LegIK::State> check_state;
+  PyLegIK(const std::string& urdf, const LegIKConfig& c, const LegSelfCollision::Options& o)
+      : checker(urdf, c, o), ik(&checker.ik()), check_state(checker.makeState()),
+        workspace(checker.selfCollision().makeWorkspace()) {}  // std::runtime_error -> RuntimeError
+  LegTrajectoryChecker checker;
+  LegIK* ik;  // the checker's, with the live warm start
+  std::shared_ptr<LegTrajectoryChecker::State> check_state;  // guarded by check_mutex
+  std::mutex check_mutex;
+  std::shared_ptr<LegSelfCollision::Workspace> workspace;  // leg_distance (runs with the GIL held)
   LegIK::Result result;
   LegIK::LegResult leg_result;
 };
+
+// The 12 leg angles (LegIK order) from a {joint: angle} mapping (missing joints at 0) or 12 numbers.
+LegAngles legAngles(const PyLegIK& s, const py::object& joints) {
+  LegAngles q{};
+  if (py::isinstance<py::dict>(joints)) {
+    const auto map = py::cast<std::map<std::string, double>>(joints);
+    for (int leg = 0; leg < 2; ++leg) {
+      const auto& names = s.ik->jointNames(leg ? Side::Right : Side::Left);
+      for (int i = 0; i < LegIK::kLegJoints; ++i) {
+        const auto it = map.find(names[i]);
+        if (it != map.end()) q[leg * LegIK::kLegJoints + i] = it->second;
+      }
+    }
+    return q;
+  }
+  std::vector<double> v;
+  try {
+    v = py::cast<std::vector<double>>(joints);
+  } catch (const py::cast_error&) {
+    throw py::value_error("joints must be a {joint name: angle} dict or 12 leg angles");
+  }
+  if (v.size() != q.size()) throw py::value_error("joints: 12 leg angles needed (left hip..ankle, right hip..ankle), got " +
+                                                  std::to_string(v.size()));
+  std::copy(v.begin(), v.end(), q.begin());
+  return q;
+}
 
 }  // namespace
 
 PYBIND11_MODULE(_leg_ik, m) {
   m.doc() = "Inverse kinematics of a humanoid's two 6-DoF legs (dynamic_kick::LegIK, KDL + closed-form seed).";
   py::class_<PyLegIK>(m, "LegIK")
-      .def(py::init<const std::string&, const std::string&, const std::string&, const std::string&,
-                    const std::vector<std::string>&, const std::vector<std::string>&, double, double>(),
+      .def(py::init([](const std::string& urdf, const std::string& base, const std::string& left_sole,
+                       const std::string& right_sole, const std::vector<std::string>& left_joints,
+                       const std::vector<std::string>& right_joints, double position_tolerance,
+                       double orientation_tolerance, const std::map<std::string, double>& standing_joints,
+                       double exclusion_distance) {
+             LegIKConfig c;
+             c.base_link = base;
+             c.left_sole = left_sole;
+             c.right_sole = right_sole;
+             c.left_joints = left_joints;
+             c.right_joints = right_joints;
+             c.position_tolerance = position_tolerance;
+             c.orientation_tolerance = orientation_tolerance;
+             LegSelfCollision::Options o;
+             o.standing_joints = standing_joints;
+             o.exclusion_distance = exclusion_distance;
+             py::gil_scoped_release release;  // parsing, meshes, the standing pose's distances
+             return std::make_unique<PyLegIK>(urdf, c, o);
+           }),
            py::arg("urdf_xml"), py::arg("base_link"), py::arg("left_sole"), py::arg("right_sole"),
            py::arg("left_joints"), py::arg("right_joints"), py::arg("position_tolerance") = 1e-3,
-           py::arg("orientation_tolerance") = 1e-2,
+           py::arg("orientation_tolerance") = 1e-2, py::arg("standing_joints") = std::map<std::string, double>(),
+           py::arg("exclusion_distance") = 0.01,
            "Build from the URDF XML string; raises RuntimeError on unknown frames or joint names that do "
-           "not match the chains base_link -> sole (hip to ankle).")
+           "not match the chains base_link -> sole (hip to ankle). The legs' collision model comes from the "
+           "URDF's <collision> elements; leg link pairs nearer than exclusion_distance (m) in the standing "
+           "pose (standing_joints: {joint: angle}, missing joints at 0) are not checked.")
       .def(
           "solve",
           [](PyLegIK& s, const std::string& support, const py::object& trunk, const py::object& flying) {
@@ -156,28 +212,61 @@ PYBIND11_MODULE(_leg_ik, m) {
           "((x, y, z) in base_link, total mass) over the whole URDF; missing joints stand at 0.")
       .def(
           "solve_trajectory",
-          [](PyLegIK& s, const std::vector<std::tuple<std::string, py::object, py::object>>& samples) {
-            // the check's own warm start (the live one is untouched); all 12 angles of every sample
-            s.ik->resetWarmStart(*s.check_state);
-            py::array_t<double> angles({static_cast<py::ssize_t>(samples.size()), py::ssize_t{12}});
-            auto a = angles.mutable_unchecked<2>();
+          [](PyLegIK& s, const std::vector<std::tuple<std::string, py::object, py::object>>& samples,
+             const py::object& min_leg_distance) {
+            std::vector<TrajectorySample> in(samples.size());
             for (size_t i = 0; i < samples.size(); ++i) {
               const auto& [sup, trunk, flying] = samples[i];
-              const auto T = toIsometry(trunk, "trunk_in_support"), F = toIsometry(flying, "flying_in_support");
-              if (!s.ik->solve(side(sup), T, F, s.result, *s.check_state))
-                return py::make_tuple(false, static_cast<int>(i), "sample " + std::to_string(i) + ": " + s.result.reason,
-                                      angles);
-              for (size_t j = 0; j < 6; ++j) {
-                a(i, j) = s.result.left[j];
-                a(i, j + 6) = s.result.right[j];
-              }
+              in[i].support = side(sup);
+              in[i].trunk = toIsometry(trunk, "trunk_in_support");
+              in[i].flying = toIsometry(flying, "flying_in_support");
             }
-            return py::make_tuple(true, -1, std::string(), angles);
+            const double min_distance = min_leg_distance.is_none() ? -1.0 : py::cast<double>(min_leg_distance);
+            if (!std::isfinite(min_distance)) throw py::value_error("min_leg_distance must be finite or None");
+            py::array_t<double> angles({static_cast<py::ssize_t>(samples.size()), py::ssize_t{12}});
+            double* a = angles.mutable_data();
+            TrajectoryVerdict v;
+            {
+              py::gil_scoped_release release;  // before the lock: a waiting thread must not hold the GIL
+              std::lock_guard<std::mutex> lock(s.check_mutex);
+              s.checker.check(in, min_distance, v, *s.check_state);
+              std::fill(a, a + 12 * samples.size(), std::numeric_limits<double>::quiet_NaN());
+              for (size_t i = 0; i < v.angles.size(); ++i) std::copy(v.angles[i].begin(), v.angles[i].end(), a + 12 * i);
+            }
+            const py::object collision =
+                v.failure == dynamic_kick::TrajectoryFailure::Collision ? py::object(distanceTuple(v.collision)) : py::none();
+            return py::make_tuple(v.ok, v.first_bad, v.reason, angles, dynamic_kick::failureName(v.failure), collision);
           },
-          py::arg("samples"),
-          "Samples [(support, trunk4x4, flying4x4), ...] solved with their own warm start (the live one is "
-          "untouched) -> (reachable, first_failure_index or -1, reason, angles[N][12] left then right, "
-          "hip to ankle).")
+          py::arg("samples"), py::arg("min_leg_distance") = 0.0,
+          "Samples [(support, trunk4x4, flying4x4), ...] checked in order with their own warm start (the live "
+          "one is untouched): IK and joint limits, then the legs' self-collision (the legs at least "
+          "min_leg_distance m apart; 0 rejects intersecting legs only; None: IK only). Stops at the first "
+          "failure. -> (ok, first_bad_index or -1, reason, angles (N, 12) left then right, hip to ankle, NaN "
+          "for samples not solved, kind '' / 'ik' / 'collision', (distance, left_link, right_link) for a "
+          "collision else None).")
+      .def(
+          "leg_distance",
+          [](PyLegIK& s, const py::object& joints) {
+            return distanceTuple(s.checker.selfCollision().distance(legAngles(s, joints), *s.workspace));
+          },
+          py::arg("joints"),
+          "The smallest distance between the legs (m; negative: intersecting by that depth) over the checked "
+          "link pairs, for a {joint: angle} dict (missing leg joints at 0) or 12 leg angles (left hip..ankle, "
+          "right hip..ankle) -> (distance, left_link, right_link); (inf, '', '') without pairs.")
+      .def(
+          "collision_links",
+          [](const PyLegIK& s, const std::string& name) { return s.checker.selfCollision().links(side(name)); },
+          py::arg("side"), "The leg's links with collision geometry (the subtree below its first joint).")
+      .def(
+          "excluded_pairs",
+          [](const PyLegIK& s) {
+            py::list out;
+            for (const auto& e : s.checker.selfCollision().excludedPairs())
+              out.append(py::make_tuple(e.left_link, e.right_link, e.reason));
+            return out;
+          },
+          "[(left_link, right_link, reason)]: pairs not checked (adjacent, or nearer than exclusion_distance "
+          "in the standing pose).")
       .def(
           "joint_limits",
           [](const PyLegIK& s, const std::string& name) {

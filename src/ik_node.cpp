@@ -2,7 +2,9 @@
 //
 // Parameters: robot_description (URDF), /robot_config/frames/base_link,
 // /robot_config/legs/{left,right}/{sole,joints}, optional /robot_config/standing/joints (the answer
-// before the first good solution), optional ~position_tolerance (m), ~orientation_tolerance (rad).
+// before the first good solution, and the standing pose of the legs' collision model), optional
+// ~position_tolerance (m), ~orientation_tolerance (rad), ~exclusion_distance (m, leg link pairs nearer
+// than this when standing are not checked for self-collision; default 0.01).
 //
 // kick/leg_poses (dynamic_kick/LegPoses): header.frame_id is the support sole (l_sole / r_sole). Each
 // message is answered on joint_goals (trajectory_msgs/JointTrajectory: the 12 leg joints, one point,
@@ -10,7 +12,9 @@
 // solution is published with the new stamp. An empty frame_id means "kick done": an empty
 // JointTrajectory (no names, no points) is published and the warm start is reset.
 //
-// check_trajectory (dynamic_kick/CheckTrajectory): every sample solved with its own warm start.
+// check_trajectory (dynamic_kick/CheckTrajectory): every sample solved with its own warm start, then
+// the legs' self-collision of the solved joints (request.min_leg_distance); the library's
+// LegTrajectoryChecker::check, the same as the Python binding's solve_trajectory.
 #include <ros/ros.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
@@ -21,6 +25,7 @@
 #include "dynamic_kick/CheckTrajectory.h"
 #include "dynamic_kick/LegPoses.h"
 #include "dynamic_kick/leg_ik.h"
+#include "dynamic_kick/trajectory_check.h"
 
 namespace dynamic_kick {
 namespace {
@@ -58,12 +63,15 @@ class IkNode {
     c.right_joints = requireParam<std::vector<std::string>>(nh_, "/robot_config/legs/right/joints");
     pnh_.param("position_tolerance", c.position_tolerance, c.position_tolerance);
     pnh_.param("orientation_tolerance", c.orientation_tolerance, c.orientation_tolerance);
-    ik_ = std::make_unique<LegIK>(urdf, c);
-    check_state_ = ik_->makeState();
-
-    // The answer before the first good solution: the standing pose of the robot config (else 0).
-    std::map<std::string, double> standing;
-    nh_.getParam("/robot_config/standing/joints", standing);
+    // The standing pose (else 0): the answer before the first good solution, and the pose in which
+    // touching leg parts are excluded from the self-collision check.
+    LegSelfCollision::Options collision;
+    nh_.getParam("/robot_config/standing/joints", collision.standing_joints);
+    pnh_.param("exclusion_distance", collision.exclusion_distance, collision.exclusion_distance);
+    checker_ = std::make_unique<LegTrajectoryChecker>(urdf, c, collision);
+    ik_ = &checker_->ik();
+    check_state_ = checker_->makeState();
+    const auto& standing = collision.standing_joints;
     for (int i = 0; i < LegIK::kLegJoints; ++i) {
       const auto l = standing.find(c.left_joints[i]), r = standing.find(c.right_joints[i]);
       last_good_.left[i] = l != standing.end() ? l->second : 0.0;
@@ -82,6 +90,11 @@ class IkNode {
     ROS_INFO("ik_node: legs %s -> %s / %s, closed-form seed: left %s, right %s", c.base_link.c_str(),
              c.left_sole.c_str(), c.right_sole.c_str(), ik_->hasClosedForm(Side::Left) ? "yes" : "no",
              ik_->hasClosedForm(Side::Right) ? "yes" : "no");
+    const LegSelfCollision& sc = checker_->selfCollision();
+    ROS_INFO("ik_node: self-collision: %zu + %zu leg links with collision geometry, %d pairs checked, %zu excluded",
+             sc.links(Side::Left).size(), sc.links(Side::Right).size(), sc.checkedPairs(), sc.excludedPairs().size());
+    for (const auto& e : sc.excludedPairs())
+      ROS_INFO("ik_node: not checked: %s - %s (%s)", e.left_link.c_str(), e.right_link.c_str(), e.reason.c_str());
   }
 
  private:
@@ -135,48 +148,52 @@ class IkNode {
   }
 
   bool onCheck(CheckTrajectory::Request& req, CheckTrajectory::Response& res) {
-    ik_->resetWarmStart(*check_state_);
     res.reachable = true;
     res.first_unreachable = -1;
+    res.failure.clear();
     res.reason.clear();
     const size_t n = req.support_frames.size();
     if (req.trunk.size() != 12 * n || req.flying_foot.size() != 12 * n ||
         (!req.times.empty() && req.times.size() != n)) {
       res.reachable = false;
+      res.failure = "request";
       res.reason = "malformed request: " + std::to_string(n) + " support frames but " +
                    std::to_string(req.trunk.size()) + " trunk and " + std::to_string(req.flying_foot.size()) +
                    " flying-foot numbers (12 per sample)";
       return true;
     }
+    samples_.resize(n);
     for (size_t i = 0; i < n; ++i) {
+      TrajectorySample& s = samples_[i];
+      s.t = req.times.empty() ? NAN : req.times[i];
       std::string problem;
-      Side support;
-      Eigen::Isometry3d trunk, flying;
-      if (!supportOf(req.support_frames[i], support))
+      if (!supportOf(req.support_frames[i], s.support))
         problem = "frame '" + req.support_frames[i] + "' is neither support sole (" + ik_->config().left_sole +
                   ", " + ik_->config().right_sole + ")";
-      else if (!fromRows(req.trunk, i, trunk) || !fromRows(req.flying_foot, i, flying))
+      else if (!fromRows(req.trunk, i, s.trunk) || !fromRows(req.flying_foot, i, s.flying))
         problem = "non-finite numbers or not a rotation";
-      else if (!ik_->solve(support, trunk, flying, check_result_, *check_state_))
-        problem = check_result_.reason;
       if (problem.empty()) continue;
-      char where[96];
-      if (!req.times.empty())
-        std::snprintf(where, sizeof(where), "sample %zu (t≈%.3f s)", i, req.times[i]);
-      else
-        std::snprintf(where, sizeof(where), "sample %zu", i);
       res.reachable = false;
       res.first_unreachable = static_cast<int>(i);
-      res.reason = std::string(where) + ": " + problem;
-      break;
+      res.failure = "request";
+      res.reason = "malformed request at sample " + std::to_string(i) + ": " + problem;
+      return true;
     }
+    checker_->check(samples_, req.min_leg_distance, verdict_, *check_state_);
+    res.reachable = verdict_.ok;
+    res.first_unreachable = verdict_.first_bad;
+    res.failure = failureName(verdict_.failure);
+    res.reason = verdict_.reason;
     return true;
   }
 
   ros::NodeHandle nh_, pnh_;
-  std::unique_ptr<LegIK> ik_;
-  std::shared_ptr<LegIK::State> check_state_;
-  LegIK::Result result_, check_result_, last_good_;
+  std::unique_ptr<LegTrajectoryChecker> checker_;
+  LegIK* ik_ = nullptr;  // the checker's, with the live warm start of the running kick
+  std::shared_ptr<LegTrajectoryChecker::State> check_state_;
+  std::vector<TrajectorySample> samples_;
+  TrajectoryVerdict verdict_;
+  LegIK::Result result_, last_good_;
   trajectory_msgs::JointTrajectory goal_, done_;
   ros::Publisher pub_;
   ros::Subscriber sub_;

@@ -1,7 +1,9 @@
 """The robot's kinematics in Python, through the binding of the C++ IK library (one solver, not two):
-sole poses from joint angles, the centre of mass from the URDF's masses, leg IK and trajectory checks."""
+sole poses from joint angles, the centre of mass from the URDF's masses, leg IK and trajectory checks
+(reach, joint limits and the legs' self-collision from the URDF's collision geometry)."""
 import xml.etree.ElementTree as ET
-from typing import Dict, Sequence
+from dataclasses import dataclass
+from typing import Dict, Optional, Sequence, Tuple
 
 import numpy as np
 
@@ -13,13 +15,30 @@ class IKError(RuntimeError):
     pass
 
 
+@dataclass
+class TrajectoryCheck:
+    """The verdict on planned samples: IK, joint limits and the legs' self-collision in one pass."""
+    ok: bool
+    index: int                   # the first failing sample, -1 when ok
+    kind: str                    # "" when ok, "ik" (out of reach or joint limits) or "collision"
+    reason: str                  # names the phase, the time and, for a collision, the two links
+    angles: Optional[np.ndarray]  # (N, 12) leg angles (joint_names order) when ok, else None
+    links: Tuple[str, ...] = ()  # (left link, right link) of a collision
+    distance: Optional[float] = None  # m between those links (negative: intersecting)
+
+
 class Kinematics:
+    # m: how far apart the legs must stay in check() and validate(); leg parts nearer than this in the
+    # standing pose are never checked against each other (the collision model's exclusion distance)
+    min_leg_distance = 0.01
+
     def __init__(self, robot: RobotConfig, urdf_xml: str):
         from ._leg_ik import LegIK  # built by catkin into the devel space's dynamic_kick package
         self.robot = robot
         def solver():
             return LegIK(urdf_xml, robot.base_link, robot.legs["left"].sole, robot.legs["right"].sole,
-                         robot.legs["left"].joints, robot.legs["right"].joints)
+                         robot.legs["left"].joints, robot.legs["right"].joints,
+                         standing_joints=robot.standing_joints, exclusion_distance=self.min_leg_distance)
         self.ik = solver()
         self.joint_names = robot.legs["left"].joints + robot.legs["right"].joints
         limits = {j.get("name"): float(j.find("limit").get("velocity", "inf"))
@@ -55,15 +74,17 @@ class Kinematics:
             raise IKError(reason)
         return dict(zip(self.joint_names, list(left) + list(right)))
 
-    def _solve_trajectory(self, samples: Sequence):
-        """(ok, first failing index, reason, (N, 12) angles) with the planning solver's own warm start."""
+    def _solve_trajectory(self, samples: Sequence, min_leg_distance: Optional[float]):
+        """The binding's (ok, index, reason, angles, kind, collision) with the planning solver's own warm
+        start; min_leg_distance None: IK only."""
         return self._planning_ik.solve_trajectory(
             [(s.support, np.ascontiguousarray(s.trunk), np.ascontiguousarray(s.flying_foot))
-             for s in samples])
+             for s in samples], min_leg_distance)
 
     def trajectory_angles(self, samples: Sequence):
-        """(N, 12) leg angles (joint_names order) of planned samples, or None if one is out of reach."""
-        ok, _index, _reason, angles = self._solve_trajectory(samples)
+        """(N, 12) leg angles (joint_names order) of planned samples, or None if one is out of reach
+        (IK and joint limits only, no self-collision)."""
+        ok, _index, _reason, angles, _kind, _collision = self._solve_trajectory(samples, None)
         return np.asarray(angles) if ok else None
 
     def flying_in_support(self, support: str, angles) -> np.ndarray:
@@ -83,11 +104,27 @@ class Kinematics:
         com, _mass = self._planning_ik.centre_of_mass(dict(zip(self.joint_names, list(left) + list(right))))
         return (trunk @ np.array([com[0], com[1], com[2], 1.0]))[:3]
 
-    def check(self, samples: Sequence) -> tuple:
-        """(ok, reason) for a planned trajectory, solved with its own warm start."""
-        ok, index, reason, _angles = self._solve_trajectory(samples)
+    def validate(self, samples: Sequence) -> TrajectoryCheck:
+        """Planned samples checked in one pass with their own warm start: IK, joint limits, then the legs
+        at least min_leg_distance apart. Stops at the first failing sample."""
+        ok, index, reason, angles, kind, collision = self._solve_trajectory(samples, self.min_leg_distance)
         if ok:
-            return True, ""
+            return TrajectoryCheck(True, -1, "", "", np.asarray(angles))
         s = samples[index]
-        return False, "the legs cannot reach the planned pose in phase %s (t=%.2f s): %s" % (
-            s.phase, s.t - samples[0].t, reason)
+        when = "in phase %s (t=%.2f s)" % (s.phase, s.t - samples[0].t)
+        if kind == "collision":
+            distance, left_link, right_link = collision
+            return TrajectoryCheck(False, index, kind, "the legs would collide %s: %s" % (when, reason), None,
+                                   (left_link, right_link), distance)
+        return TrajectoryCheck(False, index, kind,
+                               "the legs cannot reach the planned pose %s: %s" % (when, reason), None)
+
+    def check(self, samples: Sequence) -> tuple:
+        """(ok, reason) for a planned trajectory: validate() without the angles."""
+        verdict = self.validate(samples)
+        return verdict.ok, verdict.reason
+
+    def leg_distance(self, joints) -> tuple:
+        """(distance m, left link, right link): the legs' closest pair for a {joint: angle} dict or 12
+        leg angles (joint_names order); negative when they intersect."""
+        return self._planning_ik.leg_distance(joints)

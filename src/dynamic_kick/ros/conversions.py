@@ -28,13 +28,15 @@ def point_msg(xyz) -> Point:
 __all__ = ["pose_msg", "pose_matrix_of", "point_msg", "rpy_matrix"]
 
 
-def check_request(samples, sole_of):
+def check_request(samples, sole_of, min_leg_distance=0.01):
     """A CheckTrajectory request for planned samples (the flat format: 12 numbers per pose).
-    sole_of: side -> the sole's frame name."""
+    sole_of: side -> the sole's frame name; min_leg_distance (m): how far apart the legs must stay
+    (Kinematics.min_leg_distance's default; negative: IK only)."""
     from ..srv import CheckTrajectoryRequest
     t0 = samples[0].t if samples else 0.0
     return CheckTrajectoryRequest(
         support_frames=[sole_of[s.support] for s in samples],
         times=[s.t - t0 for s in samples],
         trunk=np.array([s.trunk[:3] for s in samples]).ravel().tolist(),
-        flying_foot=np.array([s.flying_foot[:3] for s in samples]).ravel().tolist())
+        flying_foot=np.array([s.flying_foot[:3] for s in samples]).ravel().tolist(),
+        min_leg_distance=float(min_leg_distance))
