@@ -3,7 +3,7 @@
        URDF and YAML as parameters, robot_state_publisher for tf. -->
   <arg name="gui" default="false"/>
   <arg name="lockstep" default="true"/>
-  <arg name="lockstep_timeout" default="1.0"/>
+  <arg name="lockstep_timeout" default="3.0" doc="wall seconds without an answer before the sim runs freely (longer than the slowest plan)"/>
   <arg name="real_time_factor" default="1.0"/>
   <arg name="imu_noise" default="true"/>
   <arg name="ground_friction" default="1.0"/>

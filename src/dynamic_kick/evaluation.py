@@ -8,7 +8,9 @@ A task is a plain dict, so it crosses process boundaries and lands in the JSON a
   push: (s after start, (fx, fy, fz) N, duration s) or None; ball_offset: (dx, dy) m;
   verify_rejection: for a goal the dynamic kick rejects as unreachable, search harder (more windups,
   both feet) and kick any plan found, to tell a right rejection from a miss;
-  params: engine and stabilizer parameters that differ from the robot YAML's (tuning).
+  params: engine and stabilizer parameters that differ from the robot YAML's (tuning);
+  seed: the sensor noise's seed for this kick (None: the worker's stream goes on), so a rerun (in-process
+  or over ROS) is the same run.
 """
 import math
 import multiprocessing
@@ -32,7 +34,7 @@ from .stabilizer import StabilizerParams
 
 def task(kick="dynamic", goal=(0.2, -0.09, 0.0, 1.0), **kw):
     t = dict(kick=kick, goal=tuple(goal), stabilizer=None, friction=1.0, torso_offset=None, push=None,
-             ball_offset=(0.0, 0.0), verify_rejection=False, params={})
+             ball_offset=(0.0, 0.0), verify_rejection=False, params={}, seed=None)
     t.update(kw)
     return t
 
@@ -88,13 +90,13 @@ class Worker:
             kick = self.controller(t)
         push = t["push"]
         sim_start = sim.time       # the simulation's clock runs on across resets
-        o = run_kick(sim, kick, goal, ball_offset=t["ball_offset"], push=push)
+        o = run_kick(sim, kick, goal, ball_offset=t["ball_offset"], push=push, seed=t.get("seed"))
         d = o.as_dict()
         d["task"] = t
         d["wrongly_rejected"] = None
         if o.status == "unreachable" and t["verify_rejection"]:
             second = run_kick(sim, self.controller(t, ExhaustiveEngine), goal,
-                              ball_offset=t["ball_offset"], push=push)
+                              ball_offset=t["ball_offset"], push=push, seed=t.get("seed"))
             d["wrongly_rejected"] = bool(second.success)
         d["wall_time"] = time.perf_counter() - started
         d["sim_time"] = sim.time - sim_start
@@ -175,6 +177,8 @@ def summarize(results):
         "wrong_rejections": sum(bool(r["wrongly_rejected"]) for r in verified),
         "rejections_verified": len(verified),
         "ik_failures": sum(r["ik_failures"] for r in kicked),
+        "leg_contacts": sum(r.get("leg_contacts", 0) for r in kicked),
+        "kicks_with_leg_contact": sum(bool(r.get("leg_contacts", 0)) for r in kicked),
     }
 
 

@@ -7,6 +7,9 @@ Plain Python + pybullet + numpy (no ROS imports); scripts/sim_node wraps it for 
 - Foot pressure: normal forces of the contacts between each cleat link and the ground, in newtons.
 - IMU: orientation, angular velocity and proper acceleration (with gravity: +9.81 on z upright) of the
   imu link, with seeded gaussian noise.
+- Self-collision always on: every pair of the robot's links collides except parent/child pairs and
+  pairs already in contact in the standing pose (computed from the URDF at load, like the IK library's
+  rule); `leg_contacts()` lists the contacts between the two legs at this tick.
 - Deterministic: each reset() rebuilds the pybullet world, so the same command sequence after a reset
   gives the same trajectory; the noise comes from a seeded RNG; nothing depends on wall-clock time.
 """
@@ -127,7 +130,7 @@ class KidSim:
     def __init__(self, urdf_path=DEFAULT_URDF, robot=None, gui=False, time_step=1.0 / 500,
                  ground_friction=1.0, imu_noise=True, seed=0, torso_mass_offset=None,
                  position_gain=POSITION_GAIN, velocity_gain=VELOCITY_GAIN, solver_iterations=20,
-                 self_collision=False, torso_link="torso"):
+                 torso_link="torso"):
         self.robot_config = robot if robot is not None else load_robot_yaml()
         self.time_step = float(time_step)
         self.ground_friction = float(ground_friction)
@@ -136,7 +139,6 @@ class KidSim:
         self.position_gain = float(position_gain)
         self.velocity_gain = float(velocity_gain)
         self.solver_iterations = int(solver_iterations)
-        self.self_collision = bool(self_collision)
         self.torso_link = torso_link
         self._tmp_urdf = prepare_urdf(urdf_path, torso_link, torso_mass_offset)
         self._urdf_path = self._tmp_urdf
@@ -167,9 +169,8 @@ class KidSim:
         self.ground = p.createMultiBody(0, col, vis)
         p.changeDynamics(self.ground, -1, lateralFriction=self.ground_friction, restitution=0.0)
         # Robot.
-        flags = pybullet.URDF_USE_INERTIA_FROM_FILE
-        if self.self_collision:
-            flags |= pybullet.URDF_USE_SELF_COLLISION | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_ALL_PARENTS
+        flags = (pybullet.URDF_USE_INERTIA_FROM_FILE | pybullet.URDF_USE_SELF_COLLISION
+                 | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT)
         self.body = p.loadURDF(self._urdf_path, [0, 0, 1], flags=flags)
         p.changeDynamics(self.body, -1, mass=ROOT_MASS, localInertiaDiagonal=[1e-7] * 3,
                          linearDamping=0.0, angularDamping=0.0)
@@ -214,6 +215,35 @@ class KidSim:
         self._sole_idx = {side: self.link_index[cfg.legs[side].sole] for side in ("left", "right")}
         self._cleat_xy = np.array(cfg.cleat_positions())
         self._link_name = {v: k for k, v in self.link_index.items()}
+        parent = {i: p.getJointInfo(self.body, i)[16] for i in range(p.getNumJoints(self.body))}
+        self._leg_links = {side: self._subtree(parent, self._name_to_idx[cfg.legs[side].joints[0]])
+                           for side in ("left", "right")}
+        for i in range(p.getNumJoints(self.body)):
+            # point contacts of small cleats have no torsional friction: without anchors the standing
+            # robot slowly spins in place
+            p.changeDynamics(self.body, i, frictionAnchor=1)
+
+    @staticmethod
+    def _subtree(parent, root):
+        links, grew = {root}, True
+        while grew:
+            grew = False
+            for child, par in parent.items():
+                if par in links and child not in links:
+                    links.add(child)
+                    grew = True
+        return links
+
+    def _exclude_standing_contacts(self):
+        """Pairs of links in contact in the standing pose collide by construction (a hip bracket inside
+        its thigh): they are excluded, as the IK library's self-collision check excludes them."""
+        p = self._p
+        self.excluded_pairs = []
+        for a, b in sorted({(min(c[3], c[4]), max(c[3], c[4]))
+                            for c in p.getClosestPoints(self.body, self.body, 0.0)}):
+            if a != b:
+                p.setCollisionFilterPair(self.body, self.body, a, b, 0)
+                self.excluded_pairs.append((self._link_name.get(a, str(a)), self._link_name.get(b, str(b))))
 
     def close(self):
         if self._cid is not None and self._cid >= 0:
@@ -241,7 +271,12 @@ class KidSim:
         if self._resets > 0:
             self._build_world()
         self._resets += 1
-        self._rng = np.random.default_rng([self.seed if seed is None else int(seed), self._resets])
+        # an explicit seed makes this run's noise that seed's alone (two runs, in-process and over
+        # ROS, can be compared); else the stream goes on from the constructor's seed
+        self._rng = np.random.default_rng([self.seed, self._resets] if seed is None else [int(seed)])
+        self._noise_step = -1
+        if self.imu_noise:
+            self._imu_noise_of_tick()
         p = self._p
         x, y, yaw = (float(v) for v in robot_pose)
         q = quat_from_yaw(yaw)
@@ -261,6 +296,7 @@ class KidSim:
         p.resetBasePositionAndOrientation(self.body, base.tolist(), q)
         self._applied = {}
         self._apply_goals()
+        self._exclude_standing_contacts()
         # Ball.
         c, s = math.cos(yaw), math.sin(yaw)
         bx, by = float(ball_position[0]), float(ball_position[1])
@@ -347,6 +383,8 @@ class KidSim:
                 self._push = None
         p.stepSimulation()
         self._steps += 1
+        if self.imu_noise:
+            self._imu_noise_of_tick()    # every tick, read or not: the noise is a function of the tick
         st = p.getLinkState(self.body, self._imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
         v = np.array(st[6])
         self._imu_acc = (v - self._imu_vel) / self.time_step
@@ -391,15 +429,27 @@ class KidSim:
         gyro = R.T @ np.array(st[7])
         acc = R.T @ (self._imu_acc + np.array([0.0, 0.0, GRAVITY]))
         if self.imu_noise:
-            gyro = gyro + self._rng.normal(0.0, GYRO_NOISE, 3)
-            acc = acc + self._rng.normal(0.0, ACCEL_NOISE, 3)
-            rv = self._rng.normal(0.0, ORIENTATION_NOISE, 3)
+            noise = self._imu_noise_of_tick()
+            gyro = gyro + noise[0:3]
+            acc = acc + noise[3:6]
+            rv = noise[6:9]
             ang = float(np.linalg.norm(rv))
             if ang > 0:
                 ax = rv / ang
                 dq = (*(ax * math.sin(ang / 2)), math.cos(ang / 2))
                 q = self._p.multiplyTransforms([0, 0, 0], q, [0, 0, 0], dq)[1]
         return tuple(q), tuple(gyro.tolist()), tuple(acc.tolist())
+
+    def _imu_noise_of_tick(self):
+        """This tick's IMU noise (gyro, accelerometer, orientation: 9 numbers), drawn once per tick, so
+        the run does not depend on how often the readings are asked for (a ROS node publishes every
+        tick, an in-process run reads only while it kicks)."""
+        if self._noise_step != self._steps:
+            self._noise = np.concatenate([self._rng.normal(0.0, GYRO_NOISE, 3),
+                                          self._rng.normal(0.0, ACCEL_NOISE, 3),
+                                          self._rng.normal(0.0, ORIENTATION_NOISE, 3)])
+            self._noise_step = self._steps
+        return self._noise
 
     def ball_state(self):
         """(position xyz, velocity xyz) of the ball in the world."""
@@ -433,6 +483,18 @@ class KidSim:
         _, q = self._p.getBasePositionAndOrientation(self.body)
         R = quat_to_matrix(q)
         return 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), math.atan2(R[1, 0], R[0, 0])
+
+    def leg_contacts(self):
+        """The contacts between the two legs at this tick, as (left link, right link) name pairs."""
+        left, right = self._leg_links["left"], self._leg_links["right"]
+        out = set()
+        for c in self._p.getContactPoints(self.body, self.body):
+            a, b = c[3], c[4]
+            if a in right and b in left:
+                a, b = b, a
+            if a in left and b in right:
+                out.add((self._link_name[a], self._link_name[b]))
+        return sorted(out)
 
     def ball_contacts(self):
         """Names of the robot links touching the ball now."""

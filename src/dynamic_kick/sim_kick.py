@@ -10,6 +10,7 @@ import numpy as np
 from .controller import KickController, Sensors
 from .engine import GoalRejected, GoalUnreachable, KickGoal
 from .geometry import wrap_angle
+from .kick_session import UNREACHABLE, KickSession
 from .kinematics import IKError
 
 UPRIGHT_LIMIT = math.radians(20.0)   # torso tilt that counts as still standing
@@ -30,6 +31,8 @@ class KickOutcome:
     max_tilt: float = 0.0            # largest torso tilt until the run ended (deg)
     fell: bool = False
     ik_failures: int = 0
+    leg_contacts: int = 0            # simulation ticks in which the two legs touched
+    leg_contact_links: List[str] = field(default_factory=list)   # "l_foot/r_foot": which links touched
     frames: List[str] = field(default_factory=list)
 
     @property
@@ -56,42 +59,78 @@ def stand(sim, seconds):
         sim.step()
 
 
+class HoldingIK:
+    """The IK stage as the IK node runs it: the support leg and the flying leg from the command; when
+    a pose cannot be solved, the last good joint goals again (the servos hold)."""
+
+    def __init__(self, kinematics):
+        self.kinematics = kinematics
+        self.failures = 0
+
+    def start(self):
+        """A new kick: the warm start is forgotten (the IK node resets it while no kick runs)."""
+        self.failures = 0
+        self.kinematics.ik.reset_warm_start()
+
+    def joint_goals(self, cmd):
+        try:
+            return self.kinematics.solve(cmd.support, cmd.trunk, cmd.flying_foot)
+        except IKError:
+            self.failures += 1
+            return None
+
+
 class DynamicKick:
-    """The dynamic kick as a simulation run drives it: controller (engine + stabilizer) and the IK."""
+    """The dynamic kick as a simulation run drives it: the same KickSession (sensors, goal life cycle,
+    control steps) as the ROS kick node, and the IK stage as the IK node runs it."""
 
     def __init__(self, controller: KickController):
-        self.controller = controller
-        self.ik_failures = 0
+        self.session = KickSession(controller)
+        self.ik = HoldingIK(controller.kinematics)
+        self.kicks = 0
+
+    @property
+    def ik_failures(self):
+        return self.ik.failures
+
+    def _feed(self, s: Sensors):
+        session = self.session
+        session.on_joints(list(s.joints), list(s.joints.values()), s.t)
+        if s.pressure is not None:
+            session.on_pressure(s.pressure["left"], s.pressure["right"], s.pressure_stamp)
+        if s.imu_orientation is not None:
+            session.on_imu(s.imu_orientation, s.imu_angular_velocity or (0.0, 0.0, 0.0), s.t)
 
     def start(self, goal: KickGoal, sensors: Sensors):
         """(kicking foot, duration); raises GoalRejected / GoalUnreachable."""
-        self.ik_failures = 0
-        plan = self.controller.start(goal, sensors)
+        self._feed(sensors)
+        self.ik.start()
+        self.kicks += 1
+        event = self.session.submit("kick-%d" % self.kicks, goal, sensors.t)[0]
+        if event.status == "rejected":
+            raise (GoalUnreachable if event.code == UNREACHABLE else GoalRejected)(event.reason)
+        plan = self.session.controller.plan
         return plan.kicking_foot, plan.end_time - plan.start_time
 
     def joint_goals(self, sensors: Sensors):
         """The leg joint goals for this tick, or None (nothing to send)."""
-        cmd = self.controller.step(sensors)
-        if cmd is None:
-            return None
-        try:
-            return self.controller.kinematics.solve(cmd.support, cmd.trunk, cmd.flying_foot)
-        except IKError:
-            self.ik_failures += 1   # the servos hold their last goals
-            return None
+        self._feed(sensors)
+        cmd = self.session.step(sensors.t).command
+        return None if cmd is None else self.ik.joint_goals(cmd)
 
 
 def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
              ball_offset=(0.0, 0.0), push=None, render_every=None, render_prefix=None,
-             roll_until=None) -> KickOutcome:
+             roll_until=None, seed=None) -> KickOutcome:
     """Reset the sim with the ball at the goal's position (plus ball_offset: the goal is wrong by that
     much), stand, kick, and watch `after` seconds past the kick's end (longer while the ball still rolls
     and roll_until metres are not reached). push = (time after start, force xyz, duration).
     `kick`: a KickController (the dynamic kick), or anything with start(goal, sensors) and
-    joint_goals(sensors) such as DynamicKick or animation.AnimationKick."""
+    joint_goals(sensors) such as DynamicKick or animation.AnimationKick. seed: the sensor noise's seed
+    for this run (None: the simulation's stream goes on)."""
     if isinstance(kick, KickController):
         kick = DynamicKick(kick)
-    sim.reset(ball_position=(goal.ball_x + ball_offset[0], goal.ball_y + ball_offset[1]))
+    sim.reset(ball_position=(goal.ball_x + ball_offset[0], goal.ball_y + ball_offset[1]), seed=seed)
     stand(sim, settle_before)
     outcome = KickOutcome(goal=asdict(goal), status="kicked")
     ball0 = np.array(sim.ball_state()[0])
@@ -104,6 +143,9 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
     except GoalUnreachable as e:
         outcome.status, outcome.reason = "unreachable", str(e)
         return outcome
+    # over ROS the goal arrives between two ticks: the plan is made from the last tick's sensors and
+    # its first control step answers the next tick; the same here
+    sim.step()
     t_start = sim.time
     t_end = t_start + outcome.duration + after
     frame = 0
@@ -115,6 +157,12 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
         if push is not None and abs(sim.time - t_start - push[0]) < sim.time_step / 2:
             sim.push(push[1], push[2])
         sim.step()
+        touching = sim.leg_contacts()
+        if touching:
+            outcome.leg_contacts += 1
+            for a, b in touching:
+                if "%s/%s" % (a, b) not in outcome.leg_contact_links:
+                    outcome.leg_contact_links.append("%s/%s" % (a, b))
         tilt = sim.torso_tilt()
         outcome.max_tilt = max(outcome.max_tilt, math.degrees(tilt))
         if tilt > UPRIGHT_LIMIT:

@@ -12,6 +12,7 @@ from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import UInt32
+from std_srvs.srv import Trigger
 from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from geometry_msgs.msg import Point, Pose2D, Vector3
 
@@ -68,6 +69,8 @@ class TestSimNode(unittest.TestCase):
         assert wait_until(lambda: cls.goals.get_num_connections() > 0, 10.0)
         rospy.wait_for_service("sim/reset", 10.0)
         cls.reset = rospy.ServiceProxy("sim/reset", ResetSim)
+        rospy.wait_for_service("sim/release_lockstep", 10.0)
+        cls.release_srv = rospy.ServiceProxy("sim/release_lockstep", Trigger)
 
     def send(self, names, positions, stamp=None):
         msg = JointTrajectory()
@@ -78,7 +81,7 @@ class TestSimNode(unittest.TestCase):
         self.goals.publish(msg)
 
     def release(self):
-        self.send([], [])
+        self.release_srv()
         time.sleep(0.1)
 
     def joint(self, name):
@@ -148,10 +151,17 @@ class TestSimNode(unittest.TestCase):
             s2 = self.joints.last().header.stamp
             self.assertEqual((s2 - s).to_nsec(), 2000000, "one answer must advance one 2 ms tick")
             s = s2
+        for _ in range(2):                         # an answer without goals is an answer too
+            self.send([], [], stamp=s)
+            self.assertTrue(wait_until(lambda: self.joints.last().header.stamp > s, 3.0))
+            time.sleep(0.2)
+            s2 = self.joints.last().header.stamp
+            self.assertEqual((s2 - s).to_nsec(), 2000000, "an empty answer must advance one 2 ms tick")
+            s = s2
         self.assertEqual(self.timeouts.last().data if self.timeouts.last() else 0, 0)
         self.release()
         self.assertTrue(wait_until(lambda: (self.joints.last().header.stamp - s).to_sec() > 0.1, 5.0),
-                        "the empty joint_goals message must release the lockstep")
+                        "sim/release_lockstep must release the lockstep")
 
 
 if __name__ == "__main__":

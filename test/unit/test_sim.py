@@ -212,3 +212,51 @@ def test_render(tmp_path):
     assert img.shape[:2] == (120, 160)
     assert img.std() > 10
     sim.close()
+
+
+def test_standing_robot_does_not_spin(standing):
+    # point contacts of the cleats have no torsional friction; without friction anchors the robot
+    # turned 17 deg in 30 s while standing
+    _, s = standing
+    assert abs(np.array(s["gyro"])[:, 2].mean()) < 1e-3
+
+
+def test_legs_collide_with_each_other():
+    """The legs are solid to each other (a plan whose legs cross would look fine otherwise); the
+    standing pose touches nowhere, and only pairs in contact by construction are excluded."""
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    for _ in range(200):
+        sim.step()
+    assert sim.leg_contacts() == []
+    for a, b in sim.excluded_pairs:
+        # excluded: links touching in the standing pose, never a pair across the legs
+        assert not (a[0] != b[0] and {a[0], b[0]} == {"l", "r"}), (a, b)
+    # swing the left leg in under the right one: hip roll inward and the foot turned in
+    goals = {"LHipRoll": -0.45, "LHipYaw": -0.6, "LHipPitch": -0.9, "LKnee": 1.2}
+    sim.set_joint_goals(goals)
+    touched = set()
+    for _ in range(500):
+        sim.step()
+        touched.update(sim.leg_contacts())
+    assert touched, "the left leg passed through the right one"
+    assert all(a.startswith("l_") and b.startswith("r_") for a, b in touched)
+
+
+def test_imu_noise_is_a_function_of_the_tick():
+    """The same seed gives the same noise at the same tick, however often the IMU was read (a ROS node
+    reads it every tick, an in-process run only while it kicks)."""
+    readings = []
+    for every in (1, 7):
+        sim = KidSim(robot=ROBOT, imu_noise=True)
+        sim.reset(seed=42)
+        for k in range(70):
+            sim.step()
+            if k % every == 0:
+                sim.imu()
+        readings.append(sim.imu())
+    assert readings[0] == readings[1]
+    other = KidSim(robot=ROBOT, imu_noise=True)
+    other.reset(seed=43)
+    for _ in range(70):
+        other.step()
+    assert other.imu()[1] != readings[0][1]
