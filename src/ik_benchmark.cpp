@@ -10,6 +10,13 @@
 //   neutral -- LegIK with the warm start reset before every solve (closed-form seed, then refine)
 //   kdl     -- plain KDL ChainIkSolverPos_NR_JL from the neutral seed, both legs
 // Prints per-round median / p99 / success and the medians over the rounds.
+//
+// Then the legs' self-collision check (LegSelfCollision, LegTrajectoryChecker) on kicks of 175 samples
+// from a 0.16 m stance (the standing pose of the collision model: the IK of that stance, base_link
+// 0.42 m up), min_leg_distance 0.01 m:
+//   per pose        -- closerThan (the check's query) and distance (exact smallest) on solved joints
+//   per trajectory  -- the collision queries of one 175-sample kick; the whole check (IK + limits +
+//                      collision) against the IK-only check of the same kick
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -22,6 +29,7 @@
 #include <vector>
 
 #include "dynamic_kick/leg_ik.h"
+#include "dynamic_kick/trajectory_check.h"
 
 #ifndef DYNAMIC_KICK_URDF
 #define DYNAMIC_KICK_URDF "urdf/kid_humanoid.urdf"
@@ -43,17 +51,17 @@ struct Sample {
 
 double smooth(double s) { return 0.5 - 0.5 * std::cos(M_PI * std::min(1.0, std::max(0.0, s))); }
 
-std::vector<Sample> kickPoses(int n, unsigned seed) {
+// foot_y: the soles' nominal distance (the IK figures use 0.11 m, the collision figures 0.16 m).
+std::vector<Sample> kickPoses(int n, unsigned seed, int per_kick = 100, double foot_y_nominal = 0.11) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Sample> out;
-  const int per_kick = 100;
   for (int kick = 0; out.size() < static_cast<size_t>(n); ++kick) {
     const Side support = kick % 2 ? Side::Right : Side::Left;
     const double sy = support == Side::Left ? 1 : -1;  // flying foot lies at -sy * foot distance
     const double height = 0.40 + 0.015 * u(rng), shift = 0.045 + 0.01 * u(rng), lean = 0.06 * u(rng);
     const double back = 0.05 + 0.02 * u(rng), front = 0.12 + 0.04 * u(rng), lift = 0.045 + 0.015 * u(rng);
-    const double foot_y = 0.11 + 0.01 * u(rng), yaw = 0.1 * u(rng), toe = 0.15 * u(rng);
+    const double foot_y = foot_y_nominal + 0.01 * u(rng), yaw = 0.1 * u(rng), toe = 0.15 * u(rng);
     for (int i = 0; i < per_kick && out.size() < static_cast<size_t>(n); ++i) {
       const double t = static_cast<double>(i) / (per_kick - 1);
       // phases: shift over (0-0.2), lift + wind up (0.2-0.45), kick (0.45-0.65), retract (0.65-0.85), set down
@@ -70,8 +78,8 @@ std::vector<Sample> kickPoses(int n, unsigned seed) {
       s.trunk.linear() = (AngleAxisd(0.05 * w_shift * yaw, Vector3d::UnitZ()) *
                           AngleAxisd(lean * w_lift, Vector3d::UnitY()) *
                           AngleAxisd(-sy * 0.05 * w_shift, Vector3d::UnitX())).toRotationMatrix();
-      // base_link over the support foot: from the feet's midpoint (-sy * 0.055) towards the sole
-      s.trunk.translation() << 0.01 * w_lift, -sy * (0.055 - shift * w_shift), height;
+      // base_link over the support foot: from the feet's midpoint towards the sole
+      s.trunk.translation() << 0.01 * w_lift, -sy * (foot_y_nominal / 2 - shift * w_shift), height;
       s.flying = Isometry3d::Identity();
       s.flying.linear() = (AngleAxisd(yaw * w_lift, Vector3d::UnitZ()) *
                            AngleAxisd(toe * w_lift, Vector3d::UnitY())).toRotationMatrix();
@@ -98,6 +106,114 @@ Stats stats(std::vector<double>& t, int ok) {
 double medianOf(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[v.size() / 2];
+}
+
+constexpr int kTrajectorySamples = 175;  // a kick's samples as the planner checks them
+constexpr double kMinLegDistance = 0.01;  // m, Kinematics.min_leg_distance
+
+std::string reportLine(const char* name, std::vector<double>& t, const char* unit) {
+  const Stats st = stats(t, 0);
+  char buf[160];
+  std::snprintf(buf, sizeof(buf), "  %-44s median %8.2f %s   p99 %8.2f %s", name, st.median_us, unit, st.p99_us, unit);
+  return buf;
+}
+
+int selfCollisionBenchmark(const std::string& xml, const dynamic_kick::LegIKConfig& config, int n, int rounds) {
+  using dynamic_kick::LegAngles;
+  using dynamic_kick::LegDistance;
+  using dynamic_kick::TrajectorySample;
+  using clock = std::chrono::steady_clock;
+  const double stance = 0.16;
+  // The standing pose: the IK of the stance, both soles flat, base_link 0.42 m above their midpoint.
+  LegIK ik(xml, config);
+  LegIK::Result res;
+  Isometry3d trunk = Isometry3d::Identity(), flying = Isometry3d::Identity();
+  trunk.translation() << 0, -stance / 2, 0.42;
+  flying.translation() << 0, -stance, 0;
+  if (!ik.solve(Side::Left, trunk, flying, res)) {
+    std::fprintf(stderr, "ik_benchmark: cannot solve the standing pose: %s\n", res.reason.c_str());
+    return 1;
+  }
+  dynamic_kick::LegSelfCollision::Options options;
+  for (int i = 0; i < LegIK::kLegJoints; ++i) {
+    options.standing_joints[config.left_joints[i]] = res.left[i];
+    options.standing_joints[config.right_joints[i]] = res.right[i];
+  }
+  const dynamic_kick::LegTrajectoryChecker checker(xml, config, options);
+  const auto& collision = checker.selfCollision();
+  auto state = checker.makeState();
+  auto ws = collision.makeWorkspace();
+
+  const std::vector<Sample> poses = kickPoses(n, 43, kTrajectorySamples, stance);
+  std::vector<std::vector<TrajectorySample>> kicks;
+  for (const Sample& p : poses) {
+    if (p.kick_start) kicks.emplace_back();
+    kicks.back().push_back({p.support, p.trunk, p.flying});
+  }
+  if (kicks.back().size() < static_cast<size_t>(kTrajectorySamples)) kicks.pop_back();
+  // The joints of every pose, solved once (IK only).
+  std::vector<std::vector<LegAngles>> angles;
+  dynamic_kick::TrajectoryVerdict verdict;
+  int in_collision = 0;
+  for (const auto& k : kicks) {
+    checker.check(k, -1.0, verdict, *state);
+    angles.push_back(verdict.angles);
+    for (const auto& q : verdict.angles) {
+      LegDistance d;
+      in_collision += collision.closerThan(q, kMinLegDistance, d, *ws);
+    }
+  }
+  size_t solved = 0;
+  for (const auto& a : angles) solved += a.size();
+  std::printf("\nself-collision: %zu + %zu collision links, %d pairs checked, %zu excluded; %zu kicks of %d samples "
+              "from a %.2f m stance, %zu poses solved, %d within min_leg_distance %.3f m\n",
+              collision.links(Side::Left).size(), collision.links(Side::Right).size(), collision.checkedPairs(),
+              collision.excludedPairs().size(), kicks.size(), kTrajectorySamples, stance, solved, in_collision,
+              kMinLegDistance);
+
+  std::vector<double> med[5], p99[5];
+  const char* labels[5] = {"per pose: closerThan (the check)", "per pose: distance (exact)",
+                           "per trajectory: collision queries", "per trajectory: check, IK only",
+                           "per trajectory: check, IK + collision"};
+  const char* units[5] = {"us", "us", "us", "ms", "ms"};
+  for (int round = 0; round < rounds; ++round) {
+    std::vector<double> t[5];
+    LegDistance d;
+    for (const auto& kick : angles) {
+      const auto k0 = clock::now();
+      for (const auto& q : kick) {
+        const auto t0 = clock::now();
+        collision.closerThan(q, kMinLegDistance, d, *ws);
+        t[0].push_back(std::chrono::duration<double, std::micro>(clock::now() - t0).count());
+      }
+      t[2].push_back(std::chrono::duration<double, std::micro>(clock::now() - k0).count());
+      for (const auto& q : kick) {
+        const auto t0 = clock::now();
+        d = collision.distance(q, *ws);
+        t[1].push_back(std::chrono::duration<double, std::micro>(clock::now() - t0).count());
+      }
+    }
+    for (const auto& kick : kicks) {
+      for (int mode : {3, 4}) {
+        const auto t0 = clock::now();
+        checker.check(kick, mode == 3 ? -1.0 : kMinLegDistance, verdict, *state);
+        t[mode].push_back(std::chrono::duration<double, std::milli>(clock::now() - t0).count());
+      }
+    }
+    for (int m = 0; m < 5; ++m) {
+      const std::string line = reportLine(labels[m], t[m], units[m]);
+      std::printf("  round %d%s\n", round + 1, line.c_str());
+      const Stats st = stats(t[m], 0);
+      med[m].push_back(st.median_us);
+      p99[m].push_back(st.p99_us);
+    }
+  }
+  std::printf("\nmedians over %d rounds (self-collision, min_leg_distance %.3f m):\n", rounds, kMinLegDistance);
+  for (int m = 0; m < 5; ++m)
+    std::printf("  %-44s median %8.2f %s   p99 %8.2f %s\n", labels[m], medianOf(med[m]), units[m], medianOf(p99[m]),
+                units[m]);
+  std::printf("target: the collision queries of a %d-sample trajectory well under 1 ms (median)\n", kTrajectorySamples);
+  return 0;
 }
 
 }  // namespace
@@ -173,5 +289,5 @@ int main(int argc, char** argv) {
   std::printf("targets (LegIK): median < 50 us, p99 < 200 us\n");
   for (int mode = 0; mode < 2; ++mode)
     if (!first_failure[mode].empty()) std::printf("first failure (%s): %s\n", names[mode], first_failure[mode].c_str());
-  return 0;
+  return selfCollisionBenchmark(xml, ik.config(), n, rounds);
 }
