@@ -35,7 +35,7 @@ catkin_package(
   LIBRARIES dynamic_kick_ik
   CATKIN_DEPENDS roscpp rospy message_runtime std_msgs geometry_msgs sensor_msgs trajectory_msgs
     visualization_msgs nav_msgs actionlib_msgs dynamic_reconfigure kdl_parser
-  DEPENDS orocos_kdl fcl)
+  DEPENDS fcl orocos_kdl)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 

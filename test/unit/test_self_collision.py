@@ -1,27 +1,15 @@
 """The legs' self-collision through the built binding (dynamic_kick._leg_ik): Kinematics.validate and
 check name the phase and the two links, trajectory_angles stays IK only, the CheckTrajectory request
 carries min_leg_distance."""
-import glob
-import os
-import sys
 import threading
 from dataclasses import dataclass
 
 import numpy as np
 import pytest
 
-import dynamic_kick
 from dynamic_kick.geometry import pose_matrix
+from dynamic_kick.kinematics import Kinematics, TrajectoryCheck
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
-
-# conftest puts src/ first on sys.path, so dynamic_kick is the source package; the binding and the
-# generated messages live in the devel space's dynamic_kick folder (source build/ws/devel/setup.bash).
-for _entry in sys.path:
-    _devel = os.path.join(_entry, "dynamic_kick")
-    if glob.glob(os.path.join(_devel, "_leg_ik*.so")) and _devel not in dynamic_kick.__path__:
-        dynamic_kick.__path__.append(_devel)
-
-from dynamic_kick.kinematics import Kinematics, TrajectoryCheck  # noqa: E402
 
 ROBOT = load_robot_yaml()
 with open(DEFAULT_URDF) as _f:
