@@ -8,6 +8,7 @@
   <arg name="real_time_factor" default="1.0" doc="pace while no kick runs; 0 = as fast as possible"/>
   <arg name="imu_noise" default="true"/>
   <arg name="ground_friction" default="1.0"/>
+  <arg name="torso_mass_offset" default="[]" doc="[kg, x, y, z]: extra mass in the torso at that point (m)"/>
   <arg name="stabilizer" default=""/>
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
@@ -20,6 +21,7 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="imu_noise" value="$(arg imu_noise)"/>
     <arg name="ground_friction" value="$(arg ground_friction)"/>
+    <arg name="torso_mass_offset" value="$(arg torso_mass_offset)"/>
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="robot_yaml" value="$(arg robot_yaml)"/>
   </include>

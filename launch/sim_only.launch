@@ -10,6 +10,7 @@
   <arg name="ball_x" default="0.2"/>
   <arg name="ball_y" default="0.0"/>
   <arg name="seed" default="0"/>
+  <arg name="torso_mass_offset" default="[]" doc="[kg, x, y, z]: extra mass in the torso at that point (m), e.g. [0.3, 0.1, 0.06, 0.1]"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
   <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
   <arg name="robot_state_publisher" default="true"/>
@@ -29,6 +30,7 @@
     <param name="ball_x" value="$(arg ball_x)"/>
     <param name="ball_y" value="$(arg ball_y)"/>
     <param name="seed" value="$(arg seed)"/>
+    <rosparam param="torso_mass_offset" subst_value="true">$(arg torso_mass_offset)</rosparam>
   </node>
 
   <node if="$(arg robot_state_publisher)" pkg="robot_state_publisher" type="robot_state_publisher"

@@ -16,8 +16,10 @@ from dynamic_reconfigure.client import Client as ReconfigureClient
 from geometry_msgs.msg import Pose2D, Point, Vector3
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
+from std_msgs.msg import UInt32
 
 from dynamic_kick.msg import KickAction, KickGoal, KickResult
+from dynamic_kick.robot_config import load_robot_config
 from dynamic_kick.srv import ResetSim
 
 BALL_Y = 0.09
@@ -50,9 +52,20 @@ class KickActionTest(unittest.TestCase):
         rospy.wait_for_service("sim/reset", 60)
         cls.reset_srv = rospy.ServiceProxy("sim/reset", ResetSim)
         cls.ball = cls.robot = None
-        rospy.Subscriber("sim/ball", Odometry, lambda m: setattr(cls, "ball", m), queue_size=1)
-        rospy.Subscriber("sim/robot", Odometry, cls.on_robot, queue_size=1)
+        cls.peak_speed = 0.0
+        cls.leg_contacts = 0
+        rospy.Subscriber("sim/ball", Odometry, cls.on_ball, queue_size=100000)
+        rospy.Subscriber("sim/robot", Odometry, cls.on_robot, queue_size=100000)
+        rospy.Subscriber("sim/leg_contacts", UInt32, lambda m: setattr(cls, "leg_contacts", m.data),
+                         queue_size=10)
         cls.max_tilt = 0.0
+        cls.robot_config = load_robot_config(rospy.get_param("/robot_config"))
+
+    @classmethod
+    def on_ball(cls, msg):
+        cls.ball = msg
+        v = msg.twist.twist.linear
+        cls.peak_speed = max(cls.peak_speed, math.hypot(v.x, v.y))
 
     @classmethod
     def on_robot(cls, msg):
@@ -63,6 +76,7 @@ class KickActionTest(unittest.TestCase):
         self.reset_srv(robot=Pose2D(0, 0, 0), ball_position=Point(bx, by, 0), ball_velocity=Vector3())
         rospy.sleep(0.5)   # sim time: the robot settles
         type(self).max_tilt = 0.0
+        type(self).peak_speed = 0.0
 
     def goal(self, bx, by, yaw_deg, speed, frame="base_footprint"):
         g = KickGoal()
@@ -116,6 +130,38 @@ class KickActionTest(unittest.TestCase):
                 self.assertGreaterEqual(np.hypot(*moved), ROLL, "the ball rolled only %.2f m" % np.hypot(*moved))
                 err = math.degrees(math.atan2(moved[1], moved[0])) - deg
                 self.assertLess(abs(err), 15.0, "ball went %.1f deg off" % err)
+                self.assertEqual(self.leg_contacts, 0, "the legs touched each other")
+        self.assertFalse(errors, "\n".join(errors))
+
+    def test_far_ahead_and_far_aside_balls_over_ros(self):
+        """Balls far ahead and far to the side, where the kick fell over ROS (issue 10) although it kicked
+        them in-process: the robot stays up, the ball goes the way and at the speed asked, the legs
+        never touch. Placed from the robot's sole and stance, not in fixed metres."""
+        r = self.robot_config
+        L, W, D = r.sole_length, r.sole_width, r.foot_distance
+        ahead = L / 2 + 0.9 * L          # 0.16 m past the toes of the kid robot
+        aside = D / 2 + 0.5 * W          # the ball's centre half a foot outside the foot's centre line
+        cases = [(ahead, -(D / 2 - 0.3 * W), -7, 1.3), (ahead, 0.0, 3, 1.1),
+                 (L / 2 + 0.5 * L, aside, 0, 1.0), (L / 2 + 0.5 * L, -aside, 0, 1.0)]
+        errors = []
+        for bx, by, deg, speed in cases:
+            with collect(errors, "ball (%.3f, %.3f), %d deg, %.1f m/s" % (bx, by, deg, speed)):
+                self.reset(bx, by)
+                start = self.ball_xy()
+                state, res, _ = self.send(self.goal(bx, by, deg, speed))
+                self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
+                end = rospy.get_time() + 2.0
+                while rospy.get_time() < end:
+                    rospy.sleep(0.05)
+                self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot tilted %.0f deg"
+                                % math.degrees(self.max_tilt))
+                moved = self.ball_xy() - start
+                self.assertGreater(np.hypot(*moved), 0.3, "the ball rolled only %.2f m" % np.hypot(*moved))
+                err = math.degrees(math.atan2(moved[1], moved[0])) - deg
+                self.assertLess(abs(err), 15.0, "the ball went %.1f deg off" % err)
+                self.assertLess(abs(self.peak_speed / speed - 1.0), 0.2, "ball speed %.2f m/s for %.2f asked"
+                                % (self.peak_speed, speed))
+                self.assertEqual(self.leg_contacts, 0, "the legs touched each other")
         self.assertFalse(errors, "\n".join(errors))
 
     def test_new_goal_during_the_windup_replans(self):

@@ -27,12 +27,17 @@ def _client(tasks, out):
 
     from dynamic_kick.geometry import tilt_of_quaternion
     from dynamic_kick.msg import KickAction, KickGoal as KickGoalMsg, KickResult
-    from dynamic_kick.srv import ResetSim
+    from dynamic_kick.srv import PushRobot, ResetSim
+    from dynamic_reconfigure.client import Client as ReconfigureClient
     rospy.init_node("kick_set_client")
     client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
     client.wait_for_server(rospy.Duration(120))
     rospy.wait_for_service("sim/reset", 60)
     reset = rospy.ServiceProxy("sim/reset", ResetSim)
+    push = rospy.ServiceProxy("sim/push", PushRobot)
+    reconfigure = ReconfigureClient("dynamic_kick", timeout=60)
+    default_mode = rospy.get_param("/robot_config/kick/stabilizer", "closed_loop")
+    applied = {}
     state = {"ball": None, "tilt": 0.0, "speed": 0.0, "legs": 0, "watch": False}
 
     def on_ball(m):
@@ -55,10 +60,20 @@ def _client(tasks, out):
     results = []
     for t in tasks:
         bx, by, yaw, speed = t["goal"]
+        # the task's stabilizer mode and parameters, set as a user would (dynamic_reconfigure)
+        wanted = dict(t.get("params") or {}, stabilizer=t.get("stabilizer") or default_mode)
+        if any(applied.get(k) != v for k, v in wanted.items()):
+            reconfigure.update_configuration(wanted)
+            applied.update(wanted)
         state["watch"] = False
-        reset(robot=Pose2D(0, 0, 0), ball_position=Point(bx, by, 0), ball_velocity=Vector3(),
+        dx, dy = t.get("ball_offset") or (0.0, 0.0)      # the goal is wrong by this much
+        reset(robot=Pose2D(0, 0, 0), ball_position=Point(bx + dx, by + dy, 0), ball_velocity=Vector3(),
               seed=int(t.get("seed") or 0))
         rospy.sleep(0.5)                       # sim time: the robot stands, as in-process
+        if t.get("push"):
+            after, force, duration = t["push"]
+            answer = push(force=Vector3(*force), duration=duration, after_kick_start=after)
+            assert answer.success, answer.message
         p0 = state["ball"].pose.pose.position
         state.update(tilt=0.0, speed=0.0, watch=True)
         g = KickGoalMsg()
@@ -80,7 +95,12 @@ def _client(tasks, out):
         hit = math.hypot(dx, dy) > 0.05
         status = status_of.get(code, "no result")
         fell = status == "aborted" and "fell" in res.reason or state["tilt"] > UPRIGHT_LIMIT_DEG
-        results.append({"status": "kicked" if status in ("kicked", "aborted") and feet else status,
+        kicked = status in ("kicked", "aborted") and bool(feet)
+        # the robot stood at the world's origin facing x: world directions are base_footprint's
+        error = abs(math.degrees(math.atan2(math.sin(math.atan2(dy, dx) - yaw),
+                                            math.cos(math.atan2(dy, dx) - yaw)))) if hit else float("nan")
+        results.append({"status": "kicked" if kicked else status, "direction_error": error,
+                        "success": bool(kicked and hit and not fell and error <= 15.0),
                         "result": status, "reason": res.reason if res is not None else "no result",
                         "kicking_foot": feet[-1] if feet else "", "ball_hit": hit,
                         "ball_direction": math.atan2(dy, dx) if hit else None,
@@ -90,9 +110,29 @@ def _client(tasks, out):
         json.dump(results, f)
 
 
-def kick_over_ros(tasks, logdir, launch_args=()):
-    """Kick the tasks through a ROS graph of its own; one result dict per task, or None (with the
-    graph's log tail printed) when the graph did not run."""
+def kick_over_ros(tasks, logdir):
+    """Kick the tasks through ROS graphs of their own (one per ground friction and torso mass, which
+    are the simulation's launch arguments); one result dict per task, or None (with the graph's log
+    tail printed) when a graph did not run."""
+    groups = {}
+    for i, t in enumerate(tasks):
+        offset = t.get("torso_offset")
+        key = (float(t.get("friction", 1.0)), None if not offset else (offset[0], tuple(offset[1])))
+        groups.setdefault(key, []).append(i)
+    results = [None] * len(tasks)
+    for n, ((friction, offset), indices) in enumerate(sorted(groups.items(), key=str)):
+        args = ["ground_friction:=%g" % friction]
+        if offset is not None:
+            args.append("torso_mass_offset:=[%g, %g, %g, %g]" % ((offset[0],) + tuple(offset[1])))
+        got = _kick_in_one_graph([tasks[i] for i in indices], os.path.join(logdir, "graph%d" % n), args)
+        if got is None:
+            return None
+        for i, r in zip(indices, got):
+            results[i] = r
+    return results
+
+
+def _kick_in_one_graph(tasks, logdir, launch_args=()):
     from dynamic_kick.ros.graph import Graph
     os.makedirs(logdir, exist_ok=True)
     g = Graph("kick_set", logdir)
