@@ -53,7 +53,7 @@ demo: build
 	@$(ENV) && python3 scripts/kick_demo
 
 benchmark: build
-	@$(ENV) && python3 scripts/kick_benchmark --ros 12 --json $(BUILD)/benchmark/kick_benchmark.json
+	@$(ENV) && python3 scripts/kick_benchmark --ros 2 --json $(BUILD)/benchmark/kick_benchmark.json
 
 clean:
 	rm -rf $(BUILD)
