@@ -91,7 +91,7 @@ class LegSelfCollision {
   /// LegIK::forward). Throws std::invalid_argument for other links.
   Eigen::Isometry3d linkPose(const std::string& link, const LegAngles& q) const;
 
-  /// Links with (loaded) collision geometry, per leg, in URDF order.
+  /// Links with (loaded) collision geometry, per leg, depth first from the hip.
   const std::vector<std::string>& links(Side side) const;
   const std::vector<ExcludedPair>& excludedPairs() const;
   /// Number of (left link, right link) pairs that are checked.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -147,8 +148,8 @@ void printExcluded(const char* robot, const LegSelfCollision& c) {
     std::printf("    excluded %s - %s: %s\n", e.left_link.c_str(), e.right_link.c_str(), e.reason.c_str());
 }
 
-// A binary STL of an axis-aligned box centred at the origin.
-std::string writeBoxStl(double x, double y, double z) {
+// A binary (or ASCII) STL of an axis-aligned box centred at the origin.
+std::string writeBoxStl(double x, double y, double z, bool ascii = false) {
   char path[] = "/tmp/test_self_collision_XXXXXX.stl";
   const int fd = mkstemps(path, 4);
   if (fd < 0) return "";
@@ -159,6 +160,16 @@ std::string writeBoxStl(double x, double y, double z) {
   const int faces[12][3] = {{0, 2, 1}, {0, 3, 2}, {4, 5, 6}, {4, 6, 7}, {0, 1, 5}, {0, 5, 4},
                             {2, 3, 7}, {2, 7, 6}, {1, 2, 6}, {1, 6, 5}, {0, 4, 7}, {0, 7, 3}};
   std::ofstream f(path, std::ios::binary);
+  if (ascii) {
+    f << "solid box\n";
+    for (const auto& t : faces) {
+      f << " facet normal 0 0 0\n  outer loop\n";
+      for (int k : t) f << "   vertex " << c[k][0] << " " << c[k][1] << " " << c[k][2] << "\n";
+      f << "  endloop\n endfacet\n";
+    }
+    f << "endsolid box\n";
+    return path;
+  }
   const char header[80] = "box";
   f.write(header, 80);
   const uint32_t n = 12;
@@ -400,6 +411,29 @@ TEST(OtherBiped, StlMeshIsLoadedMissingMeshIsSkipped) {
     const LegDistance crossed = c.distance(bipedLeftRoll(-0.5));
     EXPECT_LE(crossed.distance, 0.0) << uri;
   }
+  // package:// through ROS_PACKAGE_PATH (the package found below one of its entries)
+  {
+    char root[] = "/tmp/test_self_collision_pkgXXXXXX";
+    ASSERT_NE(mkdtemp(root), nullptr);
+    const std::string dir = std::string(root) + "/src/walker_meshes";
+    ASSERT_EQ(std::system(("mkdir -p " + dir + "/meshes && touch " + dir + "/package.xml && cp " + stl + " " + dir +
+                           "/meshes/foot.stl").c_str()), 0);
+    const char* old_path = std::getenv("ROS_PACKAGE_PATH");
+    const std::string saved = old_path ? old_path : "";
+    setenv("ROS_PACKAGE_PATH", (std::string("/nonexistent:") + root).c_str(), 1);
+    const LegSelfCollision c(bipedUrdf("<geometry><mesh filename=\"package://walker_meshes/meshes/foot.stl\"/></geometry>"),
+                             bipedConfig());
+    if (old_path) setenv("ROS_PACKAGE_PATH", saved.c_str(), 1);
+    else unsetenv("ROS_PACKAGE_PATH");
+    std::system(("rm -rf " + std::string(root)).c_str());
+    EXPECT_TRUE(contains(c.links(Side::Left), "left_foot_link"));
+    EXPECT_NEAR(c.distance(LegAngles{}).distance, 0.08, 1e-6);
+  }
+  // ASCII STL
+  const std::string ascii = writeBoxStl(0.22, 0.12, 0.02, true);
+  const LegSelfCollision a(bipedUrdf("<geometry><mesh filename=\"" + ascii + "\"/></geometry>"), bipedConfig());
+  std::remove(ascii.c_str());
+  EXPECT_NEAR(a.distance(LegAngles{}).distance, 0.08, 1e-6);
   // scaled: half as wide
   const LegSelfCollision half(
       bipedUrdf("<geometry><mesh filename=\"" + stl + "\" scale=\"1 0.5 1\"/></geometry>"), bipedConfig());
