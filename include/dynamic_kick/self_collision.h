@@ -5,7 +5,8 @@
 // soles, cleats and toes included. Boxes, cylinders and spheres become FCL primitives; a mesh is
 // loaded as an FCL BVH model when it is an STL file that resolves (absolute path, file://, or
 // package:// through ROS_PACKAGE_PATH), otherwise that geometry is skipped with one warning on stderr
-// naming the link. (urdfdom 1.0 has no capsule: a URDF with <capsule> does not parse at all.)
+// naming the link. (urdfdom 1.0 has no capsule type: its parser drops a <capsule> collision element
+// with an error on the console, so this model never sees one.)
 //
 // Every (left-leg link, right-leg link) pair is checked except the excluded ones, computed from the
 // URDF like MoveIt's disabled collision pairs:
