@@ -136,6 +136,11 @@ class KickController:
                                    cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates)
         trunk = self.stabilizer.update(sample.trunk, measured, fade=self._fade(plan, s.t),
                                        com_bias=plan.com_bias_at(s.t))
+        if not np.all(np.isfinite(trunk)):
+            # a reading the sensor checks let through made the correction NaN: the plan's trunk, and
+            # the stabilizer starts over (a NaN pose would freeze the leg at the IK)
+            trunk = sample.trunk
+            self.stabilizer.reset()
         cmd = Command(t=s.t, phase=sample.phase, support=support, trunk=trunk,
                       flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,

@@ -54,3 +54,21 @@ def test_kick_starts_at_the_first_step_however_late():
     cmd = c.step(Sensors(t=2.0, joints={}))
     assert cmd.phase == "trunk_to_support"
     assert c.plan.start_time == pytest.approx(2.0)
+
+
+def test_a_nan_reading_never_reaches_the_command():
+    # a CoM (or any reading) that is not a number: the command is the plan's, never NaN
+    class NanKinematics(StandingKinematics):
+        broken = False
+
+        def com_in_support(self, support, joints):
+            com = super().com_in_support(support, joints)
+            return com * float("nan") if self.broken else com
+    kinematics = NanKinematics()
+    c = KickController(ROBOT, kinematics)
+    c.start(KickGoal(0.2, -0.09, 0.0, 1.0), Sensors(t=0.0, joints={}))
+    kinematics.broken = True             # after planning: the running kick's readings go bad
+    for k in range(1, 400):
+        cmd = c.step(Sensors(t=k * 0.002, joints={}, imu_orientation=tilted(0.0)))
+        assert np.all(np.isfinite(cmd.trunk)) and np.all(np.isfinite(cmd.flying_foot))
+    assert np.allclose(cmd.trunk, cmd.planned_trunk)
