@@ -190,6 +190,34 @@ class KickActionTest(unittest.TestCase):
         self.assertLess(abs(err), 15.0, "the ball went %.1f deg off the new goal" % err)
         self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
 
+    def test_goals_during_a_kick_never_freeze_the_node(self):
+        """A behaviour re-sending its decision at 100 Hz during a kick (this froze the node for good: a
+        lock-order inversion between the node and actionlib): every goal gets an answer, the last one
+        kicks, and the simulation's clock goes on."""
+        self.reset(0.2, -BALL_Y)
+        client = actionlib.ActionClient("dynamic_kick", KickAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(10)))
+        handles = []
+        for _ in range(30):
+            handles.append(client.send_goal(self.goal(0.2, -BALL_Y, 0, KICK_SPEED)))
+            time.sleep(0.01)
+        last = client.send_goal(self.goal(0.2, -BALL_Y, 5, KICK_SPEED))
+        deadline = time.monotonic() + 90
+        while last.get_comm_state() != actionlib.CommState.DONE and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.assertEqual(last.get_comm_state(), actionlib.CommState.DONE, "the last goal got no result")
+        self.assertIn(last.get_goal_status(), (GoalStatus.SUCCEEDED, GoalStatus.REJECTED))
+        if last.get_goal_status() == GoalStatus.REJECTED:   # too late to re-aim: it says why
+            self.assertIn("windup", last.get_result().reason)
+        time.sleep(1.0)
+        self.assertTrue(all(h.get_comm_state() == actionlib.CommState.DONE for h in handles),
+                        "a goal was left without a result")
+        before = rospy.wait_for_message("joint_states", JointState, 10).header.stamp
+        rospy.sleep(0.2)
+        after = rospy.wait_for_message("joint_states", JointState, 10).header.stamp
+        self.assertGreater(after, before, "the simulation's clock stopped")
+        self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
+
     def test_cancel_brings_the_foot_down(self):
         self.reset(0.2, -BALL_Y)
         before = rospy.wait_for_message("joint_states", JointState, 10)
