@@ -46,6 +46,7 @@ class RobotConfig:
     foot_distance: float
     standing_joints: Dict[str, float]
     kick_defaults: Dict[str, object] = field(default_factory=dict)
+    torso: str = ""         # the trunk's heaviest link (the simulation pushes it); "" = the URDF's heaviest
 
     @property
     def leg_joints(self) -> List[str]:
@@ -88,6 +89,7 @@ def load_robot_config(data) -> RobotConfig:
             foot_distance=float(data["standing"]["foot_distance"]),
             standing_joints={k: float(v) for k, v in data["standing"].get("joints", {}).items()},
             kick_defaults=dict(data.get("kick", {})),
+            torso=data["frames"].get("torso", ""),
         )
     except KeyError as e:
         raise ValueError("robot YAML is missing the key %s" % e) from None

@@ -4,7 +4,9 @@ Plain Python + pybullet + numpy (no ROS imports); scripts/sim_node wraps it for 
 
 - Servos: pybullet POSITION_CONTROL with force = the URDF effort limit, maxVelocity = the URDF velocity
   limit and Dynamixel-like (compliant, lagging) gains.
-- Foot pressure: normal forces of the contacts between each cleat link and the ground, in newtons.
+- Foot pressure: the normal force of every contact between a foot's links and the ground, shared among
+  the YAML's four sensor positions (bilinearly over the sole), in newtons: any URDF's feet, with or
+  without cleat shapes.
 - IMU: orientation, angular velocity and proper acceleration (with gravity: +9.81 on z upright) of the
   imu link, with seeded gaussian noise.
 - Self-collision always on: every pair of the robot's links collides except parent/child pairs and
@@ -89,7 +91,17 @@ def _root_link(root):
     return next(l for l in root.iter("link") if l.get("name") not in children)
 
 
-def prepare_urdf(urdf_path, torso_link="torso", torso_mass_offset=None):
+def heaviest_link(urdf_path):
+    """The URDF's heaviest link: the torso, where a robot's YAML does not name it."""
+    best, mass = None, -1.0
+    for link in ET.parse(urdf_path).getroot().iter("link"):
+        m = link.find("inertial/mass")
+        if m is not None and float(m.get("value", 0.0)) > mass:
+            best, mass = link.get("name"), float(m.get("value"))
+    return best
+
+
+def prepare_urdf(urdf_path, torso_link, torso_mass_offset=None):
     """Write the pybullet copy of a URDF to a temp file and return its path: the massless root gets a
     tiny inertial (pybullet would give it 1 kg and warn), and `torso_mass_offset` = (kg, (x, y, z))
     adds that mass to `torso_link` at that point of its frame (disturbance benchmarks)."""
@@ -100,7 +112,10 @@ def prepare_urdf(urdf_path, torso_link="torso", torso_mass_offset=None):
         base.insert(0, _inertial_xml(ROOT_MASS))
     if torso_mass_offset is not None:
         mass, offset = float(torso_mass_offset[0]), torso_mass_offset[1]
-        link = next(l for l in root.iter("link") if l.get("name") == torso_link)
+        link = next((l for l in root.iter("link") if l.get("name") == torso_link), None)
+        if link is None or link.find("inertial") is None:
+            raise ValueError("torso link %r (for torso_mass_offset) is not a link with an <inertial> in %s"
+                             % (torso_link, urdf_path))
         inert = link.find("inertial")
         m0 = float(inert.find("mass").get("value"))
         c0 = np.array([float(v) for v in inert.find("origin").get("xyz").split()])
@@ -130,7 +145,7 @@ class KidSim:
     def __init__(self, urdf_path=DEFAULT_URDF, robot=None, gui=False, time_step=1.0 / 500,
                  ground_friction=1.0, imu_noise=True, seed=0, torso_mass_offset=None,
                  position_gain=POSITION_GAIN, velocity_gain=VELOCITY_GAIN, solver_iterations=20,
-                 torso_link="torso"):
+                 torso_link=None):
         self.robot_config = robot if robot is not None else load_robot_yaml()
         self.time_step = float(time_step)
         self.ground_friction = float(ground_friction)
@@ -139,8 +154,10 @@ class KidSim:
         self.position_gain = float(position_gain)
         self.velocity_gain = float(velocity_gain)
         self.solver_iterations = int(solver_iterations)
-        self.torso_link = torso_link
-        self._tmp_urdf = prepare_urdf(urdf_path, torso_link, torso_mass_offset)
+        # the torso (pushes, the extra mass of the disturbance benchmarks): the YAML's, else the
+        # heaviest link
+        self.torso_link = torso_link or self.robot_config.torso or heaviest_link(urdf_path)
+        self._tmp_urdf = prepare_urdf(urdf_path, self.torso_link, torso_mass_offset)
         self._urdf_path = self._tmp_urdf
         self._cid = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         if self._cid < 0:
@@ -205,17 +222,19 @@ class KidSim:
         self.joint_names, self._joint_idx, self.link_index = names, idx, link_index
         self.limits, self.effort, self.velocity_limit = limits, effort, vlim  # name -> (lower, upper)
         self._name_to_idx = dict(zip(self.joint_names, self._joint_idx))
+        parent = {i: p.getJointInfo(self.body, i)[16] for i in range(p.getNumJoints(self.body))}
         cfg = self.robot_config
-        self._cleat_slot = {}  # link index -> (foot 0/1, cleat 0..3)
+        # the foot: every link below the leg's last joint (the ankle roll); whichever of them touches
+        # the ground loads the foot's pressure sensors
+        self._foot_of_link = {}
         for foot, side in enumerate(("left", "right")):
-            for k, cleat in enumerate(cfg.legs[side].cleats):
-                self._cleat_slot[self.link_index[cleat]] = (foot, k)
+            for i in self._subtree(parent, self._name_to_idx[cfg.legs[side].joints[-1]]):
+                self._foot_of_link[i] = foot
         self._imu_idx = self.link_index[cfg.imu_frame]
         self._torso_idx = self.link_index.get(self.torso_link, -1)
         self._sole_idx = {side: self.link_index[cfg.legs[side].sole] for side in ("left", "right")}
         self._cleat_xy = np.array(cfg.cleat_positions())
         self._link_name = {v: k for k, v in self.link_index.items()}
-        parent = {i: p.getJointInfo(self.body, i)[16] for i in range(p.getNumJoints(self.body))}
         self._leg_links = {side: self._subtree(parent, self._name_to_idx[cfg.legs[side].joints[0]])
                            for side in ("left", "right")}
         for i in range(p.getNumJoints(self.body)):
@@ -290,8 +309,7 @@ class KidSim:
         soles = [np.array(p.getLinkState(self.body, i, computeForwardKinematics=1)[4])
                  for i in self._sole_idx.values()]
         mid = 0.5 * (soles[0] + soles[1])
-        zmin = min(p.getLinkState(self.body, i, computeForwardKinematics=1)[4][2]
-                   for i in self._cleat_slot)
+        zmin = min(sole[2] for sole in soles)     # the sole frames lie on the feet's contact plane
         base = np.array([0, 0, 1.0]) + np.array([x - mid[0], y - mid[1], 0.0002 - zmin])
         p.resetBasePositionAndOrientation(self.body, base.tolist(), q)
         self._applied = {}
@@ -401,13 +419,30 @@ class KidSim:
     def _pressure(self):
         if self._cache_step != self._steps:
             f = np.zeros((2, 4))
+            soles = {}
             for c in self._p.getContactPoints(self.body, self.ground):
-                slot = self._cleat_slot.get(c[3])
-                if slot is not None:
-                    f[slot] += c[9]
+                foot = self._foot_of_link.get(c[3])
+                if foot is None or c[9] <= 0.0:
+                    continue
+                if foot not in soles:
+                    st = self._p.getLinkState(self.body, self._sole_idx[("left", "right")[foot]],
+                                              computeForwardKinematics=1)
+                    soles[foot] = (np.array(st[4]), quat_to_matrix(st[5]))
+                origin, R = soles[foot]
+                x, y = (R.T @ (np.array(c[5]) - origin))[:2]
+                f[foot] += c[9] * self._sensor_weights(x, y)
             self._cache_f = f
             self._cache_step = self._steps
         return self._cache_f
+
+    def _sensor_weights(self, x, y):
+        """A load at (x, y) of the sole shared among the four sensors (FL, FR, BL, BR at (+-cleat_x,
+        +-cleat_y)) bilinearly, as a foot plate resting on four strain gauges shares it; a load outside
+        their rectangle goes to its nearest edge."""
+        cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
+        u = min(max((x + cx) / (2 * cx), 0.0), 1.0)      # 1 at the front sensors
+        v = min(max((y + cy) / (2 * cy), 0.0), 1.0)      # 1 at the left sensors
+        return np.array([u * v, u * (1 - v), (1 - u) * v, (1 - u) * (1 - v)])
 
     def foot_pressure(self):
         """(left[4], right[4]) cleat loads in N, cleat order FL, FR, BL, BR."""

@@ -260,3 +260,48 @@ def test_imu_noise_is_a_function_of_the_tick():
     for _ in range(70):
         other.step()
     assert other.imu()[1] != readings[0][1]
+
+
+def test_pressure_without_cleat_shapes(tmp_path):
+    """A robot whose feet touch the ground with a plain plate (no cleat collision shapes) still reads
+    its weight on the four sensors of each foot, and the centre of pressure lies under the foot."""
+    import xml.etree.ElementTree as ET
+    from dynamic_kick.robot_config import DEFAULT_URDF
+    tree = ET.parse(DEFAULT_URDF)
+    root = tree.getroot()
+    cleats = {c for leg in ROBOT.legs.values() for c in leg.cleats}
+    ankles = {leg.joints[-1] for leg in ROBOT.legs.values()}
+    feet = {j.find("child").get("link") for j in root.iter("joint") if j.get("name") in ankles}
+    soles = {leg.sole for leg in ROBOT.legs.values()}
+    sole_z = {j.find("parent").get("link"): float(j.find("origin").get("xyz").split()[2])
+              for j in root.iter("joint") if j.find("child").get("link") in soles}
+    for link in root.iter("link"):
+        if link.get("name") in cleats:
+            for c in link.findall("collision"):
+                link.remove(c)
+        if link.get("name") in feet:            # the plate's bottom on the sole plane
+            for c in link.findall("collision"):
+                o = c.find("origin")
+                x, y, z = (float(v) for v in o.get("xyz").split())
+                size = [float(v) for v in c.find("geometry/box").get("size").split()]
+                o.set("xyz", "%g %g %g" % (x, y, sole_z[link.get("name")] + size[2] / 2))
+    path = tmp_path / "no_cleats.urdf"
+    tree.write(path)
+    sim = KidSim(urdf_path=str(path), robot=ROBOT, imu_noise=False)
+    for _ in range(500):
+        sim.step()
+    left, right = sim.foot_pressure()
+    assert sum(left) + sum(right) == pytest.approx(sim.total_mass() * GRAVITY, rel=0.05)
+    assert min(left) > 1.0 and min(right) > 1.0         # all four sensors of each foot loaded
+    for side in ("left", "right"):
+        x, y = sim.cop(side)
+        assert abs(x) <= ROBOT.cleat_x and abs(y) <= ROBOT.cleat_y
+    assert sim.torso_tilt() < math.radians(2)
+
+
+def test_torso_is_the_yaml_s_or_the_heaviest_link():
+    from dynamic_kick.robot_config import DEFAULT_URDF
+    from dynamic_kick.sim import heaviest_link
+    assert heaviest_link(DEFAULT_URDF) == "torso"
+    sim = KidSim(robot=ROBOT, imu_noise=False)
+    assert sim.torso_link == (ROBOT.torso or "torso")
