@@ -110,10 +110,13 @@ def _client(tasks, out):
         json.dump(results, f)
 
 
-def kick_over_ros(tasks, logdir):
+def kick_over_ros(tasks, logdir, urdf=None, robot_yaml=None):
     """Kick the tasks through ROS graphs of their own (one per ground friction and torso mass, which
-    are the simulation's launch arguments); one result dict per task, or None (with the graph's log
-    tail printed) when a graph did not run."""
+    are the simulation's launch arguments), on the robot of urdf and robot_yaml (default: the
+    package's); one result dict per task, or None (with the graph's log tail printed) when a graph did
+    not run."""
+    robot_args = ["urdf:=%s" % os.path.abspath(urdf)] if urdf else []
+    robot_args += ["robot_yaml:=%s" % os.path.abspath(robot_yaml)] if robot_yaml else []
     groups = {}
     for i, t in enumerate(tasks):
         offset = t.get("torso_offset")
@@ -121,7 +124,7 @@ def kick_over_ros(tasks, logdir):
         groups.setdefault(key, []).append(i)
     results = [None] * len(tasks)
     for n, ((friction, offset), indices) in enumerate(sorted(groups.items(), key=str)):
-        args = ["ground_friction:=%g" % friction]
+        args = ["ground_friction:=%g" % friction] + robot_args
         if offset is not None:
             args.append("torso_mass_offset:=[%g, %g, %g, %g]" % ((offset[0],) + tuple(offset[1])))
         got = _kick_in_one_graph([tasks[i] for i in indices], os.path.join(logdir, "graph%d" % n), args)
