@@ -12,9 +12,11 @@
 // solution is published with the new stamp. An empty frame_id means "kick done": an empty
 // JointTrajectory (no names, no points) is published and the warm start is reset.
 //
-// check_trajectory (dynamic_kick/CheckTrajectory): every sample solved with its own warm start, then
+// check_trajectory (dynamic_kick/CheckTrajectory), served on a thread of its own: every sample solved
+// with its own warm start, then
 // the legs' self-collision of the solved joints (request.min_leg_distance); the library's
 // LegTrajectoryChecker::check, the same as the Python binding's solve_trajectory.
+#include <ros/callback_queue.h>
 #include <ros/ros.h>
 #include <trajectory_msgs/JointTrajectory.h>
 
@@ -86,7 +88,10 @@ class IkNode {
 
     pub_ = nh_.advertise<trajectory_msgs::JointTrajectory>("joint_goals", 10);
     sub_ = nh_.subscribe("kick/leg_poses", 10, &IkNode::onPoses, this, ros::TransportHints().tcpNoDelay());
-    srv_ = nh_.advertiseService("check_trajectory", &IkNode::onCheck, this);
+    // the checks run on their own queue and thread: a 5 ms check never delays the joint goals of the
+    // running kick (the checker's state is its own, the live warm start is the running kick's)
+    check_nh_.setCallbackQueue(&check_queue_);
+    srv_ = check_nh_.advertiseService("check_trajectory", &IkNode::onCheck, this);
     ROS_INFO("ik_node: legs %s -> %s / %s, closed-form seed: left %s, right %s", c.base_link.c_str(),
              c.left_sole.c_str(), c.right_sole.c_str(), ik_->hasClosedForm(Side::Left) ? "yes" : "no",
              ik_->hasClosedForm(Side::Right) ? "yes" : "no");
@@ -95,6 +100,11 @@ class IkNode {
              sc.links(Side::Left).size(), sc.links(Side::Right).size(), sc.checkedPairs(), sc.excludedPairs().size());
     for (const auto& e : sc.excludedPairs())
       ROS_INFO("ik_node: not checked: %s - %s (%s)", e.left_link.c_str(), e.right_link.c_str(), e.reason.c_str());
+  }
+
+  void startCheckThread() {
+    check_spinner_ = std::make_unique<ros::AsyncSpinner>(1, &check_queue_);
+    check_spinner_->start();
   }
 
  private:
@@ -187,7 +197,8 @@ class IkNode {
     return true;
   }
 
-  ros::NodeHandle nh_, pnh_;
+  ros::NodeHandle nh_, pnh_, check_nh_;
+  ros::CallbackQueue check_queue_;
   std::unique_ptr<LegTrajectoryChecker> checker_;
   LegIK* ik_ = nullptr;  // the checker's, with the live warm start of the running kick
   std::shared_ptr<LegTrajectoryChecker::State> check_state_;
@@ -198,6 +209,7 @@ class IkNode {
   ros::Publisher pub_;
   ros::Subscriber sub_;
   ros::ServiceServer srv_;
+  std::unique_ptr<ros::AsyncSpinner> check_spinner_;
 };
 
 }  // namespace
@@ -207,6 +219,7 @@ int main(int argc, char** argv) {
   ros::init(argc, argv, "ik_node");
   try {
     dynamic_kick::IkNode node;
+    node.startCheckThread();
     ros::spin();
   } catch (const std::exception& e) {
     ROS_FATAL("ik_node: %s", e.what());
