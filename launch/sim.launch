@@ -10,6 +10,8 @@
   <arg name="ground_friction" default="1.0"/>
   <arg name="torso_mass_offset" default="[]" doc="[kg, x, y, z]: extra mass in the torso at that point (m)"/>
   <arg name="stabilizer" default=""/>
+  <arg name="realism" default="ideal" doc="ideal, robot or randomized: a real robot's faults in the simulation"/>
+  <arg name="seed" default="0"/>
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
   <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
@@ -22,6 +24,8 @@
     <arg name="imu_noise" value="$(arg imu_noise)"/>
     <arg name="ground_friction" value="$(arg ground_friction)"/>
     <arg name="torso_mass_offset" value="$(arg torso_mass_offset)"/>
+    <arg name="realism" value="$(arg realism)"/>
+    <arg name="seed" value="$(arg seed)"/>
     <arg name="urdf" value="$(arg urdf)"/>
     <arg name="robot_yaml" value="$(arg robot_yaml)"/>
   </include>

@@ -10,6 +10,7 @@
   <arg name="ball_x" default="0.2"/>
   <arg name="ball_y" default="0.0"/>
   <arg name="seed" default="0"/>
+  <arg name="realism" default="ideal" doc="ideal, robot (a typical Dynamixel kid-size robot's faults) or randomized (drawn at every reset from the seed)"/>
   <arg name="torso_mass_offset" default="[]" doc="[kg, x, y, z]: extra mass in the torso at that point (m), e.g. [0.3, 0.1, 0.06, 0.1]"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
   <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
@@ -30,6 +31,7 @@
     <param name="ball_x" value="$(arg ball_x)"/>
     <param name="ball_y" value="$(arg ball_y)"/>
     <param name="seed" value="$(arg seed)"/>
+    <param name="realism" value="$(arg realism)"/>
     <rosparam param="torso_mass_offset" subst_value="true">$(arg torso_mass_offset)</rosparam>
   </node>
 

@@ -10,7 +10,8 @@ A task is a plain dict, so it crosses process boundaries and lands in the JSON a
   both feet) and kick any plan found, to tell a right rejection from a miss;
   params: engine and stabilizer parameters that differ from the robot YAML's (tuning);
   seed: the sensor noise's seed for this kick (None: the worker's stream goes on), so a rerun (in-process
-  or over ROS) is the same run.
+  or over ROS) is the same run; realism: "ideal", "robot" or "randomized" (dynamic_kick.realism: a
+  randomized robot's faults are drawn from the seed).
 """
 import math
 import multiprocessing
@@ -34,7 +35,7 @@ from .stabilizer import StabilizerParams
 
 def task(kick="dynamic", goal=(0.2, -0.09, 0.0, 1.0), **kw):
     t = dict(kick=kick, goal=tuple(goal), stabilizer=None, friction=1.0, torso_offset=None, push=None,
-             ball_offset=(0.0, 0.0), verify_rejection=False, params={}, seed=None)
+             ball_offset=(0.0, 0.0), verify_rejection=False, params={}, seed=None, realism="ideal")
     t.update(kw)
     return t
 
@@ -59,11 +60,11 @@ class Worker:
         self.animation = Animation.load(animation) if os.path.exists(animation) else None
         self.sims = {}
 
-    def sim(self, friction, torso_offset):
-        key = (friction, None if torso_offset is None else (torso_offset[0], tuple(torso_offset[1])))
+    def sim(self, friction, torso_offset, realism="ideal"):
+        key = (friction, None if torso_offset is None else (torso_offset[0], tuple(torso_offset[1])), realism)
         if key not in self.sims:
             self.sims[key] = KidSim(self.urdf, robot=self.robot, ground_friction=friction,
-                                    torso_mass_offset=torso_offset)
+                                    torso_mass_offset=torso_offset, realism=realism)
         return self.sims[key]
 
     def controller(self, t, engine_cls=KickEngine):
@@ -80,7 +81,7 @@ class Worker:
 
     def run(self, t):
         started = time.perf_counter()
-        sim = self.sim(t["friction"], t["torso_offset"])
+        sim = self.sim(t["friction"], t["torso_offset"], t.get("realism", "ideal"))
         goal = KickGoal(*t["goal"])
         if t["kick"] == "animation":
             if self.animation is None:

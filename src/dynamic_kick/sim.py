@@ -12,6 +12,11 @@ Plain Python + pybullet + numpy (no ROS imports); scripts/sim_node wraps it for 
 - Self-collision always on: every pair of the robot's links collides except parent/child pairs and
   pairs already in contact in the standing pose (computed from the URDF at load, like the IK library's
   rule); `leg_contacts()` lists the contacts between the two legs at this tick.
+- Realism (dynamic_kick.realism): "ideal" (none), "robot" (one typical Dynamixel kid-size robot) or
+  "randomized" (drawn at every reset from its seed): servo delays, gear play, torque falling with
+  speed, softer servos; link masses, centres of mass and joint zeros off the URDF's; pressure cells
+  with gain, bias, noise and dead cells; IMU noise and gyro bias; a soft ground with its own friction
+  and ball deceleration. `faults` holds the reset's values.
 - Deterministic: each reset() rebuilds the pybullet world, so the same command sequence after a reset
   gives the same trajectory; the noise comes from a seeded RNG; nothing depends on wall-clock time.
 """
@@ -23,6 +28,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 import pybullet
 
+from dynamic_kick import realism as faults_model
 from dynamic_kick.pressure import centre_of_pressure
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
 
@@ -101,15 +107,44 @@ def heaviest_link(urdf_path):
     return best
 
 
-def prepare_urdf(urdf_path, torso_link, torso_mass_offset=None):
+def massless_root(urdf_path):
+    """Whether the URDF's root link has no <inertial> (REP 120's base_link; pybullet would give it 1 kg)."""
+    return _root_link(ET.parse(urdf_path).getroot()).find("inertial") is None
+
+
+def links_with_mass(urdf_path):
+    return [l.get("name") for l in ET.parse(urdf_path).getroot().iter("link") if l.find("inertial") is not None]
+
+
+def prepare_urdf(urdf_path, torso_link, torso_mass_offset=None, faults=None):
     """Write the pybullet copy of a URDF to a temp file and return its path: the massless root gets a
-    tiny inertial (pybullet would give it 1 kg and warn), and `torso_mass_offset` = (kg, (x, y, z))
-    adds that mass to `torso_link` at that point of its frame (disturbance benchmarks)."""
+    tiny inertial (pybullet would give it 1 kg and warn), `torso_mass_offset` = (kg, (x, y, z)) adds
+    that mass to `torso_link` at that point of its frame (disturbance benchmarks), and the faults'
+    mass and centre-of-mass errors change the links (the robot differs from its model)."""
     tree = ET.parse(urdf_path)
     root = tree.getroot()
     base = _root_link(root)
     if base.find("inertial") is None:
         base.insert(0, _inertial_xml(ROOT_MASS))
+    if faults is not None and (faults.link_mass or faults.link_com):
+        for link in root.iter("link"):
+            inert = link.find("inertial")
+            name = link.get("name")
+            if inert is None or (name not in faults.link_mass and name not in faults.link_com):
+                continue
+            scale = 1.0 + faults.link_mass.get(name, 0.0)
+            m = inert.find("mass")
+            m.set("value", "%.9g" % (float(m.get("value")) * scale))
+            i = inert.find("inertia")
+            for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
+                if i is not None and i.get(k) is not None:
+                    i.set(k, "%.9g" % (float(i.get(k)) * scale))
+            o = inert.find("origin")
+            if o is None:
+                o = ET.SubElement(inert, "origin", xyz="0 0 0", rpy="0 0 0")
+            xyz = [float(v) for v in (o.get("xyz") or "0 0 0").split()]
+            d = faults.link_com.get(name, (0.0, 0.0, 0.0))
+            o.set("xyz", "%.9g %.9g %.9g" % tuple(a + b for a, b in zip(xyz, d)))
     if torso_mass_offset is not None:
         mass, offset = float(torso_mass_offset[0]), torso_mass_offset[1]
         link = next((l for l in root.iter("link") if l.get("name") == torso_link), None)
@@ -145,8 +180,12 @@ class KidSim:
     def __init__(self, urdf_path=DEFAULT_URDF, robot=None, gui=False, time_step=1.0 / 500,
                  ground_friction=1.0, imu_noise=True, seed=0, torso_mass_offset=None,
                  position_gain=POSITION_GAIN, velocity_gain=VELOCITY_GAIN, solver_iterations=20,
-                 torso_link=None):
+                 torso_link=None, realism="ideal"):
         self.robot_config = robot if robot is not None else load_robot_yaml()
+        if realism not in faults_model.LEVELS:
+            raise ValueError("realism %r is not one of %s" % (realism, ", ".join(faults_model.LEVELS)))
+        self.realism = realism
+        self.faults = faults_model.Faults()
         self.time_step = float(time_step)
         self.ground_friction = float(ground_friction)
         self.imu_noise = bool(imu_noise)
@@ -157,6 +196,9 @@ class KidSim:
         # the torso (pushes, the extra mass of the disturbance benchmarks): the YAML's, else the
         # heaviest link
         self.torso_link = torso_link or self.robot_config.torso or heaviest_link(urdf_path)
+        self._source_urdf, self._torso_mass_offset = urdf_path, torso_mass_offset
+        self._root_massless = massless_root(urdf_path)
+        self._massive_links = links_with_mass(urdf_path)
         self._tmp_urdf = prepare_urdf(urdf_path, self.torso_link, torso_mass_offset)
         self._urdf_path = self._tmp_urdf
         self._cid = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
@@ -184,21 +226,28 @@ class KidSim:
         vis = p.createVisualShape(pybullet.GEOM_BOX, halfExtents=[5, 5, 0.0005],
                                   visualFramePosition=[0, 0, -0.0005], rgbaColor=[0.2, 0.55, 0.2, 1])
         self.ground = p.createMultiBody(0, col, vis)
-        p.changeDynamics(self.ground, -1, lateralFriction=self.ground_friction, restitution=0.0)
+        f = self.faults
+        friction = f.ground_friction or self.ground_friction
+        ground = dict(lateralFriction=friction, restitution=0.0)
+        if f.ground_stiffness > 0:      # artificial grass gives: a soft contact
+            ground.update(contactStiffness=f.ground_stiffness, contactDamping=f.ground_damping)
+        p.changeDynamics(self.ground, -1, **ground)
         # Robot.
         flags = (pybullet.URDF_USE_INERTIA_FROM_FILE | pybullet.URDF_USE_SELF_COLLISION
                  | pybullet.URDF_USE_SELF_COLLISION_EXCLUDE_PARENT)
         self.body = p.loadURDF(self._urdf_path, [0, 0, 1], flags=flags)
-        p.changeDynamics(self.body, -1, mass=ROOT_MASS, localInertiaDiagonal=[1e-7] * 3,
-                         linearDamping=0.0, angularDamping=0.0)
+        if self._root_massless:
+            p.changeDynamics(self.body, -1, mass=ROOT_MASS, localInertiaDiagonal=[1e-7] * 3)
+        p.changeDynamics(self.body, -1, linearDamping=0.0, angularDamping=0.0)
         # Ball: a hollow sphere.
         bcol = p.createCollisionShape(pybullet.GEOM_SPHERE, radius=BALL_RADIUS)
         bvis = p.createVisualShape(pybullet.GEOM_SPHERE, radius=BALL_RADIUS, rgbaColor=[1, 0.45, 0.05, 1])
         self.ball = p.createMultiBody(BALL_MASS, bcol, bvis, [1, 0, BALL_RADIUS])
         inertia = 2.0 / 3.0 * BALL_MASS * BALL_RADIUS ** 2
         # Bullet combines rolling friction as ball.rolling * ground.lateral: divide the ground out.
+        rolling = BALL_ROLLING_FRICTION * (f.ball_deceleration / BALL_ROLLING_DECEL if f.ball_deceleration else 1.0)
         p.changeDynamics(self.ball, -1, localInertiaDiagonal=[inertia] * 3,
-                         rollingFriction=BALL_ROLLING_FRICTION / max(self.ground_friction, 1e-6),
+                         rollingFriction=rolling / max(friction, 1e-6),
                          spinningFriction=0.001, lateralFriction=BALL_LATERAL_FRICTION,
                          restitution=BALL_RESTITUTION, linearDamping=0.0, angularDamping=0.0)
         self._index_robot()
@@ -271,9 +320,10 @@ class KidSim:
             except pybullet.error:
                 pass
             self._cid = -1
-        if self._tmp_urdf and os.path.exists(self._tmp_urdf):
-            os.unlink(self._tmp_urdf)
-            self._tmp_urdf = None
+        for path in {self._tmp_urdf, getattr(self, "_urdf_path", None)}:
+            if path and os.path.exists(path):
+                os.unlink(path)
+        self._tmp_urdf = None
 
     def __del__(self):
         try:
@@ -287,15 +337,28 @@ class KidSim:
         """Robot standing in its default pose with soles flat on the ground, base_footprint (midway
         between the soles, x forward) at robot_pose = (x, y, yaw) in the world; the ball resting on the
         ground at ball_position and rolling with ball_velocity, both in the base_footprint frame."""
-        if self._resets > 0:
+        # an explicit seed makes this run's noise (and a randomized robot's faults) that seed's alone
+        # (two runs, in-process and over ROS, can be compared); else the stream goes on from the
+        # constructor's seed
+        run_seed = [self.seed, self._resets + 1] if seed is None else [int(seed)]
+        faults = faults_model.faults_for(self.realism, int(np.random.default_rng(run_seed).integers(2 ** 31)),
+                                         self._massive_links, self.joint_names)
+        if faults != self.faults or self._resets > 0:
+            if faults.link_mass or faults.link_com or self.faults.link_mass or self.faults.link_com:
+                old_tmp = self._urdf_path
+                self._urdf_path = prepare_urdf(self._source_urdf, self.torso_link, self._torso_mass_offset,
+                                               faults)
+                if old_tmp != self._tmp_urdf and os.path.exists(old_tmp):
+                    os.unlink(old_tmp)
+            self.faults = faults
             self._build_world()
         self._resets += 1
-        # an explicit seed makes this run's noise that seed's alone (two runs, in-process and over
-        # ROS, can be compared); else the stream goes on from the constructor's seed
-        self._rng = np.random.default_rng([self.seed, self._resets] if seed is None else [int(seed)])
+        self._rng = np.random.default_rng(run_seed)
+        self._command_line = faults_model.DelayLine(faults.command_delay, self.time_step)
+        self._state_line = faults_model.DelayLine(faults.state_delay, self.time_step)
+        self._targets = {}
         self._noise_step = -1
-        if self.imu_noise:
-            self._imu_noise_of_tick()
+        self._noise_of_tick()
         p = self._p
         x, y, yaw = (float(v) for v in robot_pose)
         q = quat_from_yaw(yaw)
@@ -313,7 +376,7 @@ class KidSim:
         base = np.array([0, 0, 1.0]) + np.array([x - mid[0], y - mid[1], 0.0002 - zmin])
         p.resetBasePositionAndOrientation(self.body, base.tolist(), q)
         self._applied = {}
-        self._apply_goals()
+        self._apply_goals(self._goals)
         self._exclude_standing_contacts()
         # Ball.
         c, s = math.cos(yaw), math.sin(yaw)
@@ -359,22 +422,41 @@ class KidSim:
             raise ValueError(err)
         for n in names:
             self._goals[n] = float(goals[n])
-        self._apply_goals()
+        if not self.faults.command_delay:
+            self._apply_goals(self._goals)
 
     def joint_goals(self):
         return dict(self._goals)
 
-    def _apply_goals(self):
-        p = self._p
+    def _apply_goals(self, goals):
+        """Drive the servos to the goals (the robot's encoders read a joint's angle plus its zero
+        offset, so the motor aims at goal - offset; gear play stops it short)."""
+        p, f = self._p, self.faults
+        gain = self.position_gain / f.compliance
         for n, i in zip(self.joint_names, self._joint_idx):
-            g = self._goals[n]
+            g = goals[n] - f.joint_offset.get(n, 0.0)
+            if f.backlash:
+                g = faults_model.backlash_target(g, self._targets.get(n, g), f.backlash)
+                self._targets[n] = g
             if self._applied.get(n) == g:
                 continue
             p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=g,
                                     targetVelocity=0.0, force=self.effort[n],
                                     maxVelocity=self.velocity_limit[n],
-                                    positionGain=self.position_gain, velocityGain=self.velocity_gain)
+                                    positionGain=gain, velocityGain=self.velocity_gain)
             self._applied[n] = g
+
+    def _servo_torque_at_speed(self):
+        """A DC motor's torque falls with its speed: stall torque at rest, none at the no-load speed
+        (the URDF's velocity limit)."""
+        p, f = self._p, self.faults
+        gain = self.position_gain / f.compliance
+        for (n, i), (_q, v, _r, _t) in zip(zip(self.joint_names, self._joint_idx),
+                                           p.getJointStates(self.body, self._joint_idx)):
+            force = self.effort[n] * max(0.05, 1.0 - abs(v) / max(self.velocity_limit[n], 1e-6))
+            p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=self._applied[n],
+                                    targetVelocity=0.0, force=force, maxVelocity=self.velocity_limit[n],
+                                    positionGain=gain, velocityGain=self.velocity_gain)
 
     def push(self, force_xyz, duration):
         """Apply an external force (world frame, N) at the torso's centre of mass for `duration` s."""
@@ -391,6 +473,11 @@ class KidSim:
 
     def step(self):
         p = self._p
+        if self.faults.command_delay:   # the goals reach the servos command_delay late
+            self._command_line.push(dict(self._goals))
+            self._apply_goals(self._command_line.pop())
+        if self.faults.torque_speed:
+            self._servo_torque_at_speed()
         if self._push is not None:
             force, until = self._push
             if self.time < until - 1e-9:
@@ -401,20 +488,29 @@ class KidSim:
                 self._push = None
         p.stepSimulation()
         self._steps += 1
-        if self.imu_noise:
-            self._imu_noise_of_tick()    # every tick, read or not: the noise is a function of the tick
+        self._noise_of_tick()    # every tick, read or not: the noise is a function of the tick
         st = p.getLinkState(self.body, self._imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
         v = np.array(st[6])
         self._imu_acc = (v - self._imu_vel) / self.time_step
         self._imu_vel = v
         self._imu_link = st
+        if self.faults.state_delay:
+            self._state_line.push(self._true_joint_states())
 
     # ------------------------------------------------------------------ sensors
-    def joint_states(self):
-        """(names, positions, velocities, efforts) of the 20 joints, in URDF order."""
+    def _true_joint_states(self):
         states = self._p.getJointStates(self.body, self._joint_idx)
-        return (list(self.joint_names), [s[0] for s in states], [s[1] for s in states],
-                [s[3] for s in states])
+        return [s[0] for s in states], [s[1] for s in states], [s[3] for s in states]
+
+    def joint_states(self):
+        """(names, positions, velocities, efforts) of the joints, in URDF order, as the robot reads them:
+        state_delay old and with the encoders' zero offsets."""
+        states = self._state_line.pop() if self.faults.state_delay else None
+        pos, vel, eff = states or self._true_joint_states()
+        offsets = self.faults.joint_offset
+        if offsets:
+            pos = [q + offsets.get(n, 0.0) for n, q in zip(self.joint_names, pos)]
+        return list(self.joint_names), list(pos), list(vel), list(eff)
 
     def _pressure(self):
         if self._cache_step != self._steps:
@@ -431,6 +527,8 @@ class KidSim:
                 origin, R = soles[foot]
                 x, y = (R.T @ (np.array(c[5]) - origin))[:2]
                 f[foot] += c[9] * self._sensor_weights(x, y)
+            if not self.faults.ideal:    # the cells' gain, bias, noise and dead ones
+                f = faults_model.pressure_reading(f.ravel(), self.faults, self._noise_of_tick()[9:17]).reshape(2, 4)
             self._cache_f = f
             self._cache_step = self._steps
         return self._cache_f
@@ -464,8 +562,8 @@ class KidSim:
         gyro = R.T @ np.array(st[7])
         acc = R.T @ (self._imu_acc + np.array([0.0, 0.0, GRAVITY]))
         if self.imu_noise:
-            noise = self._imu_noise_of_tick()
-            gyro = gyro + noise[0:3]
+            noise = self._noise_of_tick()[:9] * self.faults.imu_noise_scale
+            gyro = gyro + noise[0:3] + self.faults.gyro_bias
             acc = acc + noise[3:6]
             rv = noise[6:9]
             ang = float(np.linalg.norm(rv))
@@ -475,14 +573,16 @@ class KidSim:
                 q = self._p.multiplyTransforms([0, 0, 0], q, [0, 0, 0], dq)[1]
         return tuple(q), tuple(gyro.tolist()), tuple(acc.tolist())
 
-    def _imu_noise_of_tick(self):
-        """This tick's IMU noise (gyro, accelerometer, orientation: 9 numbers), drawn once per tick, so
-        the run does not depend on how often the readings are asked for (a ROS node publishes every
-        tick, an in-process run reads only while it kicks)."""
+    def _noise_of_tick(self):
+        """This tick's sensor noise, drawn once per tick, so that the run does not depend on how often
+        the readings are asked for (a ROS node publishes every tick, an in-process run reads only
+        while it kicks): IMU gyro, accelerometer and orientation (9 numbers, scaled), then 8 standard
+        normal numbers for the pressure cells."""
         if self._noise_step != self._steps:
             self._noise = np.concatenate([self._rng.normal(0.0, GYRO_NOISE, 3),
                                           self._rng.normal(0.0, ACCEL_NOISE, 3),
-                                          self._rng.normal(0.0, ORIENTATION_NOISE, 3)])
+                                          self._rng.normal(0.0, ORIENTATION_NOISE, 3),
+                                          self._rng.normal(0.0, 1.0, 8)])
             self._noise_step = self._steps
         return self._noise
 

@@ -305,3 +305,65 @@ def test_torso_is_the_yaml_s_or_the_heaviest_link():
     assert heaviest_link(DEFAULT_URDF) == "torso"
     sim = KidSim(robot=ROBOT, imu_noise=False)
     assert sim.torso_link == (ROBOT.torso or "torso")
+
+
+# ============================================================================ realism
+
+def test_realism_levels_differ_from_ideal_and_are_repeatable():
+    from dynamic_kick.realism import Faults
+    ideal = KidSim(robot=ROBOT, realism="ideal")
+    assert ideal.faults == Faults()
+    robot = KidSim(robot=ROBOT, realism="robot")
+    f = robot.faults
+    assert f.command_delay > 0 and f.backlash > 0 and f.torque_speed and f.link_mass and f.joint_offset
+    robot.reset(seed=5)
+    assert robot.faults == f                    # "robot" is always the same robot
+    rnd = KidSim(robot=ROBOT, realism="randomized")
+    rnd.reset(seed=1)
+    a = rnd.faults
+    rnd.reset(seed=2)
+    assert rnd.faults != a                      # another seed, another robot
+    rnd.reset(seed=1)
+    assert rnd.faults == a                      # the same seed, the same robot
+    with pytest.raises(ValueError, match="realism"):
+        KidSim(robot=ROBOT, realism="pretty")
+
+
+def test_realistic_servos_lag_and_read_off_by_their_zero():
+    """A goal reaches the servo command_delay late and joint_states are state_delay old, so the
+    reading moves later than on the ideal robot; it reads the encoder's zero offset; the robot's mass
+    differs from its URDF's."""
+    ideal = KidSim(robot=ROBOT, realism="ideal", imu_noise=False)
+    real = KidSim(robot=ROBOT, realism="robot", imu_noise=False)
+    joint = ROBOT.legs["left"].joints[0]
+    first_move = {}
+    for name, sim in (("ideal", ideal), ("real", real)):
+        for _ in range(100):
+            sim.step()
+        names, pos, _v, _e = sim.joint_states()
+        before = pos[names.index(joint)]
+        sim.set_joint_goals({joint: before + 0.3})
+        for k in range(1, 60):
+            sim.step()
+            names, pos, _v, _e = sim.joint_states()
+            if abs(pos[names.index(joint)] - before) > 0.01:
+                first_move[name] = k
+                break
+    delay_ticks = round((real.faults.command_delay + real.faults.state_delay) / real.time_step)
+    assert first_move["real"] - first_move["ideal"] >= delay_ticks - 1
+    standing = ROBOT.standing_joints.get(joint, 0.0)
+    offset = real.faults.joint_offset[joint]
+    names, pos, _v, _e = KidSim(robot=ROBOT, realism="robot", imu_noise=False).joint_states()
+    assert pos[names.index(joint)] == pytest.approx(standing + offset, abs=2e-3)
+    assert abs(real.total_mass() - ideal.total_mass()) > 1e-3
+
+
+def test_realistic_pressure_cells_read_off_the_true_load():
+    real = KidSim(robot=ROBOT, realism="robot", imu_noise=False)
+    for _ in range(300):
+        real.step()
+    left, right = real.foot_pressure()
+    f = real.faults
+    assert not np.allclose(f.cell_gain, 1.0) and not np.allclose(f.cell_bias, 0.0)
+    # the sum still tells the weight roughly (gains within +-20 %), the cells differ from an ideal foot's
+    assert sum(left) + sum(right) == pytest.approx(real.total_mass() * GRAVITY, rel=0.3)

@@ -111,8 +111,8 @@ def _client(tasks, out):
 
 
 def kick_over_ros(tasks, logdir, urdf=None, robot_yaml=None):
-    """Kick the tasks through ROS graphs of their own (one per ground friction and torso mass, which
-    are the simulation's launch arguments), on the robot of urdf and robot_yaml (default: the
+    """Kick the tasks through ROS graphs of their own (one per ground friction, torso mass and realism,
+    which are the simulation's launch arguments), on the robot of urdf and robot_yaml (default: the
     package's); one result dict per task, or None (with the graph's log tail printed) when a graph did
     not run."""
     robot_args = ["urdf:=%s" % os.path.abspath(urdf)] if urdf else []
@@ -120,11 +120,12 @@ def kick_over_ros(tasks, logdir, urdf=None, robot_yaml=None):
     groups = {}
     for i, t in enumerate(tasks):
         offset = t.get("torso_offset")
-        key = (float(t.get("friction", 1.0)), None if not offset else (offset[0], tuple(offset[1])))
+        key = (float(t.get("friction", 1.0)), None if not offset else (offset[0], tuple(offset[1])),
+               t.get("realism", "ideal"))
         groups.setdefault(key, []).append(i)
     results = [None] * len(tasks)
-    for n, ((friction, offset), indices) in enumerate(sorted(groups.items(), key=str)):
-        args = ["ground_friction:=%g" % friction] + robot_args
+    for n, ((friction, offset, realism), indices) in enumerate(sorted(groups.items(), key=str)):
+        args = ["ground_friction:=%g" % friction, "realism:=%s" % realism] + robot_args
         if offset is not None:
             args.append("torso_mass_offset:=[%g, %g, %g, %g]" % ((offset[0],) + tuple(offset[1])))
         got = _kick_in_one_graph([tasks[i] for i in indices], os.path.join(logdir, "graph%d" % n), args)
