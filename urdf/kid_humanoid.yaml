@@ -74,7 +74,7 @@ kick:
   stabilizer: closed_loop
   stabilizing_point_x: 0.0
   stabilizing_point_y: 0.0
-  com_gain: 0.003
+  com_rate: 1.5
   cop_x_p: 0.02
   cop_x_i: 0.05
   cop_x_d: 0.0

@@ -22,7 +22,7 @@ MODES = ("none", "open_loop", "closed_loop")
 @dataclass
 class StabilizerParams:
     stabilizer: str = "closed_loop"
-    com_gain: float = 0.003
+    com_rate: float = 1.5            # 1/s: open loop, the CoM error decays at this rate (any engine_rate)
     cop_x_p: float = 0.02
     cop_x_i: float = 0.05
     cop_x_d: float = 0.0
@@ -220,7 +220,8 @@ class Stabilizer:
         # open loop: integrate the CoM error slowly so the CoM (not base_link) reaches the plan's
         # point; the feedback terms move the trunk at once, on top (the CoP and the lean react to
         # what the model cannot see: pushes, mass it does not know, the ground)
-        self.com_offset += p.com_gain * (planned_com - m.com[:2])
+        # per second, not per step: the same correction at any control rate
+        self.com_offset += (1.0 - math.exp(-p.com_rate * dt)) * (planned_com - m.com[:2])
         limit = p.max_com_offset
         self.com_offset = np.array([min(max(float(v), -limit), limit) for v in self.com_offset])
         self.correction = correction

@@ -281,7 +281,7 @@ def test_cop_left_moves_trunk_right():
 def test_cop_target_follows_com_bias():
     # the CoP target is the planned CoM (trunk point + com_bias), not the trunk point
     bias = np.array([0.01, -0.005])
-    s = make("closed_loop", com_gain=0.0)
+    s = make("closed_loop", com_rate=0.0)
     trunk = planned_trunk()
     for k in range(500):
         t = k * DT
@@ -445,7 +445,7 @@ def test_fresh_pressure_returns_to_closed_loop_without_a_bump():
     # no step at the switch: the trunk moves at most the fade's share of the held correction per step
     # (plus the open loop's own integration of the 1 cm CoM error)
     fade_step = np.linalg.norm(held) * DT / p.feedback_ramp
-    open_loop_step = p.com_gain * 0.01
+    open_loop_step = (1 - math.exp(-p.com_rate * DT)) * 0.01
     assert max_step([o1[-1]] + list(o2)) <= fade_step + open_loop_step + 1e-7
     _, o3 = run(s, 0.5, t0=0.6, com_xy=com, cop=cop)
     _, r3 = run(ref, 0.5, t0=0.6, com_xy=com)
@@ -594,7 +594,8 @@ def test_open_loop_drives_com_onto_the_target():
     s = make("open_loop")
     errors, cmds = simulate_plant(s, bias, 3000)
     assert s.mode_in_use == "open_loop"
-    assert cmds[0][0] < 0 and cmds[0][1] > 0       # first move: back and left
+    assert cmds[0][0] == 0 and cmds[0][1] == 0      # no time has passed at the first step
+    assert cmds[1][0] < 0 and cmds[1][1] > 0       # first move: back and left
     assert np.all(np.diff(errors) <= 1e-15)        # the error only shrinks
     assert errors[-1] < 0.01 * errors[0]           # and is gone
     assert np.allclose(cmds[-1], -bias, atol=2e-4)
@@ -606,10 +607,10 @@ def test_open_loop_integrates_slowly_not_at_once():
     assert errors[-1] > 0.5 * errors[0]            # 0.1 s in: still mostly uncorrected
 
 
-def test_open_loop_higher_com_gain_converges_faster():
+def test_open_loop_higher_com_rate_converges_faster():
     bias = np.array([0.0, 0.02])
-    slow, _ = simulate_plant(make("open_loop", com_gain=0.003), bias, 300)
-    fast, _ = simulate_plant(make("open_loop", com_gain=0.03), bias, 300)
+    slow, _ = simulate_plant(make("open_loop", com_rate=1.5), bias, 300)
+    fast, _ = simulate_plant(make("open_loop", com_rate=15.0), bias, 300)
     assert fast[-1] < slow[-1]
 
 
@@ -618,7 +619,7 @@ def test_open_loop_higher_com_gain_converges_faster():
 def test_open_loop_offset_clamped_by_max_com_offset(max_off, axis, sign):
     com = PLANNED_XY.copy()
     com[axis] += sign * 0.5                        # far off and never corrected (fixed)
-    s = make("open_loop", com_gain=0.01, max_com_offset=max_off)
+    s = make("open_loop", com_rate=5.0, max_com_offset=max_off)
     _, outs = run(s, 2.0, com_xy=com)
     off = xy_offsets(outs)
     assert np.all(np.abs(off) <= max_off + 1e-12)
@@ -701,3 +702,18 @@ def test_constructor_rejects_unknown_mode():
 def test_params_from_dict_ignores_unknown_keys():
     p = StabilizerParams.from_dict({"stabilizer": "closed_loop", "cop_y_i": 0.3, "kick_height": 1})
     assert p.stabilizer == "closed_loop" and p.cop_y_i == 0.3 and p.cop_x_i == 0.05
+
+
+@pytest.mark.parametrize("rate_hz", [100, 500, 1000])
+def test_gains_are_per_second_not_per_step(rate_hz):
+    """The same robot error gives the same correction after the same time at any control rate."""
+    def after(dt, seconds=0.5):
+        s = make("closed_loop")
+        trunk = planned_trunk()
+        out = None
+        for k in range(int(round(seconds / dt)) + 1):
+            out = s.update(trunk, measure(k * dt, com_xy=PLANNED_XY + [0.01, -0.005],
+                                          cop=PLANNED_XY + [0.02, 0.01], rpy=(0.02, 0.03)))
+        return out[:2, 3]
+    reference = after(0.002)
+    assert np.allclose(after(1.0 / rate_hz), reference, atol=2e-4)
