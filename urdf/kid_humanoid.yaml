@@ -53,6 +53,8 @@ standing:
 kick:
   engine_rate: 500
   foot_rise: 0.05
+  max_foot_rise: 0.08     # the lifted foot may rise this high to pass over the support foot's toe
+  max_foot_tilt: 0.2      # rad the kicking foot may tilt about its contact face's normal (more reach)
   foot_distance: 0.16
   windup_distance: 0.13
   follow_through: 0.03
@@ -69,6 +71,7 @@ kick:
   kick_height: 0.058
   contact_radius: 0.07
   contact_margin: 0.04
+  min_leg_distance: 0.01  # the legs (URDF collision geometry) keep this far apart in every planned pose
   joint_limit_margin: 0.05
   fall_tilt: 0.6
   stabilizer: closed_loop

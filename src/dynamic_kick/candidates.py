@@ -1,18 +1,20 @@
 """Candidate kicks for one goal: which foot, which windup distance (Eq. (2)), which point of the toe or
-side meets the ball, and which path the lifted foot takes to the kick-ready point.
+side meets the ball, how high the lifted foot rises and which path it takes to the kick-ready point.
 
 Pure geometry and ordering; whether a candidate can be kicked is feasibility.py's question, and the
 keyframes of a candidate are keyframes.py's."""
-from dataclasses import dataclass
-from typing import List, Optional
+from dataclasses import dataclass, replace
+from typing import List
 
 import numpy as np
 
 from .foot_selection import FRONT_KICK_LIMIT
 from .robot_config import other_side
 
-# How the flying foot gets to the kick-ready point, tried in this order (see windup_waypoints)
-WINDUP_PATHS = (None, "sideways_first", "forward_first")
+# How the flying foot gets from its raised pose to the kick-ready point (see windup_waypoints):
+# straight (descending from its rise to the kick height), sideways first (keeping x: around a ball
+# ahead of it), forward or back first (keeping y: over the support foot's toe, behind the ball)
+WINDUP_PATHS = ("direct", "sideways_first", "forward_first")
 MIN_RUN_UP = 0.01   # m of acceleration before the constant-speed stretch through the contact
 
 
@@ -21,49 +23,79 @@ class Candidate:
     kicking: str                 # the kicking (flying) foot
     windup: float                # Eq. (2): kick-ready point this far behind the ball, against the kick
     along: float                 # the contact point's offset along the toe (or side) edge
-    via: Optional[str] = None    # the windup path (WINDUP_PATHS)
+    via: str = "direct"          # the windup path (WINDUP_PATHS)
+    rise: float = 0.05           # sole height of the lifted foot on its way to the kick-ready point
+    tilt: float = 0.0            # rad the kicking foot turns about the normal of its contact face
+                                 # (roll for the toe, pitch for the side): the face stays upright
 
     @property
     def support(self):
         return other_side(self.kicking)
 
 
-def windup_distances(params, min_run_up=MIN_RUN_UP) -> List[float]:
-    """The configured windup distance first, then others from a minimal run-up to 3 times it,
-    nearest first: a ball close to the support foot often needs a short windup, a far one a
-    long windup (balancing the leg that waits far back, the trunk leans toward the ball)."""
+def windup_distances(params, min_run_up=MIN_RUN_UP, count=9, longest=3.0) -> List[float]:
+    """The configured windup distance first, then others from a minimal run-up to `longest` times it,
+    nearest first: a ball close to the support foot often needs a short windup, a far one a long
+    windup (balancing the leg that waits far back, the trunk leans toward the ball)."""
     p = params
     shortest = p.contact_radius + p.contact_margin + min_run_up
-    others = np.linspace(shortest, max(3.0 * p.windup_distance, shortest), 9)
-    return [p.windup_distance] + sorted((w for w in others if abs(w - p.windup_distance) > 0.005),
+    others = np.linspace(shortest, max(longest * p.windup_distance, shortest), count)
+    return [p.windup_distance] + sorted((float(w) for w in others if abs(w - p.windup_distance) > 0.005),
                                         key=lambda w: abs(w - p.windup_distance))
 
 
-def contact_offsets(kick_yaw: float, kicking_foot: str, sole_length: float, sole_width: float):
+def contact_offsets(kick_yaw: float, kicking_foot: str, sole_length: float, sole_width: float, count=5):
     """Candidate `along` offsets, best first: the edge's middle, then towards the edge's end that moves
-    the foot away from the support foot, then towards the other end (a foot that would reach too far
-    out)."""
-    if abs(kick_yaw) <= FRONT_KICK_LIMIT:
-        away = sole_width / 2.0 * (-1.0 if kicking_foot == "left" else 1.0)
-        return [0.0, 0.5 * away, 0.85 * away, -0.5 * away, -0.85 * away]
-    e = 0.6 * sole_length / 2.0
-    return [0.0, -e, e]
+    the foot away from the support foot, then towards the other end. Up to 0.85 of the half edge
+    (front kick: the toe; side kick: the side, the ball's reach kept off the corners)."""
+    front = abs(kick_yaw) <= FRONT_KICK_LIMIT
+    half = sole_width / 2.0 if front else 0.6 * sole_length / 2.0 / 0.85
+    away = (-1.0 if kicking_foot == "left" else 1.0) if front else -1.0
+    steps = np.linspace(0.0, 0.85, (count + 1) // 2)[1:]
+    out = [0.0]
+    for f in steps:
+        out.append(f * half * away)
+    for f in steps:
+        out.append(-f * half * away)
+    return [float(x) for x in out]
 
 
-def candidates(goal, kicking, robot, windups) -> List[Candidate]:
-    """One foot's candidates in the order they are tried: windup distance, then contact point, then
-    path."""
-    offsets = contact_offsets(goal.kick_yaw, kicking, robot.sole_length, robot.sole_width)
-    return [Candidate(kicking, w, s, via) for w in windups for s in offsets for via in WINDUP_PATHS]
+def rises(params, count=3) -> List[float]:
+    """Heights of the lifted foot, lowest first: foot_rise up to max_foot_rise."""
+    lo, hi = params.foot_rise, max(params.max_foot_rise, params.foot_rise)
+    return [float(x) for x in np.linspace(lo, hi, count)] if hi > lo + 1e-6 else [float(lo)]
 
 
-def windup_waypoints(via, here, ready, params):
+def tilts(params, count=3) -> List[float]:
+    """Tilts of the kicking foot about its contact face's normal, flat first: 0, then +-max_foot_tilt
+    (and steps between when count > 3). A tilted foot lets the leg reach further out or back."""
+    t = abs(params.max_foot_tilt)
+    if t < 1e-6 or count < 2:
+        return [0.0]
+    steps = np.linspace(0.0, t, (count + 1) // 2)[1:]
+    return [0.0] + [float(s * sign) for s in steps for sign in (1.0, -1.0)]
+
+
+def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3) -> List[Candidate]:
+    """One foot's kicks (windup distance, contact point, tilt; the lowest rise and the straight path),
+    in the configured order: the configured windup first, the edge's middle, flat."""
+    along = contact_offsets(goal.kick_yaw, kicking, robot.sole_length, robot.sole_width, offsets)
+    return [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise) for w in windups for a in along
+            for t in tilts(params, tilt_count)]
+
+
+def paths(kick: Candidate, params, heights=3) -> List[Candidate]:
+    """The ways of one kick's foot to its kick-ready point, lowest and straightest first."""
+    return [replace(kick, via=via, rise=h) for h in rises(params, heights) for via in WINDUP_PATHS]
+
+
+def windup_waypoints(via, here, ready, rise):
     """The flying foot's poses on its way from `here` (the pose at the windup's start) to `ready` (the
     kick-ready pose), ready included: straight there, or sideways first (keeping x), or forward/back
-    first (keeping y), at the foot's raised height."""
-    if via is None:
+    first (keeping y), at the height `rise`."""
+    if via == "direct":
         return [ready]
-    waypoint = ready.copy()
-    waypoint[2] = max(params.foot_rise, params.kick_height)
+    waypoint = np.array(ready, float)
+    waypoint[2] = max(rise, ready[2])
     waypoint[0 if via == "sideways_first" else 1] = here[0 if via == "sideways_first" else 1]
     return [waypoint, ready]

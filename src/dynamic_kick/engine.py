@@ -10,15 +10,17 @@ from typing import Callable, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .candidates import MIN_RUN_UP, candidates, windup_distances
-from .feasibility import Feasibility, Verdict
+from .candidates import MIN_RUN_UP, windup_distances
+from .feasibility import Feasibility
 from .foot_selection import select_kicking_foot
 from .geometry import distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, wrap_angle
 from .keyframes import KickGeometry, KickKeyframes, ball_reach, balanced_trunk, rest_time
 from .kick_params import KickParams
 from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachable, KickGoal, KickPlan,
                         KickSample, dedupe)
+from .reach import LegReach
 from .robot_config import RobotConfig, other_side
+from .search import SEARCHES, FootSearch, Start
 from .spline import PoseSpline
 
 __all__ = ["KickEngine", "KickParams", "KickGoal", "KickPlan", "KickSample", "GoalRejected",
@@ -34,19 +36,26 @@ class KickEngine:
     without it the trunk carries a constant CoM bias.
     `servos`: the in-process robot model (see feasibility.py): candidates are screened with it, phases
     slowed down until every joint stays within its speed limit; `reachability` then has the last word
-    on the plan that passes."""
+    on the plan that passes.
+    `search`: "default" (screened, bounded: milliseconds) or "exhaustive" (every candidate of a denser
+    set, for measuring what the default misses; see search.py)."""
 
     min_run_up = MIN_RUN_UP
 
     def __init__(self, robot: RobotConfig, params: KickParams = None,
                  reachability: Optional[Callable[[Sequence[KickSample]], Tuple[bool, str]]] = None,
                  com_model: Optional[Callable[[str, np.ndarray, np.ndarray], Optional[np.ndarray]]] = None,
-                 servos=None):
+                 servos=None, search: str = "default"):
         self.robot = robot
         self.params = params or KickParams.from_dict(robot.kick_defaults)
         self.reachability = reachability
         self.com_model = com_model
         self.servos = servos
+        if search not in SEARCHES:
+            raise ValueError("search must be one of %s, not %r" % (", ".join(SEARCHES), search))
+        self.search = search
+        # the legs' span from the model's forward kinematics (the default search's reach bound)
+        self.reach = LegReach.from_kinematics(servos, robot) if servos is not None else None
 
     def feasibility(self) -> Feasibility:
         """The checks with the current parameters (they may change between kicks)."""
@@ -99,22 +108,25 @@ class KickEngine:
 
     # ---------------------------------------------------------------- planning
     def plan(self, goal: KickGoal, left_in_base: np.ndarray, right_in_base: np.ndarray,
-             t0: float = 0.0, com_bias=(0.0, 0.0)) -> KickPlan:
+             t0: float = 0.0, com_bias=(0.0, 0.0), foot: Optional[str] = None) -> KickPlan:
         """Plan a kick from standing. left/right_in_base: the soles in base_link now (from FK).
         com_bias: where the centre of mass lies relative to base_link (x, y), so the planned trunk
-        puts the CoM, not base_link, over the stabilizing point."""
+        puts the CoM, not base_link, over the stabilizing point. foot: kick with this foot only
+        (default: the preferred foot by Eq. (1), then the other)."""
         com_bias = np.asarray(com_bias, float)
         self.validate_goal(goal)
         footprint_in_base = footprint_from_soles(left_in_base, right_in_base)
         self._reject_ball_inside_feet(goal, footprint_in_base, left_in_base, right_in_base)
         preferred = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, self.params.corridor_width)
+        if foot is not None and foot not in ("left", "right"):
+            raise ValueError("foot must be 'left' or 'right', not %r" % (foot,))
         reasons = []
-        for kicking in (preferred, other_side(preferred)):
+        for kicking in (preferred, other_side(preferred)) if foot is None else (foot,):
             support = other_side(kicking)
             support_in_base = left_in_base if support == "left" else right_in_base
             flying_in_base = right_in_base if support == "left" else left_in_base
             to_support = inverse(support_in_base)
-            start = _Start(footprint=to_support @ footprint_in_base, t0=t0,
+            start = Start(footprint=to_support @ footprint_in_base, t0=t0,
                            trunk=[(t0, matrix_pose(to_support))],
                            foot=[(t0, matrix_pose(to_support @ flying_in_base))],
                            first_phase=0, com_bias=com_bias, bias_now=None)
@@ -130,7 +142,7 @@ class KickEngine:
         phase = plan.phase_at(t)
         if phase not in REPLANNABLE_PHASES:
             raise GoalRejected("the kick is past its windup (phase %s); it finishes first" % phase)
-        start = _Start(footprint=plan.footprint, t0=t,
+        start = Start(footprint=plan.footprint, t0=t,
                        trunk=[(t, plan.trunk.sample(t), plan.trunk.sample(t, 1), plan.trunk.sample(t, 2))],
                        foot=[(t, plan.foot.sample(t), plan.foot.sample(t, 1), plan.foot.sample(t, 2))],
                        first_phase=PHASES.index(phase), com_bias=plan.com_bias_frames[-1][1],
@@ -142,53 +154,26 @@ class KickEngine:
         return result
 
     def windup_candidates(self):
-        """Windup distances to try, in order (candidates.windup_distances)."""
-        return windup_distances(self.params, self.min_run_up)
+        """Windup distances to try, in order (candidates.windup_distances; denser when exhaustive)."""
+        return windup_distances(self.params, self.min_run_up, **SEARCHES[self.search]["windups"])
 
-    def build(self, goal, candidate, start: "_Start", slow=None) -> KickPlan:
-        """The plan of one candidate from a start state (keyframes.py)."""
+    def build(self, goal, candidate, start: Start, slow=None, balance=None) -> KickPlan:
+        """The plan of one candidate from a start state (keyframes.py). balance(foot) -> (trunk, bias):
+        the balanced trunk (default: computed here)."""
         support = candidate.support
         geometry = KickGeometry.of(goal, candidate, start.footprint, self.robot, self.params)
         check = self.feasibility()
-        keys = KickKeyframes(
-            goal, candidate, geometry, start.footprint, self.robot, self.params,
-            balance=lambda foot: self.balanced_trunk(support, _over_support(self.params), foot, start.com_bias),
-            servo_time=lambda a, b: check.servo_time(support, a, b), slow=slow)
+        if balance is None:
+            def balance(foot):
+                return self.balanced_trunk(support, _over_support(self.params), foot, start.com_bias)
+        keys = KickKeyframes(goal, candidate, geometry, start.footprint, self.robot, self.params,
+                             balance=balance, servo_time=lambda a, b: check.servo_time(support, a, b), slow=slow)
         return keys.build(start.t0, start.trunk, start.foot, start.first_phase, start.com_bias, start.bias_now)
 
     def _first_feasible(self, goal, kicking, start):
-        """The first plan that passes the checks, trying the configured windup and the toe's middle
-        first; (False, why that first candidate failed) when none passes. A plan whose joints would outrun
-        their servos is slowed down in the phases where they do; in the kick itself the foot speed is
-        the goal, so there the candidate fails when the servos cannot give the foot that speed."""
-        check = self.feasibility()
-        reasons, final_reasons = [], []
-        for candidate in candidates(goal, kicking, self.robot, self.windup_candidates()):
-            slow = {}
-            for _ in range(4):
-                plan = self.build(goal, candidate, start, slow)
-                samples = plan.samples()
-                verdict = check.check(plan, samples)
-                if verdict.overload:
-                    for name, (ratio, _joint) in verdict.overload.items():
-                        slow[name] = slow.get(name, 1.0) * ratio * 1.05
-                    continue
-                if verdict.ok:
-                    verdict = check.final_word(samples)
-                    if verdict.ok:
-                        return True, plan
-                    final_reasons.append(verdict.reason)   # the most telling: all else was fine
-                break
-            reasons.append(verdict.reason)
-        return False, (final_reasons or reasons)[0]
-
-
-class _Start:
-    """Where a plan starts: the footprint in the support frame, the first keyframes, the first phase."""
-
-    def __init__(self, footprint, t0, trunk, foot, first_phase, com_bias, bias_now):
-        self.footprint, self.t0, self.trunk, self.foot = footprint, t0, trunk, foot
-        self.first_phase, self.com_bias, self.bias_now = first_phase, com_bias, bias_now
+        """(True, plan) for the kick the search finds, or (False, the closest candidate's reason)."""
+        plan, reason = FootSearch(self, goal, kicking, start, self.search).run()
+        return (True, plan) if plan is not None else (False, reason)
 
 
 def _over_support(p):

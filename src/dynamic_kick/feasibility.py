@@ -1,30 +1,40 @@
-"""Can a planned kick be kicked? The checks of one candidate trajectory: the legs' reach (IK, joint
-limits), the feet keeping apart, the lifted foot keeping off the ball, room at the joint limits for the
-stabilizer, and the servos' speed limits (in the phases around the kick, and at the contact).
+"""Can a planned kick be kicked? The checks of one candidate trajectory, in one call: the legs' reach
+(IK, joint limits) and self-collision (the URDF's collision geometry, min_leg_distance apart), room at
+the joint limits for the stabilizer, the lifted foot keeping off the ball (a sphere) until the kick,
+and the servos' speed limits (in the phases around the kick, and at the contact).
 
 `servos` is the in-process robot model (dynamic_kick.kinematics.Kinematics, or a stand-in with the same
 members): joint_names, speed_limits, lower_limits, upper_limits (arrays in joint_names order),
-trajectory_angles(samples) -> (N, 12) leg angles or None, check(samples) -> (ok, reason),
-flying_in_support(support, angles) -> 4x4. Without it only the geometry and the `reachability`
-callback apply."""
+validate(samples, min_leg_distance) -> TrajectoryCheck (ok, index, kind, reason, angles),
+trajectory_angles(samples) -> (N, 12) or None, flying_in_support(support, angles) -> 4x4. Without it
+only the ball clearance and the `reachability` callback apply."""
 from dataclasses import dataclass, field
 from typing import Dict, Optional, Tuple
 
 import numpy as np
 
-from .geometry import pose_matrix
-from .keyframes import ball_reach
+from .geometry import pose_matrices, pose_matrix
+from .keyframes import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
+
+# how far a candidate got, for naming the one that came closest: a later stage is closer
+STAGES = ("reach", "ball", "ik", "collision", "limits", "contact_speed", "servo_speed", "final", "")
 
 
 @dataclass
 class Verdict:
-    """The outcome of checking one candidate trajectory."""
+    """The outcome of checking one candidate (or some of its poses)."""
     ok: bool
     reason: str = ""
-    kind: str = ""         # "", "geometry", "ball", "ik", "limits", "contact_speed", "servo_speed"
+    kind: str = ""         # "" when ok, else one of STAGES
+    progress: float = 0.0  # how far along the trajectory it held (0..1), or how nearly it passed
+    phase: str = ""        # the phase of the failing sample, when known
     angles: Optional[np.ndarray] = None                       # (N, 12) when the IK reached all samples
     overload: Dict[str, Tuple[float, str]] = field(default_factory=dict)   # phase -> (ratio, joint)
+
+    @property
+    def closeness(self):
+        return (STAGES.index(self.kind), self.progress)
 
 
 class Feasibility:
@@ -32,34 +42,49 @@ class Feasibility:
         self.robot, self.params, self.servos, self.reachability = robot, params, servos, reachability
 
     # ---------------------------------------------------------------- one call per candidate
-    def check(self, plan: KickPlan, samples) -> Verdict:
-        """Every check but the final word of `reachability` when there is an in-process model."""
-        v = self.geometry(plan, samples)
+    def check(self, plan: KickPlan, samples, contact_checked=False) -> Verdict:
+        """Every check but the final word of `reachability` when there is an in-process model;
+        contact_checked: the servos' speed through the contact is known to suffice (contact_speed)."""
+        v = self.ball_clearance(plan.ball, samples)
         if not v.ok:
             return v
-        angles = None
-        if self.servos is not None:
-            angles = self.servos.trajectory_angles(samples)
-            if angles is None:
-                ok, reason = self.servos.check(samples)
-                return Verdict(False, reason, "ik")
-            ok, reason = self.limit_room(samples, angles)
-            if not ok:
-                return Verdict(False, reason, "limits")
-        elif self.reachability is not None:
-            ok, reason = self.reachability(samples)
-            if not ok:
-                return Verdict(False, reason, "ik")
-        reached, joint = self.contact_speed_fraction(plan)
-        if reached < self.params.min_contact_speed_fraction:
-            return Verdict(False, "the servos would move the foot at only %.0f%% of the %.2f m/s the kick "
-                           "needs there (%s is at its speed limit)" % (100 * reached, plan.foot_velocity, joint),
-                           "contact_speed")
-        over = self.servo_overload(samples, angles)
+        if self.servos is None:
+            if self.reachability is not None:
+                ok, reason = self.reachability(samples)
+                if not ok:
+                    return Verdict(False, reason, "ik")
+            return Verdict(True)
+        v = self.poses(samples)
+        if not v.ok:
+            return v
+        if not contact_checked:
+            contact = self.contact_verdict(*self.contact_speed_fraction(plan), plan.foot_velocity)
+            if not contact.ok:
+                return contact
+        over = self.servo_overload(samples, v.angles)
         if over:
             return Verdict(False, "the servos cannot follow the plan even slowed down", "servo_speed",
-                           angles=angles, overload=over)
-        return Verdict(True, angles=angles)
+                           angles=v.angles, overload=over)
+        return Verdict(True, angles=v.angles)
+
+    def poses(self, samples) -> Verdict:
+        """IK, joint limits and the legs' self-collision (one call to the robot model), then room at the
+        joint limits; the angles when they pass. Samples may be a whole trajectory or a few key poses."""
+        c = self.servos.validate(samples, self.params.min_leg_distance)
+        if not c.ok:
+            return Verdict(False, c.reason, "collision" if c.kind == "collision" else "ik",
+                           c.index / max(len(samples), 1), phase=samples[c.index].phase)
+        ok, reason, i = self.limit_room(samples, c.angles)
+        if not ok:
+            return Verdict(False, reason, "limits", i / max(len(samples), 1), phase=samples[i].phase)
+        return Verdict(True, angles=c.angles)
+
+    def contact_verdict(self, fraction, joint, speed) -> Verdict:
+        if fraction >= self.params.min_contact_speed_fraction:
+            return Verdict(True)
+        return Verdict(False, "the servos would move the foot at only %.0f%% of the %.2f m/s the kick needs "
+                       "through the contact (%s is at its speed limit)" % (100 * fraction, speed, joint),
+                       "contact_speed", progress=max(fraction, 0.0))
 
     def final_word(self, samples) -> Verdict:
         """The configured reachability check (on a robot: the IK node's service) on the plan that passed
@@ -67,76 +92,50 @@ class Feasibility:
         if self.servos is None or self.reachability is None:
             return Verdict(True)
         ok, reason = self.reachability(samples)
-        return Verdict(ok, reason, "" if ok else "ik")
+        return Verdict(ok, reason, "" if ok else "final")
 
-    # ---------------------------------------------------------------- geometry
-    def geometry(self, plan: KickPlan, samples) -> Verdict:
-        """The feet never cross and the lifted foot keeps off the ball."""
-        hit = self.self_collision(plan, samples)
-        if hit is not None:
-            return Verdict(False, "the flying foot would hit the support foot in phase %s (t=%.2f s)"
-                           % (hit.phase, hit.t - plan.start_time), "geometry")
-        hit = self.ball_collision(plan, samples)
-        if hit is not None:
-            return Verdict(False, "the flying foot would push the ball before the kick, in phase %s "
-                           "(t=%.2f s)" % (hit.phase, hit.t - plan.start_time), "ball")
-        return Verdict(True)
-
-    def self_collision(self, plan: KickPlan, samples):
-        """First sample at which the soles (plus a margin) overlap, or None. The feet never cross.
-        (Separating axes of two rectangles, for all samples at once.)"""
-        r, m = self.robot, self.params.collision_margin
-        hx, hy = r.sole_length / 2 + m, r.sole_width / 2 + m          # the support sole, at the origin
-        support = np.array([[hx, hy], [hx, -hy], [-hx, -hy], [-hx, hy]])
-        T = np.array([s.flying_foot for s in samples])
-        centre, u, w = T[:, :2, 3], T[:, :2, 0], T[:, :2, 1]          # the flying sole's centre and axes
-        hl, hw = r.sole_length / 2, r.sole_width / 2
-        corners = centre[:, None, :] + np.array([[a * hl, b * hw] for a, b in
-                                                 ((1, 1), (1, -1), (-1, -1), (-1, 1))]) @ np.stack([u, w], 1)
-        separated = ((corners[:, :, 0].min(1) > hx) | (corners[:, :, 0].max(1) < -hx)
-                     | (corners[:, :, 1].min(1) > hy) | (corners[:, :, 1].max(1) < -hy))
-        for axis, half in ((u, hl), (w, hw)):
-            proj = support @ axis.T                                    # (4, N)
-            c = np.einsum("ij,ij->i", centre, axis)
-            separated |= (proj.max(0) < c - half) | (proj.min(0) > c + half)
-        side_sign = 1.0 if plan.kicking_foot == "left" else -1.0
-        bad = ~separated | (side_sign * centre[:, 1] < 0)
-        return samples[int(np.argmax(bad))] if bad.any() else None
-
-    def ball_collision(self, plan: KickPlan, samples):
-        """First sample before the kick at which the lifted flying foot touches the ball, or None
-        (the foot on the ground where the robot stands does not count). All samples at once."""
-        r = self.robot
-        before = []
-        for s in samples:
-            if s.phase == "kick":
-                break
-            before.append(s)
-        if not before:
-            return None
-        T = np.array([s.flying_foot for s in before])
-        offset = np.asarray(plan.ball, float)[None, :] - T[:, :2, 3]
-        local_x = np.einsum("ij,ij->i", offset, T[:, :2, 0])      # the ball in the sole's axes
-        local_y = np.einsum("ij,ij->i", offset, T[:, :2, 1])
-        gap = np.hypot(np.maximum(np.abs(local_x) - r.sole_length / 2, 0.0),
-                       np.maximum(np.abs(local_y) - r.sole_width / 2, 0.0))
-        z = T[:, 2, 3]
-        hit = (z > 0.002) & (gap < ball_reach(z, self.params.ball_radius, r.sole_height))
-        return before[int(np.argmax(hit))] if hit.any() else None
+    # ---------------------------------------------------------------- the ball
+    def ball_clearance(self, ball, samples, feet=None) -> Verdict:
+        """The lifted flying foot keeps ball_clearance from the ball (a sphere on the ground) until the
+        kick phase; a foot that stands nearer than that when it lifts must not come nearer still.
+        feet: the samples' flying soles (N, 4, 4) when samples are not KickSamples."""
+        if feet is None:
+            before = []
+            for s in samples:
+                if s.phase == "kick":
+                    break
+                before.append(s)
+            feet = np.array([s.flying_foot for s in before])
+        else:
+            before = samples
+        if len(feet) == 0:
+            return Verdict(True)
+        gap = foot_ball_gap(feet, ball, self.robot, self.params)
+        limit = min(self.params.ball_clearance, float(gap[0]) - 0.002)
+        hit = (feet[:, 2, 3] > 0.002) & (gap < limit)
+        if not hit.any():
+            return Verdict(True)
+        i = int(np.argmax(hit))
+        s = before[i]
+        when = "in phase %s (t=%.2f s)" % (s.phase, s.t - before[0].t) if isinstance(s, KickSample) else ""
+        return Verdict(False, "the lifted foot would touch the ball before the kick %s (%.3f m from it, %.3f "
+                       "m kept)" % (when, max(gap[i], 0.0), self.params.ball_clearance), "ball", i / len(feet),
+                       phase=s.phase if isinstance(s, KickSample) else "")
 
     # ---------------------------------------------------------------- joints and servos
     def limit_room(self, samples, angles):
-        """(ok, reason): every planned joint stays joint_limit_margin inside its limits, so the
-        stabilizer can still move the trunk (the IK would otherwise fail mid-kick and freeze the leg)."""
+        """(ok, reason, first bad sample): every planned joint stays joint_limit_margin inside its limits,
+        so the stabilizer can still move the trunk (the IK would otherwise fail mid-kick and freeze the
+        leg)."""
         m = self.params.joint_limit_margin
         low = angles < np.asarray(self.servos.lower_limits) + m
         high = angles > np.asarray(self.servos.upper_limits) - m
         bad = low | high
         if not bad.any():
-            return True, ""
+            return True, "", -1
         i, j = np.argwhere(bad)[0]
         return False, ("%s would come within %.2f rad of its limit in phase %s, leaving the stabilizer no "
-                       "room" % (self.servos.joint_names[j], m, samples[i].phase))
+                       "room" % (self.servos.joint_names[j], m, samples[i].phase)), int(i)
 
     def servo_time(self, support, start, end):
         """The shortest rest-to-rest quintic (peak speed 1.875 x mean) in which no leg joint moves
@@ -169,16 +168,33 @@ class Feasibility:
                 over[s.phase] = (float(r[i]), self.servos.joint_names[i])
         return over
 
+    def contact_speed(self, support, trunk, contact_in, contact_out, speed, step=0.004):
+        """contact_speed_fraction for the stretch through the contact given by its two ends (6-vector
+        poses): the foot runs straight between them at constant speed while the trunk (4x4) holds, as
+        the plan has it, so no plan is needed to know it."""
+        if self.servos is None:
+            return 1.0, ""
+        half = self.params.contact_margin / max(speed, 1e-6)
+        ts = np.arange(-half, half + step / 2, step)
+        u = (ts + half) / (2 * half)
+        feet = pose_matrices(np.asarray(contact_in)[None, :] + u[:, None] * (np.asarray(contact_out)
+                                                                             - np.asarray(contact_in))[None, :])
+        return self._clamped_fraction([KickSample(t=float(t), phase="kick", support=support, trunk=trunk,
+                                                  flying_foot=f, done=False) for t, f in zip(ts, feet)], step)
+
     def contact_speed_fraction(self, plan: KickPlan, step=0.004):
         """The smallest fraction of the planned foot speed that the servos can give the flying foot
         while it runs through the contact (each joint clamped to its speed limit), and the joint
         that limits it: (1.0, "") when they keep up."""
         if self.servos is None:
             return 1.0, ""
-        limits = np.asarray(self.servos.speed_limits, float) * step
         half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        return self._clamped_fraction(
+            plan.samples(ts=np.arange(plan.t_contact - half, plan.t_contact + half + step / 2, step)), step)
+
+    def _clamped_fraction(self, samples, step):
+        limits = np.asarray(self.servos.speed_limits, float) * step
         worst, joint = 1.0, ""
-        samples = plan.samples(ts=np.arange(plan.t_contact - half, plan.t_contact + half + step / 2, step))
         angles = self.servos.trajectory_angles(samples)
         if angles is None:
             return 0.0, "the IK"

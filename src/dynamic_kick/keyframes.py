@@ -9,8 +9,11 @@ from typing import Callable, Dict, Optional
 import numpy as np
 
 from .candidates import Candidate, windup_waypoints
-from .foot_selection import contact_point_in_foot, foot_yaw
-from .geometry import distance_to_rectangle, pose_matrix, wrap_angle
+
+# the path of move_back: the windup's backwards
+REVERSE_PATH = {"direct": "direct", "sideways_first": "forward_first", "forward_first": "sideways_first"}
+from .foot_selection import FRONT_KICK_LIMIT, contact_point_in_foot, foot_yaw
+from .geometry import pose_matrices, pose_matrix, rpy_matrix, wrap_angle
 from .kick_plan import PHASES, KickPlan, dedupe
 from .spline import PoseSpline
 
@@ -59,6 +62,49 @@ def foot_distance(a, b):
     return float(np.linalg.norm(np.asarray(b[:3]) - np.asarray(a[:3])) + 0.1 * abs(b[5] - a[5]))
 
 
+def kick_times(windup, v, params):
+    """(accelerate, constant speed, stop) durations of the kick phase at foot speed v: from rest over
+    the windup less the constant stretch, contact_margin either side of the contact, follow_through."""
+    p = params
+    s_accel = max(windup - p.contact_radius - p.contact_margin, 0.005)
+    return (max(2 * s_accel / v, p.min_phase_time / 2), 2 * p.contact_margin / v,
+            max(2 * max(p.follow_through, 0.005) / v, p.min_phase_time / 2))
+
+
+def foot_ball_gap(feet, ball, robot, params):
+    """Distance (m) from the ball (a sphere of ball_radius on the ground at ball (x, y)) to the flying
+    foot's plate (sole_length x sole_width, from the sole up to sole_height) at each pose (N, 4, 4)."""
+    feet = np.asarray(feet)
+    centre = np.array([ball[0], ball[1], params.ball_radius])
+    half = np.array([robot.sole_length / 2, robot.sole_width / 2, robot.sole_height / 2])
+    local = np.einsum("nji,nj->ni", feet[:, :3, :3], centre[None, :] - feet[:, :3, 3])
+    local[:, 2] -= half[2]
+    outside = np.maximum(np.abs(local) - half, 0.0)
+    return np.linalg.norm(outside, axis=1) - params.ball_radius
+
+
+def raised_pose(here, rise, ball, robot, params):
+    """The foot lifted to `rise` above where it is, moved back along its own axis as far as it takes
+    for the straight way up to keep ball_clearance from the ball (a ball just in front of the toe would
+    be pushed by the rising foot; a foot standing nearer than that must not come nearer)."""
+    here = np.array(here, float)
+    raised = here.copy()
+    raised[2] = rise
+    back = -np.array([math.cos(raised[5]), math.sin(raised[5])])
+    u = np.linspace(0.0, 1.0, 9)[1:]
+    limit = None
+    for _ in range(30):
+        way = pose_matrices(here[None, :] + u[:, None] * (raised - here)[None, :])
+        gap = foot_ball_gap(way, ball, robot, params)
+        if limit is None:
+            start = float(foot_ball_gap(pose_matrix(here)[None], ball, robot, params)[0])
+            limit = min(params.ball_clearance, start - 0.002)
+        if gap.min() >= limit:
+            break
+        raised[:2] += back * max(limit - gap.min(), 0.0) + back * 2e-3
+    return raised
+
+
 def ball_reach(sole_z, ball_radius, sole_height):
     """How far from its centre, horizontally, the ball reaches at the height of a foot plate whose sole
     is sole_z above the ground (the ball is round: less far near the ground). sole_z may be an array."""
@@ -73,7 +119,9 @@ class KickGeometry:
     ball: np.ndarray             # ball centre (x, y)
     direction: np.ndarray        # unit kick direction
     sole_yaw: float              # the flying sole's yaw through the kick (45 degree rule)
-    contact_offset: np.ndarray   # the contact point relative to the sole's origin, rotated
+    roll: float                  # the kicking foot's tilt (candidate.tilt) about its toe's normal ...
+    pitch: float                 # ... or about its side's normal
+    contact_offset: np.ndarray   # the contact point relative to the sole's origin, rotated (3D)
     ready_point: np.ndarray      # Eq. (2)
     contact_point: np.ndarray    # where the foot's edge meets the ball
     foot_velocity: float
@@ -86,15 +134,28 @@ class KickGeometry:
         d = np.array([math.cos(yaw), math.sin(yaw)])
         sole_yaw = fp_yaw + foot_yaw(goal.kick_yaw)
         k = contact_point_in_foot(goal.kick_yaw, robot.sole_length, robot.sole_width, candidate.along)
-        R = np.array([[math.cos(sole_yaw), -math.sin(sole_yaw)], [math.sin(sole_yaw), math.cos(sole_yaw)]])
-        return cls(ball=ball, direction=d, sole_yaw=sole_yaw, contact_offset=R @ np.array(k),
+        front = abs(goal.kick_yaw) <= FRONT_KICK_LIMIT
+        roll, pitch = (candidate.tilt, 0.0) if front else (0.0, candidate.tilt)
+        offset = rpy_matrix(roll, pitch, sole_yaw) @ np.array([k[0], k[1], 0.0])
+        return cls(ball=ball, direction=d, sole_yaw=sole_yaw, roll=roll, pitch=pitch, contact_offset=offset,
                    ready_point=ball - candidate.windup * d, contact_point=ball - params.contact_radius * d,
                    foot_velocity=goal.kick_speed / params.kick_speed_gain)
 
     def foot_at(self, surface_point, z):
-        """The sole's pose that puts the contact point at surface_point, the sole at height z."""
-        o = surface_point - self.contact_offset
-        return np.array([o[0], o[1], z, 0.0, 0.0, self.sole_yaw])
+        """The sole's pose that puts the contact point at surface_point, at height z (where an untilted
+        sole would be)."""
+        o = surface_point - self.contact_offset[:2]
+        return np.array([o[0], o[1], z - self.contact_offset[2], self.roll, self.pitch, self.sole_yaw])
+
+    def kick_poses(self, windup, params):
+        """The flying sole's poses of the kick, at kick_height: kick-ready (Eq. (2)), entering and
+        leaving the constant-speed stretch around the contact, the end of the follow-through."""
+        p, d = params, self.direction
+        return {"ready": self.foot_at(self.ball - windup * d, p.kick_height),
+                "contact_in": self.foot_at(self.contact_point - p.contact_margin * d, p.kick_height),
+                "contact_out": self.foot_at(self.contact_point + p.contact_margin * d, p.kick_height),
+                "end": self.foot_at(self.contact_point + (p.contact_margin + p.follow_through) * d,
+                                    p.kick_height)}
 
 
 def balanced_trunk(com_model, params, support, trunk, foot, fallback_bias):
@@ -134,6 +195,7 @@ class KickKeyframes:
         self.robot, self.params = robot, params
         self.balance, self.servo_time, self.slow = balance, servo_time, slow or {}
         side_sign = 1.0 if candidate.kicking == "left" else -1.0
+        self.kick = geometry.kick_poses(candidate.windup, params)
         self.home = np.array([0.0, side_sign * params.foot_distance, 0.0, 0.0, 0.0, 0.0])
         self.raised_home = self.home + [0, 0, params.foot_rise, 0, 0, 0]
         self.phases, self.foot, self.trunk, self.bias = [], [], [], []
@@ -174,39 +236,34 @@ class KickKeyframes:
 
     def _raise_foot(self, phase):
         here = np.asarray(self.foot[-1][1], float)
-        raised = here.copy()
-        raised[2] = self.params.foot_rise
-        raised[:2] = self._clear_of_ball(raised)
-        self._move_foot(phase, [raised])
+        self._move_foot(phase, [raised_pose(here, self.candidate.rise, self.g.ball, self.robot, self.params)])
 
     def _windup(self, phase):
-        ready = self.g.foot_at(self.g.ready_point, self.params.kick_height)
+        ready = self.kick["ready"].copy()
         ready[5] = self.start_yaw + wrap_angle(ready[5] - self.start_yaw)
         here = np.asarray(self.foot[-1][1], float)
-        self._move_foot(phase, windup_waypoints(self.candidate.via, here, ready, self.params))
-        self.t_ready = self.t
+        self._move_foot(phase, windup_waypoints(self.candidate.via, here, ready, self.candidate.rise))
 
     def _kick(self, phase):
-        p, g, v, d = self.params, self.g, self.g.foot_velocity, self.g.direction
-        s_accel = max(self.candidate.windup - p.contact_radius - p.contact_margin, 0.005)
-        T_acc = max(2 * s_accel / v, p.min_phase_time / 2)
-        T_const = 2 * p.contact_margin / v
-        T_stop = max(2 * max(p.follow_through, 0.005) / v, p.min_phase_time / 2)
+        p, v, d = self.params, self.g.foot_velocity, self.g.direction
+        T_acc, T_const, T_stop = kick_times(self.candidate.windup, v, p)
         vel = np.concatenate([v * d, [0, 0, 0, 0]])
         t = self.t
-        self.foot.append((t + T_acc, g.foot_at(g.contact_point - p.contact_margin * d, p.kick_height), vel))
-        self.foot.append((t + T_acc + T_const, g.foot_at(g.contact_point + p.contact_margin * d,
-                                                         p.kick_height), vel))
-        end = g.foot_at(g.contact_point + (p.contact_margin + p.follow_through) * d, p.kick_height)
+        self.foot.append((t + T_acc, self.kick["contact_in"], vel))
+        self.foot.append((t + T_acc + T_const, self.kick["contact_out"], vel))
         self.t_contact = t + T_acc + T_const / 2
         self._end(phase, T_acc + T_const + T_stop)
-        self.foot.append((self.t, end))
+        self.foot.append((self.t, self.kick["end"]))
         # the trunk balances the leg at the kick-ready point and holds through the short kick
         pose, bias = self.trunk[-1][1], self.bias[-1][1]
         self._trunk_at(pose, bias, self.t)
 
     def _move_back(self, phase):
-        self._move_foot(phase, [self.raised_home])
+        # the windup's path backwards: a foot that crossed in front of the support foot comes back
+        # the way it went
+        here = np.asarray(self.foot[-1][1], float)
+        self._move_foot(phase, windup_waypoints(REVERSE_PATH[self.candidate.via], here, self.raised_home,
+                                                self.candidate.rise))
 
     def _lower_foot(self, phase):
         self._move_foot(phase, [self.home])
@@ -254,16 +311,3 @@ class KickKeyframes:
         self.phases.append((phase.name, self.t, self.t + duration))
         self.t += duration
 
-    def _clear_of_ball(self, foot_pose):
-        """The foot's (x, y) moved back along its own axis until its sole keeps ball_clearance from the
-        ball (a ball just in front of the toe would be pushed by the rising foot)."""
-        r, p = self.robot, self.params
-        xy = np.array(foot_pose[:2], float)
-        back = -np.array([math.cos(foot_pose[5]), math.sin(foot_pose[5])])
-        for _ in range(20):
-            T = pose_matrix(np.concatenate([xy, foot_pose[2:]]))
-            gap = distance_to_rectangle(self.g.ball, T, r.sole_length, r.sole_width) - p.contact_radius
-            if gap >= p.ball_clearance:
-                break
-            xy = xy + back * (p.ball_clearance - gap + 1e-3)
-        return xy

@@ -7,6 +7,8 @@ from typing import Tuple
 @dataclass
 class KickParams:
     foot_rise: float = 0.05
+    max_foot_rise: float = 0.08          # the lifted foot may rise up to this on its way to the ball
+    max_foot_tilt: float = 0.2           # rad the kicking foot may tilt about its contact face's normal
     foot_distance: float = 0.16
     windup_distance: float = 0.13
     follow_through: float = 0.03
@@ -26,7 +28,7 @@ class KickParams:
     ball_radius: float = 0.07
     contact_radius: float = 0.07         # ball centre to the foot's edge at contact, horizontally
     contact_margin: float = 0.04         # the foot runs at constant speed this far either side of contact
-    collision_margin: float = 0.001      # clearance kept between the soles (they stand 4 mm apart)
+    min_leg_distance: float = 0.01       # the legs keep this far apart (m; the URDF's collision geometry)
     ball_clearance: float = 0.01         # the lifted foot keeps this far from the ball until the kick
     servo_speed_fraction: float = 0.9    # joints may move at most this fraction of their speed limit
     min_contact_speed_fraction: float = 0.8  # reject kicks whose foot the servos slow more at contact

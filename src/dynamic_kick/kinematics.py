@@ -104,10 +104,11 @@ class Kinematics:
         com, _mass = self._planning_ik.centre_of_mass(dict(zip(self.joint_names, list(left) + list(right))))
         return (trunk @ np.array([com[0], com[1], com[2], 1.0]))[:3]
 
-    def validate(self, samples: Sequence) -> TrajectoryCheck:
+    def validate(self, samples: Sequence, min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
         """Planned samples checked in one pass with their own warm start: IK, joint limits, then the legs
-        at least min_leg_distance apart. Stops at the first failing sample."""
-        ok, index, reason, angles, kind, collision = self._solve_trajectory(samples, self.min_leg_distance)
+        at least min_leg_distance apart (default: the class's). Stops at the first failing sample."""
+        ok, index, reason, angles, kind, collision = self._solve_trajectory(
+            samples, self.min_leg_distance if min_leg_distance is None else min_leg_distance)
         if ok:
             return TrajectoryCheck(True, -1, "", "", np.asarray(angles))
         s = samples[index]

@@ -1,7 +1,10 @@
 """Candidate generation: what is tried, in which order."""
 import math
 
-from dynamic_kick.candidates import WINDUP_PATHS, candidates, contact_offsets, windup_distances
+import numpy as np
+
+from dynamic_kick.candidates import (WINDUP_PATHS, Candidate, contact_offsets, kicks, paths, rises, tilts,
+                                     windup_distances, windup_waypoints)
 from dynamic_kick.kick_params import KickParams
 from dynamic_kick.kick_plan import KickGoal
 from dynamic_kick.robot_config import load_robot_yaml
@@ -15,19 +18,40 @@ def test_configured_windup_first_then_nearest():
     assert w[0] == PARAMS.windup_distance
     gaps = [abs(x - PARAMS.windup_distance) for x in w[1:]]
     assert gaps == sorted(gaps)
+    # never shorter than the constant-speed stretch before the contact plus a run-up
     assert min(w) >= PARAMS.contact_radius + PARAMS.contact_margin
 
 
-def test_contact_offsets_middle_first_then_away_from_support():
+def test_contact_offsets_middle_first_then_away_from_support_within_the_edge():
     left = contact_offsets(0.0, "left", ROBOT.sole_length, ROBOT.sole_width)
-    assert left[0] == 0.0 and left[1] < 0      # the left foot moves its contact right: foot goes left
     right = contact_offsets(0.0, "right", ROBOT.sole_length, ROBOT.sole_width)
-    assert right[1] > 0
+    assert left[0] == 0.0 and left[1] < 0 < right[1]   # the contact moves inward: the foot moves out
+    assert max(abs(a) for a in left) < ROBOT.sole_width / 2
+    side = contact_offsets(math.radians(70), "left", ROBOT.sole_length, ROBOT.sole_width)
+    assert side[0] == 0.0 and max(abs(a) for a in side) < ROBOT.sole_length / 2
 
 
-def test_one_foot_candidates_cover_all_combinations():
+def test_rises_and_tilts_are_bounded_by_their_parameters():
+    assert rises(PARAMS)[0] == PARAMS.foot_rise and max(rises(PARAMS)) == PARAMS.max_foot_rise
+    t = tilts(PARAMS)
+    assert t[0] == 0.0 and max(abs(x) for x in t) == PARAMS.max_foot_tilt and sorted(t) == sorted(-x for x in t)
+
+
+def test_kicks_in_configured_order_and_every_path_per_kick():
     goal = KickGoal(0.2, 0.05, math.radians(20), 1.0)
-    c = candidates(goal, "left", ROBOT, windup_distances(PARAMS))
-    assert all(x.kicking == "left" and x.support == "right" for x in c)
-    assert len(c) == len(windup_distances(PARAMS)) * 5 * len(WINDUP_PATHS)
-    assert len(set(c)) == len(c)
+    ks = kicks(goal, "left", ROBOT, PARAMS, windup_distances(PARAMS))
+    assert ks[0] == Candidate("left", PARAMS.windup_distance, 0.0, "direct", PARAMS.foot_rise, 0.0)
+    assert len(ks) == len(set(ks)) == len(windup_distances(PARAMS)) * 5 * 3
+    ps = paths(ks[0], PARAMS)
+    assert ps[0].via == "direct" and ps[0].rise == PARAMS.foot_rise
+    assert {(p.via, p.rise) for p in ps} == {(v, h) for v in WINDUP_PATHS for h in rises(PARAMS)}
+
+
+def test_waypoints_go_sideways_or_forward_first_at_the_rise():
+    here = np.array([0.0, 0.16, 0.05, 0, 0, 0])
+    ready = np.array([0.10, 0.05, 0.058, 0, 0, 0.3])
+    assert len(windup_waypoints("direct", here, ready, 0.08)) == 1
+    side = windup_waypoints("sideways_first", here, ready, 0.08)[0]
+    fwd = windup_waypoints("forward_first", here, ready, 0.08)[0]
+    assert side[0] == here[0] and side[1] == ready[1] and side[2] == 0.08
+    assert fwd[0] == ready[0] and fwd[1] == here[1] and fwd[2] == 0.08

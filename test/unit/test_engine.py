@@ -1,5 +1,6 @@
 """Kick engine: the paper's equations on hand-worked cases, splines, phases, the feet never crossing."""
 import math
+import re
 
 import numpy as np
 import pytest
@@ -8,7 +9,8 @@ from dynamic_kick.engine import (PHASES, GoalRejected, GoalUnreachable, KickEngi
                                  stop_plan)
 from dynamic_kick.foot_selection import (contact_point_in_foot, eq1_foot, foot_yaw,
                                          select_kicking_foot)
-from dynamic_kick.geometry import pose_matrix, rectangle_corners, rectangles_overlap
+from dynamic_kick.geometry import pose_matrix
+from dynamic_kick.keyframes import foot_ball_gap
 from dynamic_kick.robot_config import load_robot_yaml
 from dynamic_kick.spline import Keyframe, QuinticSpline
 
@@ -126,21 +128,66 @@ def test_ends_standing_in_default_pose():
     assert np.allclose(end.trunk[:2, 3], [0, HALF], atol=1e-9)
 
 
-@pytest.mark.parametrize("bx,by,deg", [(bx, by, deg) for bx in (0.15, 0.2, 0.3)
-                                       for by in (-0.15, -0.09, 0.0, 0.09, 0.15)
-                                       for deg in (-90, -45, -20, 0, 20, 45, 90)])
-def test_feet_never_cross(bx, by, deg):
-    e = engine()
-    try:
-        plan = e.plan(KickGoal(bx, by, math.radians(deg), 1.0), LEFT, RIGHT)
-    except GoalUnreachable:
-        return
-    support = rectangle_corners(np.eye(4), ROBOT.sole_length, ROBOT.sole_width)
-    sign = 1 if plan.kicking_foot == "left" else -1
-    for s in plan.samples(0.005):
-        assert not rectangles_overlap(support, rectangle_corners(s.flying_foot, ROBOT.sole_length,
-                                                                 ROBOT.sole_width))
-        assert sign * s.flying_foot[1, 3] > 0
+# ---- reach: plans for goals the flat-rectangle check and the 2D paths refused, checked in 3D
+def in_process(kin):
+    """The engine as the controller builds it in-process, and the standing robot's soles and CoM bias."""
+    e = KickEngine(ROBOT, reachability=kin.check, com_model=kin.com_for_poses, servos=kin)
+    joints = dict(ROBOT.standing_joints)
+    left, right = kin.soles_in_base(joints)
+    bias = kin.com_in_support("left", joints)[:2] - np.linalg.inv(left)[:2, 3]
+    return e, left, right, bias
+
+
+def assert_kickable(e, kin, plan, goal):
+    """What a user checks: the foot kicks the ball in the asked direction at the asked speed, the legs
+    keep min_leg_distance apart and reach every pose (dense samples), the lifted foot keeps off the
+    ball (a sphere) until the kick."""
+    v = plan.foot.sample(plan.t_contact, 1)[:2]
+    assert np.linalg.norm(v) == pytest.approx(goal.kick_speed / e.params.kick_speed_gain, rel=1e-3)
+    assert np.dot(v / np.linalg.norm(v), plan.direction) == pytest.approx(1.0, abs=1e-6)
+    samples = plan.samples(0.005)
+    check = kin.validate(samples, e.params.min_leg_distance)
+    assert check.ok, check.reason
+    before = [s for s in samples if s.t < plan.phase_times("kick")[0]]
+    gap = foot_ball_gap(np.array([s.flying_foot for s in before]), plan.ball, ROBOT, e.params)
+    lifted = np.array([s.flying_foot[2, 3] > 0.002 for s in before])
+    assert gap[lifted].min() > 0.0
+
+
+@pytest.mark.parametrize("bx,by,deg,foot", [
+    (0.15, 0.0, 0, "left"), (0.15, 0.0, 0, "right"),        # between the feet, straight, either foot
+    (0.20, -0.08, 30, "right"),                              # ahead of the right foot, 30 deg inward
+    (0.20, 0.05, 60, "right"), (0.20, -0.05, -60, "left"),   # side kicks with the inner side
+    (0.17, 0.10, 90, "right"), (0.17, -0.10, -90, "left"),
+])
+def test_plans_for_goals_refused_before(kinematics, bx, by, deg, foot):
+    e, left, right, bias = in_process(kinematics)
+    goal = KickGoal(bx, by, math.radians(deg), 1.0)
+    plan = e.plan(goal, left, right, com_bias=bias, foot=foot)
+    assert plan.kicking_foot == foot
+    assert_kickable(e, kinematics, plan, goal)
+
+
+def test_side_kick_pushes_with_the_side_of_the_foot(kinematics):
+    e, left, right, bias = in_process(kinematics)
+    plan = e.plan(KickGoal(0.17, 0.10, math.radians(90), 1.0), left, right, com_bias=bias)
+    foot = plan.sample(plan.t_contact).flying_foot
+    # the 45 degree rule: a 90 deg kick turns the foot by 0; its side (y axis) faces the kick direction
+    assert abs(math.atan2(foot[1, 0], foot[0, 0])) < 1e-4
+    assert np.dot(foot[:2, 1], plan.direction) == pytest.approx(1.0, abs=1e-4)
+
+
+def test_ball_beyond_reach_is_unreachable_with_the_limit_named(kinematics):
+    e, left, right, bias = in_process(kinematics)
+    with pytest.raises(GoalUnreachable) as info:
+        # far to the left, kicked to the right: the foot would have to get 0.2 m beyond its stance
+        e.plan(KickGoal(0.26, 0.15, math.radians(-90), 1.0), left, right, com_bias=bias)
+    reason = str(info.value)
+    assert "left foot:" in reason and "right foot:" in reason
+    # each foot names what stopped its closest candidate: the leg's span, a joint, or two links
+    for part in reason.split("; "):
+        assert re.search(r"hip to ankle|out of reach|[LR](Hip|Knee|Ankle)\w+|_leg and|ball", part), part
+        assert "closest:" in part
 
 
 # ---- foot selection falls back when the preferred foot cannot reach

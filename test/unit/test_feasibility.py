@@ -1,63 +1,79 @@
-"""Feasibility of one candidate trajectory: each check says what stopped it."""
+"""Feasibility of one candidate trajectory, with the robot's own kinematics: each check says what
+stopped it (the ball, two links, a joint, a servo)."""
 import math
 
 import numpy as np
+import pytest
 
-from dynamic_kick.engine import KickEngine
-from dynamic_kick.feasibility import Feasibility
+from dynamic_kick.feasibility import STAGES, Feasibility, Verdict
 from dynamic_kick.geometry import pose_matrix
 from dynamic_kick.kick_params import KickParams
-from dynamic_kick.kick_plan import KickGoal
+from dynamic_kick.kick_plan import KickSample
 from dynamic_kick.robot_config import load_robot_yaml
 
 ROBOT = load_robot_yaml()
-HALF = ROBOT.foot_distance / 2
-LEFT = pose_matrix([0, HALF, -0.42, 0, 0, 0])
-RIGHT = pose_matrix([0, -HALF, -0.42, 0, 0, 0])
 
 
-class Servos:
-    """A stand-in robot model: every sample reachable at fixed joint angles."""
-    joint_names = ["j%d" % i for i in range(12)]
-    speed_limits = np.full(12, 5.0)
-    lower_limits = np.full(12, -1.0)
-    upper_limits = np.full(12, 1.0)
-
-    def __init__(self, angle=0.0):
-        self.angle = angle
-
-    def trajectory_angles(self, samples):
-        return np.full((len(samples), 12), self.angle)
-
-    def check(self, samples):
-        return True, ""
-
-    def flying_in_support(self, support, angles):
-        return np.eye(4)
+def params(**kw):
+    return KickParams.from_dict({**ROBOT.kick_defaults, **kw})
 
 
-def plan():
-    return KickEngine(ROBOT).plan(KickGoal(0.2, -0.09, 0.0, 1.0), LEFT, RIGHT)
+def sample(foot, trunk=(0.0, 0.0, 0.39), phase="windup", support="right"):
+    return KickSample(t=0.0, phase=phase, support=support, trunk=pose_matrix(list(trunk) + [0, 0, 0]),
+                      flying_foot=pose_matrix(foot), done=False)
 
 
-def test_joint_near_its_limit_is_named():
-    p = plan()
-    f = Feasibility(ROBOT, KickParams.from_dict(ROBOT.kick_defaults), servos=Servos(angle=0.98))
-    v = f.check(p, p.samples())
-    assert not v.ok and v.kind == "limits" and "j0" in v.reason
+BALL = np.array([0.20, 0.08])     # right sole frame: ahead of the left foot's place
 
 
-def test_lifted_foot_through_the_ball_is_caught():
-    p = plan()
-    samples = p.samples()
-    # move the ball onto the foot's raised pose: the foot would push it before the kick
-    raised = [s for s in samples if s.phase == "raise_foot"][-1]
-    p.ball = raised.flying_foot[:2, 3].copy()
-    v = Feasibility(ROBOT, KickParams.from_dict(ROBOT.kick_defaults)).check(p, samples)
-    assert not v.ok and v.kind == "ball" and "ball" in v.reason
+@pytest.mark.parametrize("foot,touches", [
+    ([0.20 - 0.09 - 0.02, 0.08, 0.05, 0, 0, 0], True),    # toe 2 cm into the ball's bulge at mid height
+    ([0.20 - 0.09 - 0.08, 0.08, 0.05, 0, 0, 0], False),   # 1 cm clear of the sphere
+    ([0.20, 0.08, 0.16, 0, 0, 0], False),                 # right above the ball, above its top
+    ([0.20, 0.08 + 0.053 + 0.085, 0.03, 0, 0, 0], False),  # beside it
+])
+def test_ball_is_a_sphere(foot, touches):
+    f = Feasibility(ROBOT, params())
+    start = sample([0.0, 0.16, 0.0, 0, 0, 0])
+    v = f.ball_clearance(BALL, [start, sample(foot)])
+    assert v.ok != touches
+    if touches:
+        assert v.kind == "ball" and "ball" in v.reason and "windup" in v.reason
 
 
-def test_a_good_plan_passes():
-    p = plan()
-    v = Feasibility(ROBOT, KickParams.from_dict(ROBOT.kick_defaults), servos=Servos()).check(p, p.samples())
-    assert v.ok, v.reason
+def test_legs_crossing_name_the_two_links(kinematics):
+    f = Feasibility(ROBOT, params(), servos=kinematics)
+    # the flying (left) foot placed right through the support (right) leg
+    v = f.poses([sample([0.0, 0.16, 0.0, 0, 0, 0], trunk=(0.0, 0.08, 0.39)),
+                 sample([0.02, 0.03, 0.06, 0, 0, 0], trunk=(0.0, 0.04, 0.39))])
+    assert not v.ok and v.kind == "collision"
+    assert "l_" in v.reason and "r_" in v.reason and "windup" in v.reason
+
+
+def test_joint_without_room_for_the_stabilizer_is_named(kinematics):
+    standing = sample([0.0, 0.16, 0.0, 0, 0, 0], trunk=(0.0, 0.08, 0.40), phase="trunk_to_support")
+    assert Feasibility(ROBOT, params(), servos=kinematics).poses([standing]).ok
+    # standing, the hip roll has the least room (0.58 rad to its limit): asked for 0.6 rad, it is named
+    v = Feasibility(ROBOT, params(joint_limit_margin=0.6), servos=kinematics).poses([standing])
+    assert not v.ok and v.kind == "limits" and "LHipRoll" in v.reason
+
+
+def test_contact_too_fast_for_the_servos_names_the_joint(kinematics):
+    f = Feasibility(ROBOT, params(), servos=kinematics)
+    trunk = pose_matrix([0.0, 0.0, 0.39, 0, 0, 0])
+    # the left foot far ahead, knee nearly straight: the knee cannot follow 1.4 m/s there
+    fraction, joint = f.contact_speed("right", trunk, [0.10, 0.16, 0.058, 0, 0, 0],
+                                      [0.18, 0.16, 0.058, 0, 0, 0], 1.4)
+    assert fraction < 0.8 and joint == "LKnee"
+    v = f.contact_verdict(fraction, joint, 1.4)
+    assert not v.ok and joint in v.reason and "1.40 m/s" in v.reason
+    # close to the hip the same stretch is easy
+    fraction, _ = f.contact_speed("right", trunk, [-0.04, 0.16, 0.058, 0, 0, 0], [0.04, 0.16, 0.058, 0, 0, 0], 1.0)
+    assert fraction >= 0.8
+
+
+def test_closeness_orders_the_stages():
+    assert Verdict(False, kind="reach", progress=0.99).closeness < Verdict(False, kind="ik").closeness
+    assert Verdict(False, kind="collision", progress=0.2).closeness < Verdict(False, kind="collision",
+                                                                              progress=0.7).closeness
+    assert STAGES.index("contact_speed") > STAGES.index("limits") > STAGES.index("ik")

@@ -1,0 +1,86 @@
+"""How far a leg reaches, from the robot's own forward kinematics: the hip's centre in base_link, the
+ankle's centre in the sole frame and the span hip-to-ankle that the knee allows (its joint range less
+the planning margin). A bound, computed once per robot, that lets the search drop candidate kicks no
+leg can reach before it spends any inverse kinematics on them."""
+from dataclasses import dataclass
+from typing import Dict
+
+import numpy as np
+
+
+def _circle_centre(a, b, c):
+    """Centre of the circle through three points in 3D."""
+    ab, ac = b - a, c - a
+    n = np.cross(ab, ac)
+    nn = float(np.dot(n, n))
+    if nn < 1e-18:
+        raise ValueError("the points are on a line")
+    return a + (np.dot(ac, ac) * np.cross(n, ab) + np.dot(ab, ab) * np.cross(ac, n)) / (2.0 * nn)
+
+
+def _axis_line(points):
+    """(point, unit direction) of the axis about which three points turned (their circle's axis)."""
+    a, b, c = points
+    n = np.cross(b - a, c - a)
+    return _circle_centre(a, b, c), n / np.linalg.norm(n)
+
+
+def _closest_point(l1, l2):
+    """The point midway between two lines at their closest approach."""
+    (p, u), (q, v) = l1, l2
+    w = p - q
+    a, b, c, d, e = u @ u, u @ v, v @ v, u @ w, v @ w
+    den = a * c - b * b
+    if abs(den) < 1e-12:
+        return p
+    s, t = (b * e - c * d) / den, (a * e - b * d) / den
+    return 0.5 * ((p + s * u) + (q + t * v))
+
+
+@dataclass
+class LegReach:
+    hip: Dict[str, np.ndarray]     # the hip's centre in base_link, per side
+    ankle: Dict[str, np.ndarray]   # the ankle's centre in the sole frame, per side
+    span_max: float                # hip to ankle (m), the knee as straight as the planning allows
+    span_min: float
+
+    @classmethod
+    def from_kinematics(cls, kinematics, robot, margin=0.05, turn=0.3):
+        """From forward kinematics (kinematics.soles_in_base(joints) -> left, right soles in base_link):
+        the hip is where the axes of the two hip joints after the yaw meet, the ankle where the two
+        ankle axes meet (each axis found from the sole turning about it), the span from the knee's range
+        (margin rad inside its limits)."""
+        hip, ankle, spans = {}, {}, []
+        lower = dict(zip(kinematics.joint_names, kinematics.lower_limits))
+        upper = dict(zip(kinematics.joint_names, kinematics.upper_limits))
+        for side in ("left", "right"):
+            joints = robot.legs[side].joints
+            index = 0 if side == "left" else 1
+
+            def sole(q):
+                return np.asarray(kinematics.soles_in_base(q)[index])
+
+            def turned_points(joint, local=np.zeros(3)):
+                out = []
+                for angle in (-turn, 0.0, turn):
+                    T = sole({joint: angle})
+                    out.append(T[:3, :3] @ local + T[:3, 3])
+                return out
+            hip[side] = _closest_point(_axis_line(turned_points(joints[1])), _axis_line(turned_points(joints[2])))
+            # the ankle: the sole frame's origin turns about the ankle axes; express the centre in the sole
+            ankle_base = _closest_point(_axis_line(turned_points(joints[4])), _axis_line(turned_points(joints[5])))
+            T0 = sole({})
+            ankle[side] = T0[:3, :3].T @ (ankle_base - T0[:3, 3])
+            knee = joints[3]
+            for angle in np.linspace(lower[knee] + margin, upper[knee] - margin, 25):
+                T = sole({knee: angle})
+                spans.append(float(np.linalg.norm(T[:3, :3] @ ankle[side] + T[:3, 3] - hip[side])))
+        return cls(hip=hip, ankle=ankle, span_max=max(spans), span_min=min(spans))
+
+    def hip_ankle(self, side, trunk, feet):
+        """Hip-to-ankle distances of the `side` leg for the trunk (4x4, base_link in the support frame)
+        and flying sole poses (N, 4, 4), all in the support sole's frame."""
+        hip = trunk[:3, :3] @ self.hip[side] + trunk[:3, 3]
+        feet = np.asarray(feet)
+        ankles = np.einsum("nij,j->ni", feet[:, :3, :3], self.ankle[side]) + feet[:, :3, 3]
+        return np.linalg.norm(ankles - hip, axis=1)
