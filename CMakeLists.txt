@@ -54,11 +54,12 @@ target_link_libraries(_leg_ik PRIVATE dynamic_kick_ik)
 set_target_properties(_leg_ik PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
 
-# rosrun dynamic_kick ik_benchmark [urdf base left_sole right_sole poses rounds]: both-leg solve times
+# rosrun dynamic_kick ik_benchmark [--urdf F] [--robot-yaml F] [--poses N] [--rounds N]: both-leg solve times
 add_executable(ik_benchmark src/ik_benchmark.cpp)
 target_link_libraries(ik_benchmark dynamic_kick_ik)
 target_compile_definitions(ik_benchmark PRIVATE
-  DYNAMIC_KICK_URDF="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.urdf")
+  DYNAMIC_KICK_URDF="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.urdf"
+  DYNAMIC_KICK_ROBOT_YAML="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.yaml")
 install(TARGETS ik_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Install ----

@@ -1,19 +1,23 @@
 // ik_benchmark: solve time of dynamic_kick::LegIK for BOTH legs together over kick-like poses.
 //
-//   rosrun dynamic_kick ik_benchmark [urdf] [base_link] [left_sole] [right_sole] [poses] [rounds]
+//   rosrun dynamic_kick ik_benchmark [--urdf FILE] [--robot-yaml FILE] [--poses N] [--rounds N]
 //
-// Defaults: the package's urdf/kid_humanoid.urdf, base_link, l_sole, r_sole, 10000 poses, 5 rounds.
-// The leg joints are read from the chains. Poses: 100 kicks of 100 samples (support side alternates,
-// trunk shifted/tilted over the support foot, flying foot winding up, kicking forward, returning;
-// every kick randomised). Three modes, measured in the same run:
+// Defaults: the package's kid humanoid (urdf/kid_humanoid.urdf and .yaml), 10000 poses, 5 rounds. The
+// robot YAML gives the frames (frames.base_link, legs.*.sole) and the standing pose (standing.trunk_height,
+// standing.foot_distance); the leg joints are read from the chains, the hip width from the zero pose's
+// soles. Poses: 100 kicks of 100 samples (support side alternates, trunk shifted/tilted over the support
+// foot, flying foot winding up, kicking forward, returning; every kick randomised), scaled with the robot:
+// heights and reaches with the standing trunk height H, lateral offsets with the hip width W (on the kid
+// humanoid, H 0.42 m and W 0.11 m, base_link 0.40 m up, soles 0.11 m apart). Three modes, measured in the
+// same run:
 //   warm    -- LegIK warm-started along each kick (reset at each kick's start)
 //   neutral -- LegIK with the warm start reset before every solve (closed-form seed, then refine)
 //   kdl     -- plain KDL ChainIkSolverPos_NR_JL from the neutral seed, both legs
 // Prints per-round median / p99 / success and the medians over the rounds.
 //
 // Then the legs' self-collision check (LegSelfCollision, LegTrajectoryChecker) on kicks of 175 samples
-// from a 0.16 m stance (the standing pose of the collision model: the IK of that stance, base_link
-// 0.42 m up), min_leg_distance 0.01 m:
+// from the YAML's standing stance (the standing pose of the collision model: the IK of that stance,
+// base_link the standing trunk height up), min_leg_distance 0.01 m:
 //   per pose        -- closerThan (the check's query) and distance (exact smallest) on solved joints
 //   per trajectory  -- the collision queries of one 175-sample kick; the whole check (IK + limits +
 //                      collision) against the IK-only check of the same kick
@@ -23,7 +27,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <random>
+#include <stdexcept>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -33,6 +39,9 @@
 
 #ifndef DYNAMIC_KICK_URDF
 #define DYNAMIC_KICK_URDF "urdf/kid_humanoid.urdf"
+#endif
+#ifndef DYNAMIC_KICK_ROBOT_YAML
+#define DYNAMIC_KICK_ROBOT_YAML "urdf/kid_humanoid.yaml"
 #endif
 
 using dynamic_kick::LegIK;
@@ -51,17 +60,63 @@ struct Sample {
 
 double smooth(double s) { return 0.5 - 0.5 * std::cos(M_PI * std::min(1.0, std::max(0.0, s))); }
 
-// foot_y: the soles' nominal distance (the IK figures use 0.11 m, the collision figures 0.16 m).
-std::vector<Sample> kickPoses(int n, unsigned seed, int per_kick = 100, double foot_y_nominal = 0.11) {
+// The robot's sizes the poses scale with.
+struct RobotScale {
+  double height = 0;      // H: standing base_link height above the soles (m)
+  double hip_width = 0;   // W: the soles' distance with every leg joint at zero (m)
+  double stance = 0;      // the standing foot distance (m)
+};
+
+// A minimal reader of the robot YAML's block mappings: "a.b.c" -> scalar text (comments and quotes
+// stripped). Enough for the few keys read here; flow sequences and multi-line values are skipped.
+std::map<std::string, std::string> readYamlScalars(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error("cannot read " + path);
+  std::map<std::string, std::string> out;
+  std::vector<std::pair<size_t, std::string>> stack;  // (indent, key)
+  std::string line;
+  while (std::getline(f, line)) {
+    const size_t hash = line.find('#');
+    if (hash != std::string::npos) line = line.substr(0, hash);
+    const size_t indent = line.find_first_not_of(' ');
+    if (indent == std::string::npos || line[indent] == '-') continue;
+    const size_t colon = line.find(':', indent);
+    if (colon == std::string::npos) continue;
+    std::string key = line.substr(indent, colon - indent), value = line.substr(colon + 1);
+    value.erase(0, value.find_first_not_of(" \t"));
+    value.erase(value.find_last_not_of(" \t\r") + 1);
+    if (value.size() >= 2 && (value.front() == '"' || value.front() == '\'') && value.back() == value.front())
+      value = value.substr(1, value.size() - 2);
+    while (!stack.empty() && stack.back().first >= indent) stack.pop_back();
+    std::string full;
+    for (const auto& s : stack) full += s.second + ".";
+    full += key;
+    if (value.empty()) stack.emplace_back(indent, key);
+    else out[full] = value;
+  }
+  return out;
+}
+
+std::string yamlValue(const std::map<std::string, std::string>& yaml, const std::string& key, const std::string& path) {
+  const auto it = yaml.find(key);
+  if (it == yaml.end()) throw std::runtime_error(path + " has no " + key);
+  return it->second;
+}
+
+// foot_y_nominal: the soles' nominal distance (the IK figures use the hip width, the collision figures
+// the standing stance).
+std::vector<Sample> kickPoses(int n, unsigned seed, const RobotScale& r, int per_kick, double foot_y_nominal) {
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Sample> out;
+  const double H = r.height, W = r.hip_width;
   for (int kick = 0; out.size() < static_cast<size_t>(n); ++kick) {
     const Side support = kick % 2 ? Side::Right : Side::Left;
     const double sy = support == Side::Left ? 1 : -1;  // flying foot lies at -sy * foot distance
-    const double height = 0.40 + 0.015 * u(rng), shift = 0.045 + 0.01 * u(rng), lean = 0.06 * u(rng);
-    const double back = 0.05 + 0.02 * u(rng), front = 0.12 + 0.04 * u(rng), lift = 0.045 + 0.015 * u(rng);
-    const double foot_y = foot_y_nominal + 0.01 * u(rng), yaw = 0.1 * u(rng), toe = 0.15 * u(rng);
+    const double height = H * (0.952 + 0.0357 * u(rng)), shift = W * (0.409 + 0.0909 * u(rng)), lean = 0.06 * u(rng);
+    const double back = H * (0.119 + 0.0476 * u(rng)), front = H * (0.286 + 0.095 * u(rng));
+    const double lift = H * (0.107 + 0.0357 * u(rng));
+    const double foot_y = foot_y_nominal + W * 0.0909 * u(rng), yaw = 0.1 * u(rng), toe = 0.15 * u(rng);
     for (int i = 0; i < per_kick && out.size() < static_cast<size_t>(n); ++i) {
       const double t = static_cast<double>(i) / (per_kick - 1);
       // phases: shift over (0-0.2), lift + wind up (0.2-0.45), kick (0.45-0.65), retract (0.65-0.85), set down
@@ -79,7 +134,7 @@ std::vector<Sample> kickPoses(int n, unsigned seed, int per_kick = 100, double f
                           AngleAxisd(lean * w_lift, Vector3d::UnitY()) *
                           AngleAxisd(-sy * 0.05 * w_shift, Vector3d::UnitX())).toRotationMatrix();
       // base_link over the support foot: from the feet's midpoint towards the sole
-      s.trunk.translation() << 0.01 * w_lift, -sy * (foot_y_nominal / 2 - shift * w_shift), height;
+      s.trunk.translation() << 0.0238 * H * w_lift, -sy * (foot_y_nominal / 2 - shift * w_shift), height;
       s.flying = Isometry3d::Identity();
       s.flying.linear() = (AngleAxisd(yaw * w_lift, Vector3d::UnitZ()) *
                            AngleAxisd(toe * w_lift, Vector3d::UnitY())).toRotationMatrix();
@@ -118,17 +173,18 @@ std::string reportLine(const char* name, std::vector<double>& t, const char* uni
   return buf;
 }
 
-int selfCollisionBenchmark(const std::string& xml, const dynamic_kick::LegIKConfig& config, int n, int rounds) {
+int selfCollisionBenchmark(const std::string& xml, const dynamic_kick::LegIKConfig& config, const RobotScale& robot,
+                           int n, int rounds) {
   using dynamic_kick::LegAngles;
   using dynamic_kick::LegDistance;
   using dynamic_kick::TrajectorySample;
   using clock = std::chrono::steady_clock;
-  const double stance = 0.16;
-  // The standing pose: the IK of the stance, both soles flat, base_link 0.42 m above their midpoint.
+  const double stance = robot.stance;
+  // The standing pose: the IK of the stance, both soles flat, base_link the standing height above them.
   LegIK ik(xml, config);
   LegIK::Result res;
   Isometry3d trunk = Isometry3d::Identity(), flying = Isometry3d::Identity();
-  trunk.translation() << 0, -stance / 2, 0.42;
+  trunk.translation() << 0, -stance / 2, robot.height;
   flying.translation() << 0, -stance, 0;
   if (!ik.solve(Side::Left, trunk, flying, res)) {
     std::fprintf(stderr, "ik_benchmark: cannot solve the standing pose: %s\n", res.reason.c_str());
@@ -144,7 +200,7 @@ int selfCollisionBenchmark(const std::string& xml, const dynamic_kick::LegIKConf
   auto state = checker.makeState();
   auto ws = collision.makeWorkspace();
 
-  const std::vector<Sample> poses = kickPoses(n, 43, kTrajectorySamples, stance);
+  const std::vector<Sample> poses = kickPoses(n, 43, robot, kTrajectorySamples, stance);
   std::vector<std::vector<TrajectorySample>> kicks;
   for (const Sample& p : poses) {
     if (p.kick_start) kicks.emplace_back();
@@ -219,12 +275,24 @@ int selfCollisionBenchmark(const std::string& xml, const dynamic_kick::LegIKConf
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string path = argc > 1 ? argv[1] : DYNAMIC_KICK_URDF;
-  const std::string base = argc > 2 ? argv[2] : "base_link";
-  const std::string lsole = argc > 3 ? argv[3] : "l_sole";
-  const std::string rsole = argc > 4 ? argv[4] : "r_sole";
-  const int n = argc > 5 ? std::atoi(argv[5]) : 10000;
-  const int rounds = argc > 6 ? std::atoi(argv[6]) : 5;
+  std::string path = DYNAMIC_KICK_URDF, yaml_path = DYNAMIC_KICK_ROBOT_YAML;
+  int n = 10000, rounds = 5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (i + 1 >= argc || a.rfind("--", 0) != 0) {
+      std::fprintf(stderr, "usage: ik_benchmark [--urdf FILE] [--robot-yaml FILE] [--poses N] [--rounds N]\n");
+      return 2;
+    }
+    const std::string v = argv[++i];
+    if (a == "--urdf") path = v;
+    else if (a == "--robot-yaml") yaml_path = v;
+    else if (a == "--poses") n = std::atoi(v.c_str());
+    else if (a == "--rounds") rounds = std::atoi(v.c_str());
+    else {
+      std::fprintf(stderr, "ik_benchmark: unknown option %s\n", a.c_str());
+      return 2;
+    }
+  }
   std::ifstream f(path);
   if (!f) {
     std::fprintf(stderr, "ik_benchmark: cannot read %s\n", path.c_str());
@@ -233,12 +301,28 @@ int main(int argc, char** argv) {
   std::stringstream ss;
   ss << f.rdbuf();
   const std::string xml = ss.str();
+  RobotScale robot;
+  std::string base, lsole, rsole;
+  try {
+    const auto yaml = readYamlScalars(yaml_path);
+    base = yamlValue(yaml, "frames.base_link", yaml_path);
+    lsole = yamlValue(yaml, "legs.left.sole", yaml_path);
+    rsole = yamlValue(yaml, "legs.right.sole", yaml_path);
+    robot.height = std::stod(yamlValue(yaml, "standing.trunk_height", yaml_path));
+    robot.stance = std::stod(yamlValue(yaml, "standing.foot_distance", yaml_path));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "ik_benchmark: %s\n", e.what());
+    return 1;
+  }
   LegIK ik(xml, LegIK::configFromChains(xml, base, lsole, rsole));
-  std::printf("ik_benchmark: %s, %d kick-like poses x %d rounds, both legs per solve; closed form: left %s, right %s\n",
-              path.c_str(), n, rounds, ik.hasClosedForm(Side::Left) ? "yes" : "no",
-              ik.hasClosedForm(Side::Right) ? "yes" : "no");
+  const LegIK::LegJoints zero{};
+  robot.hip_width = (ik.forward(Side::Left, zero).translation() - ik.forward(Side::Right, zero).translation()).y();
+  std::printf("ik_benchmark: %s (%s), %d kick-like poses x %d rounds, both legs per solve; closed form: left %s, "
+              "right %s; standing height %.3f m, hip width %.3f m, stance %.3f m\n",
+              path.c_str(), yaml_path.c_str(), n, rounds, ik.hasClosedForm(Side::Left) ? "yes" : "no",
+              ik.hasClosedForm(Side::Right) ? "yes" : "no", robot.height, robot.hip_width, robot.stance);
 
-  const std::vector<Sample> poses = kickPoses(n, 42);
+  const std::vector<Sample> poses = kickPoses(n, 42, robot, 100, robot.hip_width);
   auto state = ik.makeState();
   LegIK::Result res;
   LegIK::LegJoints ql, qr;
@@ -289,5 +373,5 @@ int main(int argc, char** argv) {
   std::printf("targets (LegIK): median < 50 us, p99 < 200 us\n");
   for (int mode = 0; mode < 2; ++mode)
     if (!first_failure[mode].empty()) std::printf("first failure (%s): %s\n", names[mode], first_failure[mode].c_str());
-  return selfCollisionBenchmark(xml, ik.config(), n, rounds);
+  return selfCollisionBenchmark(xml, ik.config(), robot, n, rounds);
 }
