@@ -5,7 +5,7 @@ same code. Plain Python; the kinematics object is dynamic_kick.kinematics.Kinema
 with the same methods.
 """
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Dict, Optional
 
 import numpy as np
@@ -65,6 +65,8 @@ class KickController:
         self.plan: Optional[KickPlan] = None
         self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
         self.starting = False                        # begin() was called, no step since
+        self.last_command: Optional[Command] = None  # the running kick's last command
+        self.holds = 0                               # control steps held since the start
 
     @property
     def active(self):
@@ -85,6 +87,7 @@ class KickController:
         still while it was planned, even if the clock ran on meanwhile)."""
         self.plan, self.next_plan = plan, None
         self.starting = True
+        self.last_command = None
         self.stabilizer.reset()
 
     def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
@@ -110,6 +113,22 @@ class KickController:
         """Bring the flying foot down and the trunk back, smoothly, from wherever the kick is."""
         if self.plan is not None:
             self.plan, self.next_plan = stop_plan(self.engine, self.plan, t), None
+
+    def hold(self, t: float) -> Optional[Command]:
+        """The kick waits where it is (no fresh joint readings to control with): the plans move later
+        by the time since the last step and the last command is given again; None before the kick's
+        first step (it then starts later)."""
+        last = self.last_command
+        if self.plan is None or last is None or self.starting:
+            return None
+        dt = t - last.t
+        if dt > 0:
+            self.plan.shift(dt)
+            if self.next_plan is not None:
+                self.next_plan.shift(dt)
+        self.holds += 1
+        self.last_command = replace(last, t=t)
+        return self.last_command
 
     def step(self, s: Sensors) -> Optional[Command]:
         if self.next_plan is not None and s.t >= self.next_plan.start_time:
@@ -148,10 +167,11 @@ class KickController:
         if s.imu_orientation is not None and tilt_of_quaternion(*s.imu_orientation) > self.engine.params.fall_tilt:
             # nothing the kick can still do: give it up and say so (the behaviour gets up)
             cmd.fell, cmd.done = True, True
-            self.plan = self.next_plan = None
+            self.plan = self.next_plan = self.last_command = None
             return cmd
+        self.last_command = cmd
         if sample.done:
-            self.plan = None
+            self.plan = self.last_command = None
         return cmd
 
     @staticmethod

@@ -6,16 +6,69 @@ so a difference between the two can only come from the transport itself. A trans
 readings (`on_joints`, `on_pressure`, `on_imu`), goals (`submit`, or `snapshot` / `prepare` /
 `commit` when planning runs beside the control loop) and cancels, calls `step` once per control
 period, and tells its clients the `GoalEvent`s these return.
+
+Sensor readings are checked as they come: a value that is not finite, out of range (a leg joint
+beyond its URDF limits by JOINT_RANGE_MARGIN, a foot load beyond the robot's weight times
+MAX_LOAD_FACTOR, an IMU quaternion whose norm is off by more than QUATERNION_NORM_TOLERANCE or a rate
+above MAX_ANGULAR_RATE) or older than the last one of its source (out of order) is dropped and
+counted, never used. Each joint keeps its own stamp. During a kick, a control step whose leg joints
+are older than `joint_timeout` holds (the command and the plan's clock stay where they are, said
+once); leg joints or an IMU without a good reading for `sensor_timeout` end the kick safely (foot
+down, trunk back), ABORTED with the reason. Foot pressure is optional: stale, the stabilizer runs
+without its CoP loop.
 """
 import math
-from dataclasses import dataclass, field
+from collections import Counter
+from dataclasses import dataclass, field, fields, replace
 from typing import Dict, List, Optional, Sequence
 
 from .controller import Command, KickController, Sensors
 from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams, KickPlan
+from .geometry import wrap_angle, yaw_of_quaternion
 
 # result codes, numbered as in action/Kick.action
 SUCCESS, UNREACHABLE, ABORTED, REJECTED = 0, 1, 2, 3
+
+JOINT_RANGE_MARGIN = 0.2          # rad beyond a leg joint's URDF limits: no servo reads that
+MAX_LOAD_FACTOR = 4.0             # a foot sensor's load beyond +-(this x the robot's weight) is no load
+QUATERNION_NORM_TOLERANCE = 0.1   # an IMU orientation whose norm is further from 1 is no orientation
+MAX_ANGULAR_RATE = 35.0           # rad/s (2000 deg/s, the usual gyro's full scale)
+GRAVITY = 9.81
+
+
+@dataclass
+class SensorParams:
+    """How long the kick waits for its sensors (the dynamic_reconfigure `sensors` group)."""
+    joint_timeout: float = 0.05   # s: a control step whose leg joints are older holds the kick
+    sensor_timeout: float = 0.25  # s: leg joints or IMU without a good reading this long end it safely
+
+    @classmethod
+    def from_dict(cls, values):
+        names = {f.name for f in fields(cls)}
+        return cls(**{k: v for k, v in values.items() if k in names})
+
+
+def direction_in_base(goal_q, frame_q) -> float:
+    """The kick direction in the base frame, wrapped to -pi..pi, for a goal direction `goal_q` (x, y,
+    z, w) given in a frame whose rotation in the base frame is `frame_q`: the goal's yaw (only its
+    yaw counts) as a rotation about the goal frame's z, composed with the frame's rotation (a
+    quaternion product), then the heading of the composed x axis on the ground. Raises GoalRejected
+    when that axis is vertical (a frame lying on its side)."""
+    yaw = yaw_of_quaternion(*goal_q)
+    g = (0.0, 0.0, math.sin(yaw / 2), math.cos(yaw / 2))
+    fx, fy, fz, fw = frame_q
+    gx, gy, gz, gw = g
+    # q = frame * goal
+    x = fw * gx + fx * gw + fy * gz - fz * gy
+    y = fw * gy - fx * gz + fy * gw + fz * gx
+    z = fw * gz + fx * gy - fy * gx + fz * gw
+    w = fw * gw - fx * gx - fy * gy - fz * gz
+    # the composed rotation's x axis (its first column), on the ground
+    ax, ay = 1 - 2 * (y * y + z * z), 2 * (x * y + z * w)
+    if math.hypot(ax, ay) < 1e-6:
+        raise GoalRejected("the kick direction points vertically in the base frame (the goal's frame "
+                           "lies on its side)")
+    return wrap_angle(math.atan2(ay, ax))
 
 
 @dataclass
@@ -32,6 +85,7 @@ class Snapshot:
     t: float
     sensors: Sensors
     running: Optional[KickPlan]        # the kick a new goal would re-aim, or None
+    holds: int = 0                     # the controller's hold count then (a hold moves the plan later)
 
 
 @dataclass
@@ -40,6 +94,7 @@ class Prepared:
     goal: KickGoal
     plan: KickPlan
     replaces: Optional[KickPlan]       # the running plan it re-aims, or None (a kick from standing)
+    holds: int = 0
 
 
 @dataclass
@@ -50,45 +105,79 @@ class StepResult:
 
 
 class KickSession:
-    def __init__(self, controller: KickController):
+    def __init__(self, controller: KickController, params: SensorParams = None):
         self.controller = controller
         self.robot = controller.robot
+        self.params = params or SensorParams.from_dict(self.robot.kick_defaults)
         self.leg_joints = [n for leg in self.robot.legs.values() for n in leg.joints]
+        kin = controller.kinematics
+        names, low, high = (getattr(kin, a, None) for a in ("joint_names", "lower_limits", "upper_limits"))
+        self.joint_range = ({n: (lo - JOINT_RANGE_MARGIN, hi + JOINT_RANGE_MARGIN)
+                             for n, lo, hi in zip(names, low, high)} if names is not None and low is not None
+                            else {})
+        mass = kin.total_mass() if hasattr(kin, "total_mass") else None
+        self.max_load = MAX_LOAD_FACTOR * mass * GRAVITY if mass else float("inf")
         self.joints: Dict[str, float] = {}
-        self.joints_stamp: Optional[float] = None
+        self.joint_stamps: Dict[str, float] = {}
+        self.joints_stamp: Optional[float] = None   # the newest joint reading's
         self.pressure = None            # {"left": [4], "right": [4]}
         self.pressure_stamp: Optional[float] = None
         self.imu_orientation = self.imu_rates = None
+        self.imu_stamp: Optional[float] = None
+        self.dropped = Counter()                # (source, kind) -> readings dropped since the start
+        self.kick_dropped = Counter()           # the same, during the running kick
         self.goal_id: Optional[str] = None      # the goal the running kick belongs to
         self.foot = ""
         self.canceling = False
+        self.ending_reason: Optional[str] = None   # why the running kick is being brought to an end
+        self.holding = False
         self.cancel_requested = set()           # ids canceled before their plan was committed
         self.pending_params: Optional[KickParams] = None
         self.last_t: Optional[float] = None     # the time of the last control step
         self.said_stale = False
 
     # ------------------------------------------------------------------ sensors
+    def _drop(self, source, kind, what=""):
+        self.dropped[(source, kind)] += 1
+        if self.controller.active:
+            self.kick_dropped[(source, kind)] += 1
+        return "%s: %s%s reading dropped (%d so far)" % (source, kind, what, self.dropped[(source, kind)])
+
     def on_joints(self, names: Sequence[str], positions: Sequence[float], stamp: float) -> Optional[str]:
-        """Merge one joint-state reading (a robot may publish its joints from several sources). A joint
-        whose value is not finite keeps its last value; returns a warning then, else None."""
-        bad = []
+        """Merge one joint-state reading (a robot may publish its joints from several sources, each
+        joint keeps its own stamp). A joint whose value is not finite or out of range, or older than
+        that joint's last reading, keeps its last value; returns a warning then, else None."""
+        problems = []
         for name, value in zip(names, positions):
             value = float(value)
-            if math.isfinite(value):
-                self.joints[name] = value
+            last = self.joint_stamps.get(name)
+            if not math.isfinite(value):
+                problems.append(self._drop("joint_states", "not finite", " %s" % name))
+            elif name in self.joint_range and not self.joint_range[name][0] <= value <= self.joint_range[name][1]:
+                problems.append(self._drop("joint_states", "out of range",
+                                           " %s %.2f rad" % (name, value)))
+            elif last is not None and stamp < last:
+                problems.append(self._drop("joint_states", "out of order", " %s" % name))
             else:
-                bad.append(name)
-        self.joints_stamp = stamp
-        if bad:
-            return "joint_states: %s not finite; keeping the last value" % ", ".join(bad)
-        return None
+                self.joints[name] = value
+                self.joint_stamps[name] = stamp
+                if self.joints_stamp is None or stamp > self.joints_stamp:
+                    self.joints_stamp = stamp
+        return "; ".join(problems) if problems else None
 
     def on_pressure(self, left: Sequence[float], right: Sequence[float], stamp: float) -> Optional[str]:
         """A foot-pressure reading (4 loads per foot, FootPressure order). One with a value that is not
-        finite is dropped: the pressure then ages, and the stabilizer drops the CoP loop."""
+        finite or out of range, or older than the last, is dropped: the pressure then ages, and the
+        stabilizer drops the CoP loop."""
         values = [float(v) for v in list(left) + list(right)]
-        if len(values) != 8 or not all(math.isfinite(v) for v in values):
-            return "foot_pressure: a reading that is not 4 finite loads per foot was dropped"
+        if len(values) != 8:
+            return self._drop("foot_pressure", "malformed", " (%d loads, not 4 per foot)" % len(values))
+        if not all(math.isfinite(v) for v in values):
+            return self._drop("foot_pressure", "not finite")
+        if any(abs(v) > self.max_load for v in values):
+            return self._drop("foot_pressure", "out of range", " (a load beyond %.0f N)" % self.max_load)
+        if self.pressure_stamp is not None and stamp < self.pressure_stamp:
+            return self._drop("foot_pressure", "out of order")
         self.pressure = {"left": values[:4], "right": values[4:]}
         self.pressure_stamp = stamp
         return None
@@ -97,20 +186,43 @@ class KickSession:
                stamp: float) -> Optional[str]:
         """An IMU reading: orientation (x, y, z, w) in the world, angular velocity in the IMU frame."""
         values = [float(v) for v in list(orientation) + list(angular_velocity)]
-        norm = math.sqrt(sum(v * v for v in values[:4])) if len(values) == 7 else float("nan")
-        if not all(math.isfinite(v) for v in values) or not norm > 0.5:
-            return "imu/data: a reading with numbers that are not finite (or no orientation) was dropped"
+        if len(values) != 7 or not all(math.isfinite(v) for v in values):
+            return self._drop("imu/data", "not finite")
+        norm = math.sqrt(sum(v * v for v in values[:4]))
+        if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
+            return self._drop("imu/data", "out of range", " (orientation norm %.2f)" % norm)
+        if any(abs(v) > MAX_ANGULAR_RATE for v in values[4:]):
+            return self._drop("imu/data", "out of range", " (angular velocity above %.0f rad/s)"
+                              % MAX_ANGULAR_RATE)
+        if self.imu_stamp is not None and stamp < self.imu_stamp:
+            return self._drop("imu/data", "out of order")
         self.imu_orientation = tuple(v / norm for v in values[:4])
         self.imu_rates = tuple(values[4:])
+        self.imu_stamp = stamp
         return None
 
     def missing_leg_joints(self) -> List[str]:
         return [n for n in self.leg_joints if n not in self.joints]
 
-    def sensors(self, t: float) -> Sensors:
+    def stale_leg_joints(self, t: float, age: float) -> List[str]:
+        """The leg joints whose last good reading is older than `age` at time t."""
+        return [n for n in self.leg_joints if n not in self.joint_stamps or t - self.joint_stamps[n] > age]
+
+    def sensors(self, t: float, imu: bool = True) -> Sensors:
         return Sensors(t=t, joints=dict(self.joints), pressure=self.pressure,
-                       pressure_stamp=self.pressure_stamp, imu_orientation=self.imu_orientation,
-                       imu_angular_velocity=self.imu_rates)
+                       pressure_stamp=self.pressure_stamp,
+                       imu_orientation=self.imu_orientation if imu else None,
+                       imu_angular_velocity=self.imu_rates if imu else None)
+
+    def _sensor_problem(self, t: float) -> Optional[str]:
+        """Why the kick cannot go on (no good leg joints or IMU for sensor_timeout), or None."""
+        timeout = self.params.sensor_timeout
+        stale = self.stale_leg_joints(t, timeout)
+        if stale:
+            return "no good joint_states of %s for %.2f s" % (_names(stale), timeout)
+        if self.imu_stamp is None or t - self.imu_stamp > timeout:
+            return "no good imu/data for %.2f s" % timeout
+        return None
 
     # ------------------------------------------------------------------ goals
     @property
@@ -122,20 +234,28 @@ class KickSession:
         missing = self.missing_leg_joints()
         if missing:
             raise GoalRejected("no joint_states received yet for %s" % ", ".join(missing))
+        if self.imu_stamp is None:
+            raise GoalRejected("no imu/data received yet")
+        problem = self._sensor_problem(t)
+        if problem:
+            raise GoalRejected("%s; the kick needs fresh sensors to start" % problem)
         if self.controller.active and self.canceling:
             raise GoalRejected("the last kick is being canceled; send the goal again once it has ended")
         return Snapshot(t=t, sensors=self.sensors(t),
-                        running=self.controller.plan if self.controller.active else None)
+                        running=self.controller.plan if self.controller.active else None,
+                        holds=self.controller.holds)
 
     def prepare(self, goal_id: str, goal: KickGoal, snap: Snapshot, lead: float = 0.0) -> Prepared:
         """Plan the goal from the snapshot (raises GoalRejected / GoalUnreachable). Changes nothing, so
         it may run beside the control loop; a re-aimed kick then takes over `lead` s after the
-        snapshot, and the control loop runs the old plan until then."""
+        snapshot, and the control loop runs the old plan until then. The kick direction is wrapped to
+        -pi..pi first (345 deg is -15 deg)."""
+        goal = replace(goal, kick_yaw=wrap_angle(goal.kick_yaw)) if math.isfinite(goal.kick_yaw) else goal
         if snap.running is not None:
             plan = self.controller.engine.replan(goal, snap.running, snap.t + lead)
         else:
             plan = self.controller.plan_kick(goal, snap.sensors)
-        return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running)
+        return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, holds=snap.holds)
 
     def commit(self, prepared: Prepared, now: Optional[float] = None) -> List[GoalEvent]:
         """Start the prepared plan (the first control step starts a kick from standing; a re-aimed
@@ -147,6 +267,12 @@ class KickSession:
             return [GoalEvent(gid, "canceled", ABORTED, "canceled before the kick started; nothing moved")]
         try:
             if prepared.replaces is not None:
+                if self.controller.holds != prepared.holds:
+                    raise GoalRejected("the kick held (stale joint_states) while the new goal was planned; "
+                                       "send it again")
+                if self.canceling:
+                    raise GoalRejected("the kick is being brought to an end; send the goal again once it has "
+                                       "ended")
                 if now is not None and now >= prepared.plan.start_time:
                     raise GoalRejected("re-planning took longer than the kick could wait; the kick goes "
                                        "on toward the old goal")
@@ -155,6 +281,7 @@ class KickSession:
                 raise GoalRejected("another kick started while this goal was planned; send it again")
             else:
                 self.controller.begin(prepared.plan)
+                self.kick_dropped.clear()
         except GoalRejected as e:
             return [GoalEvent(gid, "rejected", REJECTED, str(e))]
         events = [GoalEvent(gid, "accepted", reason="kicking with the %s foot" % prepared.plan.kicking_foot)]
@@ -178,10 +305,18 @@ class KickSession:
         if goal_id != self.goal_id or not self.controller.active:
             self.cancel_requested.add(goal_id)
             return []
-        self.canceling = True
-        t = self.last_t if self.last_t is not None else self.joints_stamp
-        self.controller.cancel(t)
+        if not self.canceling:
+            self.canceling = True
+            t = self.last_t if self.last_t is not None else self.joints_stamp
+            self.controller.cancel(t)
         return []
+
+    def is_cancel_requested(self, goal_id: str) -> bool:
+        return goal_id in self.cancel_requested
+
+    def forget(self, goal_id: str):
+        """A goal that was answered without a plan (its cancel request is moot)."""
+        self.cancel_requested.discard(goal_id)
 
     def set_engine_params(self, params: KickParams):
         """Engine parameters apply from the next kick (a running kick keeps its plan)."""
@@ -196,9 +331,32 @@ class KickSession:
         self.last_t = t
         out = StepResult()
         if not self.controller.active:
+            self.holding = False
             return out
-        cmd = self.controller.step(self.sensors(t))
+        problem = self._sensor_problem(t)
+        if problem and self.ending_reason is None:
+            # good data did not come back: bring the kick to its safe end (foot down, trunk back)
+            self.ending_reason = problem
+            out.notices.append("%s: the kick is brought to a safe end (foot down, trunk back)" % problem)
+            if not self.canceling:
+                self.canceling = True
+                self.controller.cancel(t)
+        stale = self.stale_leg_joints(t, self.params.joint_timeout)
+        if stale and self.ending_reason is None:
+            if not self.holding:
+                out.notices.append("joint_states of %s older than joint_timeout (%.3f s): the kick holds"
+                                   % (_names(stale), self.params.joint_timeout))
+                self.holding = True
+            out.command = self.controller.hold(t)
+            return out
+        if self.holding:
+            self.holding = False
+            out.notices.append("joint_states fresh again: the kick goes on")
+        imu_ok = self.imu_stamp is not None and t - self.imu_stamp <= self.params.sensor_timeout
+        cmd = self.controller.step(self.sensors(t, imu=imu_ok))
         out.command = cmd
+        if cmd is None:
+            return out
         stale = self.controller.stabilizer.pressure_stale
         if stale != self.said_stale:
             out.notices.append("foot_pressure is older than pressure_timeout; the stabilizer runs without "
@@ -209,7 +367,10 @@ class KickSession:
             out.events.append(self._finish(ABORTED, "aborted", "the robot fell during the kick (torso tilted "
                                                                 "more than fall_tilt)"))
         elif cmd.done:
-            if self.canceling:
+            if self.ending_reason is not None:
+                out.events.append(self._finish(ABORTED, "aborted", "%s: the kick was brought to a safe end, "
+                                               "the foot is down, the robot stands" % self.ending_reason))
+            elif self.canceling:
                 out.events.append(self._finish(ABORTED, "canceled", "canceled: the foot was brought down, "
                                                                      "the robot stands"))
             else:
@@ -217,8 +378,12 @@ class KickSession:
         return out
 
     def _finish(self, code, status, reason) -> GoalEvent:
+        if self.kick_dropped:
+            reason += " (sensor readings dropped during the kick: %s)" % ", ".join(
+                "%s %s %d" % (source, kind, n) for (source, kind), n in sorted(self.kick_dropped.items()))
         event = GoalEvent(self.goal_id or "", status, code, reason)
-        self.goal_id, self.canceling = None, False
+        self.goal_id, self.canceling, self.ending_reason, self.holding = None, False, None, False
+        self.kick_dropped.clear()
         if self.pending_params is not None:
             self.controller.engine.params, self.pending_params = self.pending_params, None
         return event
@@ -226,3 +391,7 @@ class KickSession:
     def feedback(self, t: float):
         """(phase, percent done, kicking foot, time to contact) of the running kick."""
         return self.controller.feedback(t)
+
+
+def _names(names, most=4):
+    return ", ".join(names[:most]) + (" and %d more" % (len(names) - most) if len(names) > most else "")

@@ -3,11 +3,12 @@ share (the robot stands still here: the sensors are the standing pose's; the sim
 import math
 from dataclasses import replace
 
+import numpy as np
 import pytest
 
 from dynamic_kick.controller import KickController
-from dynamic_kick.engine import KickGoal, KickParams
-from dynamic_kick.kick_session import ABORTED, REJECTED, SUCCESS, UNREACHABLE, KickSession
+from dynamic_kick.engine import PHASES, GoalRejected, KickGoal, KickParams
+from dynamic_kick.kick_session import ABORTED, REJECTED, SUCCESS, UNREACHABLE, KickSession, direction_in_base
 from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
 
@@ -176,3 +177,280 @@ def test_engine_parameters_apply_from_the_next_kick(kinematics):
     run_until_done(s, 0.0)
     assert s.controller.engine.params.foot_speed == slower.foot_speed
     assert isinstance(s.controller.engine.params, KickParams)
+
+
+# ---------------------------------------------------------------------------- the kick direction
+def q_yaw(deg):
+    a = math.radians(deg)
+    return (0.0, 0.0, math.sin(a / 2), math.cos(a / 2))
+
+
+def test_a_direction_of_345_deg_kicks_as_minus_15(kinematics):
+    plans = []
+    for deg in (345.0, -15.0):
+        s = fed(kinematics)
+        events = s.submit("a", replace(GOAL, kick_yaw=math.radians(deg)), 0.0)
+        assert events[0].status == "accepted", events[0].reason
+        plan = s.controller.plan
+        plans.append((plan.kicking_foot, round(plan.end_time - plan.start_time, 6),
+                       tuple(np.round(plan.sample(plan.t_contact).flying_foot[:3, 3], 6))))
+    assert plans[0] == plans[1]
+
+
+@pytest.mark.parametrize("frame_q, goal_deg, expected_deg", [
+    ((0.0, 0.0, 0.0, 1.0), 345.0, -15.0),          # base_footprint itself: wrapped
+    ((0.0, 0.0, 0.0, 1.0), -15.0, -15.0),
+    (q_yaw(10.0), 20.0, 30.0),                    # a frame turned 10 deg (l_sole when the foot turns)
+    (q_yaw(170.0), 20.0, -170.0),                 # odom / map: the sum passes 180 deg and is wrapped
+    (q_yaw(-170.0), -20.0, 170.0),
+    ((1.0, 0.0, 0.0, 0.0), 30.0, -30.0),          # a frame upside down (z down): its yaw turns the other way
+    ((0.0, math.sin(0.2), 0.0, math.cos(0.2)), 40.0, None),   # pitched (base_link leaning): the heading on the ground
+])
+def test_the_direction_is_the_goals_yaw_composed_with_its_frame(frame_q, goal_deg, expected_deg):
+    got = math.degrees(direction_in_base(q_yaw(goal_deg), frame_q))
+    if expected_deg is None:   # the x axis of frame * goal, projected on the ground
+        x, y, z, w = frame_q
+        R = np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                      [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                      [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+        a = math.radians(goal_deg)
+        axis = R @ np.array([math.cos(a), math.sin(a), 0.0])
+        expected_deg = math.degrees(math.atan2(axis[1], axis[0]))
+    assert got == pytest.approx(expected_deg, abs=1e-9)
+    assert -180.0 <= got <= 180.0
+
+
+def test_a_direction_vertical_in_the_base_frame_is_rejected():
+    on_its_side = (0.0, math.sin(-math.pi / 4), 0.0, math.cos(-math.pi / 4))   # x axis up
+    with pytest.raises(GoalRejected):
+        direction_in_base(q_yaw(0.0), on_its_side)
+
+
+# ---------------------------------------------------------------------------- bad and missing sensor data
+def test_no_goal_before_the_imu_was_heard(kinematics):
+    s = KickSession(KickController(ROBOT, kinematics))
+    joints = standing_joints()
+    s.on_joints(list(joints), list(joints.values()), 0.0)
+    events = s.submit("a", GOAL, 0.0)
+    assert events[0].code == REJECTED and "imu/data" in events[0].reason
+
+
+def test_no_goal_on_stale_joints(kinematics):
+    s = fed(kinematics, t=0.0)
+    events = s.submit("a", GOAL, 1.0)          # the last reading is 1 s old
+    assert events[0].code == REJECTED and "joint_states" in events[0].reason and not s.active
+
+
+KNEE = ROBOT.legs["left"].joints[3]
+
+
+def bad_joints(s, t):
+    return s.on_joints([KNEE], [float("inf")], t)
+
+
+def joint_out_of_range(s, t):
+    return s.on_joints([KNEE], [s.joint_range[KNEE][1] + 0.5], t)
+
+
+def joint_out_of_order(s, t):
+    return s.on_joints([KNEE], [0.3], t - 0.5)
+
+
+def pressure_nan(s, t):
+    return s.on_pressure([float("nan"), 9, 9, 9], [9, 9, 9, 9], t)
+
+
+def pressure_short(s, t):
+    return s.on_pressure([9, 9, 9], [9, 9, 9, 9], t)
+
+
+def pressure_out_of_range(s, t):
+    return s.on_pressure([9, 9, 9, 9], [9, 9, 9, 5000.0], t)
+
+
+def pressure_out_of_order(s, t):
+    return s.on_pressure([1, 1, 1, 1], [1, 1, 1, 1], t - 0.5)
+
+
+def imu_nan(s, t):
+    return s.on_imu((0, 0, 0, float("nan")), (0, 0, 0), t)
+
+
+def imu_not_unit(s, t):
+    return s.on_imu((0, 0, 0, 0.5), (0, 0, 0), t)
+
+
+def imu_rate_out_of_range(s, t):
+    return s.on_imu(UPRIGHT, (0, 100.0, 0), t)
+
+
+def imu_out_of_order(s, t):
+    lean = math.radians(30)
+    return s.on_imu((math.sin(lean / 2), 0, 0, math.cos(lean / 2)), (0, 0, 0), t - 0.5)
+
+
+@pytest.mark.parametrize("bad, source, kind", [
+    (bad_joints, "joint_states", "not finite"), (joint_out_of_range, "joint_states", "out of range"),
+    (joint_out_of_order, "joint_states", "out of order"), (pressure_nan, "foot_pressure", "not finite"),
+    (pressure_short, "foot_pressure", "malformed"), (pressure_out_of_range, "foot_pressure", "out of range"),
+    (pressure_out_of_order, "foot_pressure", "out of order"), (imu_nan, "imu/data", "not finite"),
+    (imu_not_unit, "imu/data", "out of range"), (imu_rate_out_of_range, "imu/data", "out of range"),
+    (imu_out_of_order, "imu/data", "out of order")])
+def test_a_bad_reading_is_dropped_counted_and_never_used(kinematics, bad, source, kind):
+    """During a kick, every other tick brings a bad reading: none reaches the state the controller
+    reads, each is counted, the kick ends as it would have, and its result says what was dropped."""
+    s = fed(kinematics)
+    assert s.submit("a", GOAL, 0.0)[0].status == "accepted"
+    t, events, n = 0.0, [], 0
+    while not events and t < 10.0:
+        t += DT
+        feed(s, t)
+        before = (dict(s.joints), s.pressure, s.imu_orientation, s.imu_rates)
+        if n < 50:
+            warning = bad(s, t)
+            assert warning and source in warning and kind in warning
+            assert (dict(s.joints), s.pressure, s.imu_orientation, s.imu_rates) == before
+            n += 1
+        events = s.step(t).events
+    assert s.dropped[(source, kind)] == 50
+    assert [(e.status, e.code) for e in events] == [("succeeded", SUCCESS)]
+    assert "%s %s 50" % (source, kind) in events[0].reason
+
+
+def test_joints_from_a_stalled_bus_hold_the_kick_and_say_so_once(kinematics):
+    """The right leg's bus stops for 30 ms mid-kick: the kick holds (same command, its clock stops), says
+    so once, and goes on when the joints come back; the kick still ends with success."""
+    s = fed(kinematics)
+    s.submit("a", GOAL, 0.0)
+    right = ROBOT.legs["right"].joints
+    t, held, notices, events = 0.0, [], [], []
+    stall = (0.6, 0.6 + s.params.joint_timeout + 0.03)
+    while not events and t < 10.0:
+        t += DT
+        joints = standing_joints()
+        names = [n for n in joints if not (stall[0] <= t < stall[1] and n in right)]
+        s.on_joints(names, [joints[n] for n in names], t)
+        s.on_pressure([9.0] * 4, [9.0] * 4, t)
+        s.on_imu(UPRIGHT, (0.0, 0.0, 0.0), t)
+        plan_end = s.controller.plan.end_time if s.controller.plan else None
+        out = s.step(t)
+        notices += out.notices
+        events = out.events
+        if s.holding:
+            held.append((t, out.command, plan_end))
+    assert len(held) > 5
+    # the same command all along, and the plan moved later by the time held
+    assert all(np.array_equal(c.flying_foot, held[0][1].flying_foot) for _, c, _ in held)
+    assert held[-1][2] - held[0][2] == pytest.approx(held[-1][0] - held[1][0], abs=2 * DT)
+    assert sum("the kick holds" in n for n in notices) == 1
+    assert sum("fresh again" in n for n in notices) == 1
+    assert right[0] in next(n for n in notices if "holds" in n)
+    assert [(e.status, e.code) for e in events] == [("succeeded", SUCCESS)]
+
+
+@pytest.mark.parametrize("lost", ["joints", "imu", "bad imu"])
+def test_sensors_that_do_not_come_back_end_the_kick_safely(kinematics, lost):
+    """From the windup on (the foot in the air) the right leg's joints, or the IMU, stop or turn bad for
+    good: after sensor_timeout the kick brings the foot down and the trunk back instead of kicking,
+    then ends ABORTED naming what was missing."""
+    s = fed(kinematics)
+    s.submit("a", GOAL, 0.0)
+    right = ROBOT.legs["right"].joints
+    t, events, cmds, notices, t_lost = 0.0, [], [], [], None
+    while not events and t < 20.0:
+        t += DT
+        if t_lost is None and s.controller.plan is not None and s.controller.plan.phase_at(t) == "windup":
+            t_lost = t
+        gone = t_lost is not None
+        joints = standing_joints()
+        names = [n for n in joints if not (lost == "joints" and gone and n in right)]
+        s.on_joints(names, [joints[n] for n in names], t)
+        s.on_pressure([9.0] * 4, [9.0] * 4, t)
+        if lost == "bad imu" and gone:
+            s.on_imu((0, 0, 0, float("nan")), (0, 0, 0), t)
+        elif lost != "imu" or not gone:
+            s.on_imu(UPRIGHT, (0.0, 0.0, 0.0), t)
+        out = s.step(t)
+        notices += out.notices
+        events = out.events
+        if out.command is not None:
+            cmds.append(out.command)
+    assert t_lost is not None
+    assert [(e.status, e.code) for e in events] == [("aborted", ABORTED)]
+    word = "joint_states" if lost == "joints" else "imu/data"
+    assert word in events[0].reason and "safe end" in events[0].reason
+    assert sum("safe end" in n for n in notices) == 1
+    # from sensor_timeout after the loss on, the stop plan (the joints' loss holds the kick meanwhile)
+    assert "kick" not in [c.phase for c in cmds if c.t > t_lost + s.params.sensor_timeout + DT]
+    if lost == "joints":
+        assert "kick" not in [c.phase for c in cmds]
+    assert t - t_lost < 5.0
+    last = cmds[-1]
+    # the foot back on the ground beside the support foot, the trunk between the feet
+    assert abs(last.flying_foot[2, 3]) < 1e-3
+    assert abs(abs(last.flying_foot[1, 3]) - ROBOT.foot_distance) < 0.01
+    assert not s.active
+
+
+# ---------------------------------------------------------------------------- cancel, in the simulation
+@pytest.fixture(scope="module")
+def sim():
+    from dynamic_kick.sim import KidSim
+    s = KidSim(robot=ROBOT)
+    yield s
+    s.close()
+
+
+@pytest.mark.parametrize("phase", PHASES)
+def test_a_cancel_in_any_phase_ends_standing(kinematics, sim, phase):
+    """A cancel in the middle of each phase, the simulated robot in lockstep with the session (as over
+    ROS): the goal ends canceled, the robot stands upright on both feet in the pose it started from, and
+    the ball was not kicked unless the foot was already swinging at it."""
+    from dynamic_kick.sim_kick import HoldingIK, sensors_of, stand
+    sim.reset(ball_position=(GOAL.ball_x, GOAL.ball_y))
+    stand(sim, 0.5)
+    s = KickSession(KickController(ROBOT, kinematics))
+    ik = HoldingIK(kinematics)
+    ik.start()
+
+    def feed_sim():
+        x = sensors_of(sim)
+        s.on_joints(list(x.joints), list(x.joints.values()), x.t)
+        s.on_pressure(x.pressure["left"], x.pressure["right"], x.t)
+        s.on_imu(x.imu_orientation, x.imu_angular_velocity, x.t)
+        return x
+
+    start = feed_sim()
+    legs = [n for n in s.leg_joints]
+    ball0 = np.array(sim.ball_state()[0][:2])
+    assert s.submit("a", GOAL, start.t)[0].status == "accepted"
+    sim.step()
+    events, canceled_at, max_tilt = [], None, 0.0
+    while not events and sim.time < start.t + 10.0:
+        x = feed_sim()
+        plan = s.controller.plan
+        if canceled_at is None and plan is not None:
+            t0, t1 = next((a, b) for name, a, b in plan.phases if name == phase)
+            if x.t >= (t0 + t1) / 2:
+                canceled_at = x.t
+                s.cancel("a")
+        out = s.step(x.t)
+        events = out.events
+        if out.command is not None:
+            goals = ik.joint_goals(out.command)
+            if goals is not None:
+                sim.set_joint_goals(goals)
+        sim.step()
+        max_tilt = max(max_tilt, sim.torso_tilt())
+    assert canceled_at is not None, "the kick never reached %s" % phase
+    assert [(e.status, e.code) for e in events] == [("canceled", ABORTED)], events
+    stand(sim, 1.0)
+    end = sensors_of(sim)
+    diff = max(abs(end.joints[n] - start.joints[n]) for n in legs)
+    assert diff < 0.05, "the legs ended %.3f rad from where they started" % diff
+    assert math.degrees(max(max_tilt, sim.torso_tilt())) < 10.0
+    weight = kinematics.total_mass() * 9.81
+    for side in ("left", "right"):
+        assert sum(end.pressure[side]) > 0.25 * weight, "the %s foot carries no weight" % side
+    if PHASES.index(phase) < PHASES.index("kick"):
+        assert np.hypot(*(np.array(sim.ball_state()[0][:2]) - ball0)) < 0.01, "the ball moved"
