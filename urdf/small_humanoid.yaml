@@ -57,13 +57,13 @@ kick:
   corridor_width: 0.1338      # 1.25 x the stance
   trunk_height: 0.2684        # base_link above the support sole: hips 0.84 x leg length above it (0.058 m hip drop + 0.84 x 0.251 m)
   trunk_pitch: 0.0            # rad: upright
-  trunk_speed: 0.12           # 0.1 x the servos' foot speed (max_foot_speed)
-  foot_speed: 0.361           # 0.3 x the servos' foot speed (max_foot_speed)
+  trunk_speed: 0.095          # 0.165 x the servos' foot speed at the kick pose 0.578 m/s
+  foot_speed: 0.289           # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.064       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.160 s
   settle_time: 0.16           # s: the leg's pendulum time sqrt(L/g)
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
-  max_kick_speed: 0.87        # m/s: 0.72 x the servos' foot speed
-  max_foot_speed: 1.202       # m/s: hip pitch servo l_hip_pitch 4.80 rad/s (URDF <limit velocity>) x leg length 0.251 m
+  max_kick_speed: 0.72        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
+  max_foot_speed: 0.953       # m/s: 1.65 x 0.578 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (r_hip_pitch limits it)
   kick_height: 0.066          # ball radius 0.070 - height 0.0040 m of the foot box's centre above the sole: the toe's face meets the ball's equator
   ball_radius: 0.07           # m: the ball (--ball-radius)
   contact_radius: 0.07        # the ball radius: the foot's edge meets the ball's equator

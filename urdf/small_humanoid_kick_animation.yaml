@@ -1,11 +1,11 @@
 # Animation baseline (paper Sect. 2.1): fixed leg joint keyframes, played back whatever the goal.
-# Recorded by scripts/record_animation_kick from a dynamic kick of the ball at (0.16, -0.05) m, straight, 0.7 m/s.
+# Recorded by scripts/record_animation_kick from a dynamic kick of the ball at (0.16, -0.05) m, straight, 0.6 m/s.
 kicking_foot: right
 tuned_for:
   ball_x: 0.1625
   ball_y: -0.0535
   kick_yaw: 0.0
-  kick_speed: 0.6960000000000001
+  kick_speed: 0.576
 keyframes:
 - t: 0.0
   joints:
@@ -21,143 +21,143 @@ keyframes:
     r_knee: 0.84669
     r_ank_pitch: 0.42183
     r_ank_roll: 0.07994
-- t: 1.036
+- t: 1.308
   joints:
-    l_hip_yaw: 0.0
-    l_hip_roll: 0.27009
-    l_hip_pitch: 0.56563
-    l_knee: -1.11525
-    l_ank_pitch: -0.54962
-    l_ank_roll: 0.27009
-    r_hip_yaw: -0.00035
-    r_hip_roll: 0.43087
-    r_hip_pitch: -0.45733
-    r_knee: 0.89966
-    r_ank_pitch: 0.44142
-    r_ank_roll: 0.42934
-- t: 1.196
+    l_hip_yaw: -0.00229
+    l_hip_roll: 0.24438
+    l_hip_pitch: 0.56265
+    l_knee: -1.13383
+    l_ank_pitch: -0.56229
+    l_ank_roll: 0.26106
+    r_hip_yaw: -0.00417
+    r_hip_roll: 0.40415
+    r_hip_pitch: -0.44707
+    r_knee: 0.90416
+    r_ank_pitch: 0.44682
+    r_ank_roll: 0.41931
+- t: 1.468
   joints:
-    l_hip_yaw: -0.0
-    l_hip_roll: 0.26759
-    l_hip_pitch: 0.56639
-    l_knee: -1.11746
-    l_ank_pitch: -0.55107
-    l_ank_roll: 0.26759
-    r_hip_yaw: -0.00035
-    r_hip_roll: 0.42865
-    r_hip_pitch: -0.45913
-    r_knee: 0.90387
-    r_ank_pitch: 0.44385
-    r_ank_roll: 0.42712
-- t: 1.408
+    l_hip_yaw: -0.00136
+    l_hip_roll: 0.25401
+    l_hip_pitch: 0.56421
+    l_knee: -1.12731
+    l_ank_pitch: -0.55787
+    l_ank_roll: 0.26298
+    r_hip_yaw: -0.00261
+    r_hip_roll: 0.41448
+    r_hip_pitch: -0.45289
+    r_knee: 0.90598
+    r_ank_pitch: 0.44667
+    r_ank_roll: 0.42193
+- t: 1.68
   joints:
-    l_hip_yaw: -0.00321
-    l_hip_roll: 0.27686
-    l_hip_pitch: 0.54706
-    l_knee: -1.11055
-    l_ank_pitch: -0.5515
-    l_ank_roll: 0.27098
-    r_hip_yaw: -0.00696
-    r_hip_roll: 0.51949
-    r_hip_pitch: -0.68643
-    r_knee: 1.39131
-    r_ank_pitch: 0.69065
-    r_ank_roll: 0.5121
-- t: 1.586
+    l_hip_yaw: -0.00332
+    l_hip_roll: 0.27421
+    l_hip_pitch: 0.54637
+    l_knee: -1.11255
+    l_ank_pitch: -0.55374
+    l_ank_roll: 0.26999
+    r_hip_yaw: -0.00718
+    r_hip_roll: 0.51657
+    r_hip_pitch: -0.68494
+    r_knee: 1.39201
+    r_ank_pitch: 0.69237
+    r_ank_roll: 0.51085
+- t: 1.902
   joints:
-    l_hip_yaw: -0.00262
-    l_hip_roll: 0.27763
-    l_hip_pitch: 0.54865
-    l_knee: -1.10995
-    l_ank_pitch: -0.55155
-    l_ank_roll: 0.27148
-    r_hip_yaw: -0.00688
-    r_hip_roll: 0.63756
-    r_hip_pitch: -0.81475
-    r_knee: 1.75025
-    r_ank_pitch: 0.92383
-    r_ank_roll: 0.63143
-- t: 1.624
+    l_hip_yaw: -0.00224
+    l_hip_roll: 0.28087
+    l_hip_pitch: 0.54935
+    l_knee: -1.1073
+    l_ank_pitch: -0.54965
+    l_ank_roll: 0.27359
+    r_hip_yaw: -0.00588
+    r_hip_roll: 0.64129
+    r_hip_pitch: -0.81605
+    r_knee: 1.74775
+    r_ank_pitch: 0.92174
+    r_ank_roll: 0.63403
+- t: 1.95
   joints:
-    l_hip_yaw: -0.00196
-    l_hip_roll: 0.279
-    l_hip_pitch: 0.55192
-    l_knee: -1.10865
-    l_ank_pitch: -0.54945
-    l_ank_roll: 0.27317
-    r_hip_yaw: -0.00514
-    r_hip_roll: 0.63906
-    r_hip_pitch: -0.90123
-    r_knee: 1.7488
-    r_ank_pitch: 0.83886
-    r_ank_roll: 0.63325
-- t: 1.7
+    l_hip_yaw: -0.00297
+    l_hip_roll: 0.27814
+    l_hip_pitch: 0.54695
+    l_knee: -1.10939
+    l_ank_pitch: -0.5514
+    l_ank_roll: 0.27238
+    r_hip_yaw: -0.00779
+    r_hip_roll: 0.63809
+    r_hip_pitch: -0.90001
+    r_knee: 1.74966
+    r_ank_pitch: 0.83644
+    r_ank_roll: 0.63236
+- t: 2.042
   joints:
-    l_hip_yaw: -0.00253
-    l_hip_roll: 0.27548
-    l_hip_pitch: 0.55251
-    l_knee: -1.111
-    l_ank_pitch: -0.54912
-    l_ank_roll: 0.27296
-    r_hip_yaw: -0.0066
-    r_hip_roll: 0.6348
-    r_hip_pitch: -1.18416
-    r_knee: 1.60841
-    r_ank_pitch: 0.41305
-    r_ank_roll: 0.6323
-- t: 1.758
+    l_hip_yaw: -0.0024
+    l_hip_roll: 0.27151
+    l_hip_pitch: 0.55157
+    l_knee: -1.11444
+    l_ank_pitch: -0.55386
+    l_ank_roll: 0.26969
+    r_hip_yaw: -0.0063
+    r_hip_roll: 0.63031
+    r_hip_pitch: -1.18843
+    r_knee: 1.61143
+    r_ank_pitch: 0.41226
+    r_ank_roll: 0.62852
+- t: 2.112
   joints:
-    l_hip_yaw: -0.00218
-    l_hip_roll: 0.26786
-    l_hip_pitch: 0.55927
-    l_knee: -1.11706
-    l_ank_pitch: -0.54956
-    l_ank_roll: 0.2683
-    r_hip_yaw: -0.00572
-    r_hip_roll: 0.62603
-    r_hip_pitch: -1.25316
-    r_knee: 1.48532
-    r_ank_pitch: 0.22237
-    r_ank_roll: 0.62648
-- t: 2.204
+    l_hip_yaw: -0.00186
+    l_hip_roll: 0.26573
+    l_hip_pitch: 0.56288
+    l_knee: -1.11837
+    l_ank_pitch: -0.54846
+    l_ank_roll: 0.26847
+    r_hip_yaw: -0.00488
+    r_hip_roll: 0.62344
+    r_hip_pitch: -1.2546
+    r_knee: 1.48224
+    r_ank_pitch: 0.21929
+    r_ank_roll: 0.62618
+- t: 2.668
   joints:
-    l_hip_yaw: -0.00366
-    l_hip_roll: 0.2777
-    l_hip_pitch: 0.55685
-    l_knee: -1.10922
-    l_ank_pitch: -0.53876
-    l_ank_roll: 0.27255
-    r_hip_yaw: -0.00744
-    r_hip_roll: 0.52054
-    r_hip_pitch: -0.69646
-    r_knee: 1.3881
-    r_ank_pitch: 0.67655
-    r_ank_roll: 0.51542
-- t: 2.416
+    l_hip_yaw: -0.00369
+    l_hip_roll: 0.27971
+    l_hip_pitch: 0.55711
+    l_knee: -1.10775
+    l_ank_pitch: -0.53693
+    l_ank_roll: 0.27283
+    r_hip_yaw: -0.0075
+    r_hip_roll: 0.52284
+    r_hip_pitch: -0.69766
+    r_knee: 1.38831
+    r_ank_pitch: 0.67545
+    r_ank_roll: 0.51598
+- t: 2.88
   joints:
-    l_hip_yaw: -0.00313
-    l_hip_roll: 0.27082
+    l_hip_yaw: -0.0028
+    l_hip_roll: 0.26929
     l_hip_pitch: 0.55632
-    l_knee: -1.11494
-    l_ank_pitch: -0.54682
-    l_ank_roll: 0.26861
-    r_hip_yaw: -0.00522
-    r_hip_roll: 0.43254
-    r_hip_pitch: -0.44988
-    r_knee: 0.90472
-    r_ank_pitch: 0.44232
-    r_ank_roll: 0.43034
-- t: 3.45
+    l_knee: -1.11577
+    l_ank_pitch: -0.54892
+    l_ank_roll: 0.26973
+    r_hip_yaw: -0.00466
+    r_hip_roll: 0.43056
+    r_hip_pitch: -0.44793
+    r_knee: 0.9013
+    r_ank_pitch: 0.4422
+    r_ank_roll: 0.431
+- t: 4.186
   joints:
     l_hip_yaw: 0.0
-    l_hip_roll: -0.08241
+    l_hip_roll: -0.0824
     l_hip_pitch: 0.42397
     l_knee: -0.84794
     l_ank_pitch: -0.42397
-    l_ank_roll: -0.08241
-    r_hip_yaw: 0.0
-    r_hip_roll: 0.08235
+    l_ank_roll: -0.0824
+    r_hip_yaw: -0.0
+    r_hip_roll: 0.08236
     r_hip_pitch: -0.42398
     r_knee: 0.84796
     r_ank_pitch: 0.42398
-    r_ank_roll: 0.08235
+    r_ank_roll: 0.08236

@@ -236,8 +236,6 @@ class RobotFacts:
     leg_length: float             # hip pitch axis to the sole, straight leg (m)
     hip_drop: float               # base_link above the hip pitch axis (m)
     hip_distance: float           # between the hip pitch axes (m)
-    hip_pitch_speed: float        # rad/s: the slower leg's hip pitch velocity limit
-    hip_pitch_joint: str
     notes: List[str] = field(default_factory=list)
 
 
@@ -405,17 +403,11 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
     leg_length = float(np.mean([lg.hip[2] - lg.sole[2] for lg in (L, R)]))
     hip_drop = float(-np.mean([L.hip[2], R.hip[2]]))
     hip_distance = float(L.hip[1] - R.hip[1])
-    pitch = [tree.joints[lg.joints[2]] for lg in (L, R)]
-    slow = min(pitch, key=lambda j: j.velocity)
-    if not math.isfinite(slow.velocity):
-        raise RobotYamlError("hip pitch joint %s has no <limit velocity=...>: the servo speed scales the kick's "
-                             "speeds" % slow.name)
     imu = next((n for n in sorted(tree.links) if "imu" in n.lower()), base)
     torso = max(tree.links.values(), key=lambda l: (l.mass, l.name))
     return RobotFacts(urdf_name=tree.name, base_link=base, imu=imu, torso=torso.name, torso_mass=torso.mass,
                       urdf_mass=tree.total_mass(), legs=legs, leg_length=leg_length, hip_drop=hip_drop,
-                      hip_distance=hip_distance, hip_pitch_speed=slow.velocity, hip_pitch_joint=slow.name,
-                      notes=notes)
+                      hip_distance=hip_distance, notes=notes)
 
 
 # ------------------------------------------------------------------------------------------ the YAML
@@ -472,12 +464,55 @@ def standing_pose(facts: RobotFacts, urdf_xml: str, stance: float, trunk_height:
     return joints, np.array(com) - np.array([0.0, 0.0, -trunk_height]), mass
 
 
-def kick_entries(facts: RobotFacts, stance: float, ball_radius: float) -> List[Entry]:
-    """The kick section: every engine and stabilizer default, scaled from the robot, with its source."""
+SERVO_SPEED_FRACTION = 0.9   # KickParams.servo_speed_fraction: the plans use this much of each joint's limit
+
+
+def servo_foot_speed(facts: RobotFacts, urdf_xml: str, stance: float, trunk_height: float, kick_height: float):
+    """(m/s, joint): how fast the servos move the flying foot forward at the kick pose -- support foot
+    flat under an upright trunk at trunk_height, the flying sole level beside it (stance) at kick_height --
+    with no joint above SERVO_SPEED_FRACTION of its URDF velocity limit; and the joint that limits it."""
+    from .kinematics import IKError, Kinematics
+    kin = Kinematics(standing_config(facts, stance, trunk_height), urdf_xml)
+    limits = dict(zip(kin.joint_names, kin.speed_limits))
+    trunk = np.eye(4)
+    trunk[2, 3] = trunk_height
+
+    def flying_joints(x):
+        flying = np.eye(4)
+        flying[:3, 3] = (x, -stance, kick_height)
+        return kin.solve("left", trunk, flying)
+    h = 1e-4
+    try:
+        a, b = flying_joints(-h), flying_joints(h)
+    except IKError as e:
+        raise RobotYamlError("the IK cannot reach the kick pose (trunk %.3f m up, flying sole %.3f m up, %.3f m "
+                             "aside): %s" % (trunk_height, kick_height, stance, e)) from None
+    best, joint = math.inf, ""
+    for name in facts.legs["right"].joints:
+        rate = abs(b[name] - a[name]) / (2 * h)          # rad per m of foot travel
+        if rate > 1e-6 and SERVO_SPEED_FRACTION * limits[name] / rate < best:
+            best, joint = SERVO_SPEED_FRACTION * limits[name] / rate, name
+    if not math.isfinite(best):
+        raise RobotYamlError("the right leg's joints have no <limit velocity=...>: the servos' speed scales the "
+                             "kick's speeds")
+    return best, joint
+
+
+def kick_trunk_height(facts: RobotFacts) -> float:
+    return facts.hip_drop + KICK_CROUCH * facts.leg_length
+
+
+def kick_height(facts: RobotFacts, ball_radius: float) -> float:
+    """The sole's height when the foot box's middle meets the ball's equator."""
+    return ball_radius - facts.legs["left"].foot.box_centre[2]
+
+
+def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: float, servo_joint: str) -> List[Entry]:
+    """The kick section: every engine and stabilizer default, scaled from the robot, with its source.
+    v_servo: servo_foot_speed's m/s, limited by servo_joint."""
     L, foot = facts.leg_length, facts.legs["left"].foot
-    S, W = foot.length, foot.width
+    S = foot.length
     T = math.sqrt(L / GRAVITY)     # the leg's pendulum time: the robot's natural time scale
-    v_foot = facts.hip_pitch_speed * L
     face = foot.box_centre[2]
     e = []
 
@@ -492,18 +527,20 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float) -> List[E
         % (ball_radius, S))
     add("follow_through", _num(S / 6), "a sixth of the sole length")
     add("corridor_width", _num(1.25 * stance), "1.25 x the stance")
-    add("trunk_height", _num(facts.hip_drop + KICK_CROUCH * L), "base_link above the support sole: hips %.2f x leg "
+    add("trunk_height", _num(kick_trunk_height(facts)), "base_link above the support sole: hips %.2f x leg "
         "length above it (%.3f m hip drop + %.2f x %.3f m)" % (KICK_CROUCH, facts.hip_drop, KICK_CROUCH, L))
     add("trunk_pitch", 0.0, "rad: upright")
-    add("trunk_speed", _num(0.1 * v_foot, 3), "0.1 x the servos' foot speed (max_foot_speed)")
-    add("foot_speed", _num(0.3 * v_foot, 3), "0.3 x the servos' foot speed (max_foot_speed)")
+    add("trunk_speed", _num(0.165 * v_servo, 3), "0.165 x the servos' foot speed at the kick pose %.3f m/s" % v_servo)
+    add("foot_speed", _num(0.5 * v_servo, 3), "0.5 x the servos' foot speed at the kick pose")
     add("min_phase_time", _num(0.4 * T, 3), "s: 0.4 x the leg's pendulum time sqrt(L/g) = %.3f s" % T)
     add("settle_time", _num(1.0 * T, 3), "s: the leg's pendulum time sqrt(L/g)")
     add("kick_speed_gain", 1.0, "ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)")
-    add("max_kick_speed", _num(0.72 * v_foot, 2), "m/s: 0.72 x the servos' foot speed")
-    add("max_foot_speed", _num(v_foot, 3), "m/s: hip pitch servo %s %.2f rad/s (URDF <limit velocity>) x leg length "
-        "%.3f m" % (facts.hip_pitch_joint, facts.hip_pitch_speed, L))
-    add("kick_height", _num(ball_radius - face), "ball radius %.3f - height %.4f m of the foot box's centre above the "
+    add("max_kick_speed", _num(1.25 * v_servo, 2), "m/s: 1.25 x the servos' foot speed at the kick pose (the kick "
+        "also turns the foot and moves the trunk); measure it with kick_benchmark")
+    add("max_foot_speed", _num(1.65 * v_servo, 3), "m/s: 1.65 x %.3f m/s, the flying foot's forward speed at the kick "
+        "pose with no joint above %g of its URDF <limit velocity> (%s limits it)"
+        % (v_servo, SERVO_SPEED_FRACTION, servo_joint))
+    add("kick_height", _num(kick_height(facts, ball_radius)), "ball radius %.3f - height %.4f m of the foot box's centre above the "
         "sole: the toe's face meets the ball's equator" % (ball_radius, face))
     add("ball_radius", _num(ball_radius), "m: the ball (--ball-radius)")
     add("contact_radius", _num(ball_radius), "the ball radius: the foot's edge meets the ball's equator")
@@ -511,7 +548,7 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float) -> List[E
         "contact")
     add("min_leg_distance", 0.01, "m the legs' collision geometry keeps apart")
     add("ball_clearance", 0.01, "m the lifted foot keeps from the ball before the kick")
-    add("servo_speed_fraction", 0.9, "of each joint's URDF velocity limit the plans may use")
+    add("servo_speed_fraction", SERVO_SPEED_FRACTION, "of each joint's URDF velocity limit the plans may use")
     add("min_contact_speed_fraction", 0.8, "a kick whose foot the servos slow below this at contact is not planned")
     add("joint_limit_margin", 0.05, "rad from the URDF's joint limits")
     add("fall_tilt", 0.6, "rad of torso tilt: the kick is given up as fallen")
@@ -612,7 +649,8 @@ def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str]
     w("# dynamic_reconfigure starts from these.")
     w("kick:")
     known = known_kick_keys()
-    for entry in kick_entries(f, stance, ball_radius):
+    v_servo, servo_joint = servo_foot_speed(f, urdf_xml, stance, kick_trunk_height(f), kick_height(f, ball_radius))
+    for entry in kick_entries(f, stance, ball_radius, v_servo, servo_joint):
         if entry.key not in known:
             continue
         line = "  %s: %s" % (entry.key, _text(entry.value))
