@@ -133,14 +133,19 @@ def draw(ranges: FaultRanges, rng: np.random.Generator, links, joints) -> Faults
         ground_friction=float(u(ranges.ground_friction)), ball_deceleration=float(u(ranges.ball_deceleration)))
 
 
-def faults_for(level: str, seed: int, links, joints) -> Faults:
-    """The faults of a level for a reset with this seed ("robot" ignores the seed: always one robot)."""
-    if level not in LEVELS:
+def faults_for(level, seed: int, links, joints) -> Faults:
+    """The faults of a level ("ideal", "robot", "randomized", or FaultRanges of one's own, drawn like
+    "randomized") for a reset with this seed ("robot" ignores the seed: always one robot)."""
+    if isinstance(level, FaultRanges):
+        ranges = level
+    elif level in LEVELS:
+        ranges = LEVELS[level]
+    else:
         raise ValueError("realism %r is not one of %s" % (level, ", ".join(LEVELS)))
-    if level == "ideal":
+    if ranges == IDEAL:
         return Faults()
     rng = np.random.default_rng([ROBOT_SEED if level == "robot" else int(seed), 7])
-    return draw(LEVELS[level], rng, sorted(links), sorted(joints))
+    return draw(ranges, rng, sorted(links), sorted(joints))
 
 
 class DelayLine:

@@ -182,7 +182,7 @@ class KidSim:
                  position_gain=POSITION_GAIN, velocity_gain=VELOCITY_GAIN, solver_iterations=20,
                  torso_link=None, realism="ideal"):
         self.robot_config = robot if robot is not None else load_robot_yaml()
-        if realism not in faults_model.LEVELS:
+        if not isinstance(realism, faults_model.FaultRanges) and realism not in faults_model.LEVELS:
             raise ValueError("realism %r is not one of %s" % (realism, ", ".join(faults_model.LEVELS)))
         self.realism = realism
         self.faults = faults_model.Faults()

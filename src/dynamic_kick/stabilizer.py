@@ -4,7 +4,8 @@
   the engine's planned trunk point — the engine plans *where the CoM should be*;
 - closed loop: plus a PID per axis (x and y separately) on the support foot's centre of pressure from
   its four strain gauges, low-pass filtered, derivative on the measurement, anti-windup, limited output;
-- IMU (beyond the paper): trunk pitch and roll error and their rates push the trunk against the lean.
+- IMU (beyond the paper): trunk pitch and roll error and their rates push the trunk against the lean,
+  and the ankle strategy turns the support foot flat again; in every phase, both feet down too.
 
 Every feedback source fades in and out over `feedback_ramp` seconds (bumpless switching): a change of
 mode -- single support beginning or ending, the pressure going stale or fresh again -- never makes a
@@ -171,7 +172,9 @@ class Stabilizer:
         self.pressure_stale = closed_mode and (
             m.cop is None or m.cop_stamp is None or m.t - m.cop_stamp > p.pressure_timeout)
         cop_active = closed_mode and m.single_support and not self.pressure_stale
-        imu_active = closed_mode and m.single_support and p.use_imu and m.trunk_rpy is not None
+        # the IMU balances in every phase: the trunk's shift over the support foot, with both feet
+        # down, tips a robot whose sole is not flat (joint zeros off) as surely as single support does
+        imu_active = closed_mode and p.use_imu and m.trunk_rpy is not None
 
         # the CoP PID: runs while its pressure is fresh; while it is out its last output is held (and
         # faded out), and it resumes from that output
@@ -192,6 +195,7 @@ class Stabilizer:
             self.pid_x.reset()
             self.pid_y.reset()
         correction = self.cop_weight * self.cop_output
+        imu_correction = np.zeros(2)
 
         # the IMU: trunk shift against the lean and its rate, and the ankle strategy; it needs no
         # pressure, so a dead or stale foot sensor does not switch it off
@@ -204,12 +208,12 @@ class Stabilizer:
             lean = self.imu_weight * np.array([roll_err, pitch_err])
             rates = m.trunk_rates if m.trunk_rates is not None else np.zeros(2)
             # leaning forward (pitch > 0) moves the trunk back; leaning right (roll > 0) moves it left
-            correction += self.imu_weight * np.array([-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
-                                                      p.imu_angle_gain * roll_err + p.imu_rate_gain * rates[0]])
+            imu_correction = self.imu_weight * np.array([-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
+                                                         p.imu_angle_gain * roll_err + p.imu_rate_gain * rates[0]])
         if not closed_mode:
             self.mode_in_use = p.stabilizer
-        elif not m.single_support:
-            self.mode_in_use = "open_loop"          # both feet down: the feedback waits for single support
+        elif not m.single_support:   # both feet down: the CoP loop waits for single support
+            self.mode_in_use = "closed_loop (both feet down: IMU only)" if imu_active else "open_loop"
         elif cop_active:
             self.mode_in_use = "closed_loop"
         elif imu_active:
@@ -224,10 +228,10 @@ class Stabilizer:
         self.com_offset += (1.0 - math.exp(-p.com_rate * dt)) * (planned_com - m.com[:2])
         limit = p.max_com_offset
         self.com_offset = np.array([min(max(float(v), -limit), limit) for v in self.com_offset])
-        self.correction = correction
-        self.target = planned_com + correction
+        self.correction = correction + imu_correction
+        self.target = planned_com + self.correction
         out = planned_trunk.copy()
-        out[:2, 3] = planned_xy + fade * (self.com_offset + correction)
+        out[:2, 3] = planned_xy + fade * (self.com_offset + correction + imu_correction)
         if p.imu_ankle_gain and (lean[0] or lean[1]):
             # ankle strategy: a robot tipping over an edge of its support foot has that foot tilted by
             # its lean; turning the trunk (in the foot's frame) with the lean flattens the foot again,

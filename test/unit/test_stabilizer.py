@@ -562,15 +562,25 @@ def test_stale_pressure_keeps_the_imu():
     assert not np.allclose(out[:3, :3], np.eye(3))        # the ankle strategy too
 
 
-def test_single_support_fades_the_feedback_in():
-    """The feedback starts when the flying foot lifts: over feedback_ramp, not in one step."""
-    p = StabilizerParams()
-    s = make("closed_loop")
-    run(s, 0.1, cop=PLANNED_XY, rpy=(0.0, 0.1), single_support=False)
-    _, outs = run(s, 0.2, t0=0.1, cop=PLANNED_XY, rpy=(0.0, 0.1))
-    full = p.imu_angle_gain * 0.1
-    assert max_step(outs) <= full * DT / p.feedback_ramp + 1e-9
-    assert outs[-1][0, 3] - PLANNED_XY[0] == pytest.approx(-full, rel=1e-6)
+def test_single_support_fades_the_cop_loop_in():
+    """The CoP loop starts when the flying foot lifts: over feedback_ramp, not in one step."""
+    p = StabilizerParams(com_rate=0.0)
+    s = Stabilizer(p)
+    cop = PLANNED_XY + [0.03, 0.0]
+    _, before = run(s, 0.1, cop=cop, single_support=False)
+    assert np.allclose(xy_offsets(before), 0.0)              # both feet down: no CoP loop
+    _, outs = run(s, 0.3, t0=0.1, cop=cop)
+    assert xy_offsets(outs)[-1, 0] < -1e-4                    # then it acts
+    step_of_p_term = p.cop_x_p * 0.03 * DT / p.feedback_ramp
+    assert max_step([before[-1]] + list(outs)) <= step_of_p_term + 1e-5
+
+
+def test_the_imu_balances_with_both_feet_down():
+    """The trunk's shift over the support foot tips a robot whose soles are not flat: the IMU acts
+    before the foot lifts too."""
+    s, out = imu_run(rpy=(0.0, 0.1), single_support=False)
+    assert s.mode_in_use == "closed_loop (both feet down: IMU only)"
+    assert out[0, 3] - PLANNED_XY[0] == pytest.approx(-StabilizerParams().imu_angle_gain * 0.1, rel=1e-6)
 
 
 # ============================================================================ open loop
