@@ -7,20 +7,24 @@ import pytest
 from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
 from dynamic_kick.geometry import pose_matrix
+from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_config import load_robot_yaml
 
 ROBOT = load_robot_yaml()
 HALF = ROBOT.foot_distance / 2
+H = ROBOT.trunk_height
+# in front of the right foot (goal_places: on the kid humanoid (0.20, -0.09) m), at 2/3 of max_kick_speed
+GOAL = KickGoal(*GoalPlaces.of(ROBOT).goal(1.25, -1.125, 0.0, 2 / 3))
 
 
 class StandingKinematics:
     """Soles where the standing robot has them, the CoM just above base_link."""
 
     def soles_in_base(self, joints):
-        return pose_matrix([0, HALF, -0.42, 0, 0, 0]), pose_matrix([0, -HALF, -0.42, 0, 0, 0])
+        return pose_matrix([0, HALF, -H, 0, 0, 0]), pose_matrix([0, -HALF, -H, 0, 0, 0])
 
     def com_in_support(self, support, joints):
-        return np.array([0.0, -HALF if support == "left" else HALF, 0.45])
+        return np.array([0.0, -HALF if support == "left" else HALF, 1.07 * H])
 
 
 def tilted(angle):
@@ -30,7 +34,7 @@ def tilted(angle):
 
 def started(t0=0.0):
     c = KickController(ROBOT, StandingKinematics())
-    c.start(KickGoal(0.2, -0.09, 0.0, 1.0), Sensors(t=t0, joints={}))
+    c.start(GOAL, Sensors(t=t0, joints={}))
     return c
 
 
@@ -66,7 +70,7 @@ def test_a_nan_reading_never_reaches_the_command():
             return com * float("nan") if self.broken else com
     kinematics = NanKinematics()
     c = KickController(ROBOT, kinematics)
-    c.start(KickGoal(0.2, -0.09, 0.0, 1.0), Sensors(t=0.0, joints={}))
+    c.start(GOAL, Sensors(t=0.0, joints={}))
     kinematics.broken = True             # after planning: the running kick's readings go bad
     for k in range(1, 400):
         cmd = c.step(Sensors(t=k * 0.002, joints={}, imu_orientation=tilted(0.0)))
