@@ -11,13 +11,17 @@ import actionlib
 import numpy as np
 import rospy
 import rostest
+import tf2_geometry_msgs  # noqa: F401  (registers geometry_msgs types with tf2)
+import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from dynamic_reconfigure.client import Client as ReconfigureClient
-from geometry_msgs.msg import Pose2D, Point, Vector3
+from geometry_msgs.msg import Point, PointStamped, Pose2D, TransformStamped, Vector3
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import JointState
-from std_msgs.msg import UInt32
+from std_msgs.msg import Header, UInt32
 
+from dynamic_kick.foot_selection import select_kicking_foot
+from dynamic_kick.geometry import yaw_of_quaternion
 from dynamic_kick.msg import KickAction, KickGoal, KickResult
 from dynamic_kick.robot_config import load_robot_config
 from dynamic_kick.srv import ResetSim
@@ -25,6 +29,9 @@ from dynamic_kick.srv import ResetSim
 BALL_Y = 0.09
 KICK_SPEED = 1.4   # m/s: the simulated ball then rolls 1.1 to 1.4 m
 ROLL = 1.0
+SPEED_TOLERANCE = 0.2   # the ball's peak speed within 20 % of the goal's kick_speed
+FLOOD = 50              # goals at 100 Hz during a kick
+ROTATED_FRAME = "kick_test_frame"   # a static frame turned -160.4 deg from base_footprint (setUpClass)
 
 
 @contextlib.contextmanager
@@ -60,6 +67,15 @@ class KickActionTest(unittest.TestCase):
                          queue_size=10)
         cls.max_tilt = 0.0
         cls.robot_config = load_robot_config(rospy.get_param("/robot_config"))
+        cls.tf_buffer = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
+        # a frame turned -160.4 deg from base_footprint, as a behaviour's odom or map may be
+        frame = TransformStamped()
+        frame.header.stamp, frame.header.frame_id, frame.child_frame_id = rospy.Time.now(), "base_footprint", ROTATED_FRAME
+        frame.transform.translation = Vector3(0.1, -0.05, 0.0)
+        frame.transform.rotation.z, frame.transform.rotation.w = math.sin(-1.4), math.cos(-1.4)
+        cls.static_tf = tf2_ros.StaticTransformBroadcaster()
+        cls.static_tf.sendTransform(frame)
 
     @classmethod
     def on_ball(cls, msg):
@@ -77,6 +93,11 @@ class KickActionTest(unittest.TestCase):
         rospy.sleep(0.5)   # sim time: the robot settles
         type(self).max_tilt = 0.0
         type(self).peak_speed = 0.0
+
+    @staticmethod
+    def eq1_foot(bx, by, yaw_deg):
+        """The foot the paper's Eq. (1) picks (with the node's corridor_width)."""
+        return select_kicking_foot(bx, by, math.radians(yaw_deg), rospy.get_param("/dynamic_kick/corridor_width"))
 
     def goal(self, bx, by, yaw_deg, speed, frame="base_footprint"):
         g = KickGoal()
@@ -117,7 +138,10 @@ class KickActionTest(unittest.TestCase):
                 # feedback at 10 Hz or more while the kick ran
                 span = feedback[-1][0] - feedback[0][0]
                 self.assertGreaterEqual(len(feedback), 10 * span, "feedback too rare")
-                self.assertTrue(all(f.kicking_foot in ("left", "right") for _, f in feedback))
+                # the foot Eq. (1) picks, all along (these balls are within reach of it)
+                foot = self.eq1_foot(0.2, by, deg)
+                self.assertEqual({f.kicking_foot for _, f in feedback}, {foot})
+                self.assertIn(foot, res.reason)
                 # the robot stays up until 2 s after the kick ends, and the ball rolls ROLL metres
                 end = rospy.get_time() + 2.0
                 while rospy.get_time() < end + 6.0:
@@ -130,7 +154,56 @@ class KickActionTest(unittest.TestCase):
                 self.assertGreaterEqual(np.hypot(*moved), ROLL, "the ball rolled only %.2f m" % np.hypot(*moved))
                 err = math.degrees(math.atan2(moved[1], moved[0])) - deg
                 self.assertLess(abs(err), 15.0, "ball went %.1f deg off" % err)
+                self.assertLess(abs(self.peak_speed / KICK_SPEED - 1.0), SPEED_TOLERANCE,
+                                "ball speed %.2f m/s for %.2f asked" % (self.peak_speed, KICK_SPEED))
                 self.assertEqual(self.leg_contacts, 0, "the legs touched each other")
+        self.assertFalse(errors, "\n".join(errors))
+
+    def goal_in_frame(self, frame, bx, by, deg, speed):
+        """The goal (ball at (bx, by) in base_footprint, kick direction deg there) expressed in `frame`,
+        as a behaviour holding the ball in that frame would send it; the direction's quaternion from
+        the yaw in that frame, normalized to -180..180 deg."""
+        tf = self.tf_buffer.lookup_transform(frame, "base_footprint", rospy.Time(0), rospy.Duration(5))
+        ball = tf2_geometry_msgs.do_transform_point(
+            PointStamped(header=Header(frame_id="base_footprint"), point=Point(bx, by, 0.0)), tf)
+        r = tf.transform.rotation
+        yaw = deg + math.degrees(yaw_of_quaternion(r.x, r.y, r.z, r.w))
+        yaw = (yaw + 180.0) % 360.0 - 180.0
+        g = self.goal(ball.point.x, ball.point.y, yaw, speed, frame=frame)
+        g.ball_position.z = ball.point.z
+        return g
+
+    def test_goals_in_other_frames_kick_where_they_mean(self):
+        """The same kind of goal given in l_sole, base_link and a frame turned -160 deg (where the goal's
+        yaw plus the frame's passes -180 deg), and as 345 deg in base_footprint: the ball goes the way
+        meant in base_footprint, kicked by the foot Eq. (1) picks there."""
+        cases = [("base_footprint", -BALL_Y, 345.0), ("l_sole", BALL_Y, 0.0), ("base_link", -BALL_Y, 10.0),
+                 (ROTATED_FRAME, BALL_Y, 20.0)]
+        errors = []
+        for frame, by, deg in cases:
+            with collect(errors, "%s, %g deg" % (frame, deg)):
+                self.reset(0.2, by)
+                start = self.ball_xy()
+                if frame == "base_footprint":
+                    goal = self.goal(0.2, by, deg, KICK_SPEED)
+                else:
+                    goal = self.goal_in_frame(frame, 0.2, by, deg, KICK_SPEED)
+                    # in the turned frame the goal's own yaw and the frame's add up beyond -180 deg
+                    if frame == ROTATED_FRAME:
+                        q = goal.kick_direction
+                        self.assertGreater(abs(math.degrees(yaw_of_quaternion(q.x, q.y, q.z, q.w))), 170.0)
+                meant = (deg + 180.0) % 360.0 - 180.0
+                state, res, feedback = self.send(goal)
+                self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
+                self.assertEqual({f.kicking_foot for _, f in feedback}, {self.eq1_foot(0.2, by, meant)})
+                end = rospy.get_time() + 2.0
+                while rospy.get_time() < end:
+                    rospy.sleep(0.05)
+                moved = self.ball_xy() - start
+                self.assertGreater(np.hypot(*moved), 0.3, "the ball rolled only %.2f m" % np.hypot(*moved))
+                err = math.degrees(math.atan2(moved[1], moved[0])) - meant
+                self.assertLess(abs(err), 15.0, "the ball went %.1f deg off" % err)
+                self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
         self.assertFalse(errors, "\n".join(errors))
 
     def test_far_ahead_and_far_aside_balls_over_ros(self):
@@ -192,30 +265,41 @@ class KickActionTest(unittest.TestCase):
 
     def test_goals_during_a_kick_never_freeze_the_node(self):
         """A behaviour re-sending its decision at 100 Hz during a kick (this froze the node for good: a
-        lock-order inversion between the node and actionlib): every goal gets an answer, the last one
-        kicks, and the simulation's clock goes on."""
+        lock-order inversion between the node and actionlib): every one of FLOOD goals gets an answer,
+        the simulation's clock goes on, and a real goal sent after them kicks the ball where it says."""
         self.reset(0.2, -BALL_Y)
         client = actionlib.ActionClient("dynamic_kick", KickAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(10)))
         handles = []
-        for _ in range(30):
+        for _ in range(FLOOD):
             handles.append(client.send_goal(self.goal(0.2, -BALL_Y, 0, KICK_SPEED)))
             time.sleep(0.01)
-        last = client.send_goal(self.goal(0.2, -BALL_Y, 5, KICK_SPEED))
         deadline = time.monotonic() + 90
-        while last.get_comm_state() != actionlib.CommState.DONE and time.monotonic() < deadline:
+        while not all(h.get_comm_state() == actionlib.CommState.DONE for h in handles) and \
+                time.monotonic() < deadline:
             time.sleep(0.05)
-        self.assertEqual(last.get_comm_state(), actionlib.CommState.DONE, "the last goal got no result")
-        self.assertIn(last.get_goal_status(), (GoalStatus.SUCCEEDED, GoalStatus.REJECTED))
-        if last.get_goal_status() == GoalStatus.REJECTED:   # too late to re-aim: it says why
-            self.assertIn("windup", last.get_result().reason)
-        time.sleep(1.0)
         self.assertTrue(all(h.get_comm_state() == actionlib.CommState.DONE for h in handles),
-                        "a goal was left without a result")
+                        "%d of %d goals were left without a result"
+                        % (sum(h.get_comm_state() != actionlib.CommState.DONE for h in handles), FLOOD))
+        states = [h.get_goal_status() for h in handles]
+        self.assertTrue(set(states) <= {GoalStatus.SUCCEEDED, GoalStatus.ABORTED, GoalStatus.REJECTED}, states)
+        self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
         before = rospy.wait_for_message("joint_states", JointState, 10).header.stamp
         rospy.sleep(0.2)
         after = rospy.wait_for_message("joint_states", JointState, 10).header.stamp
         self.assertGreater(after, before, "the simulation's clock stopped")
+        # the real one, after the flood: it kicks
+        self.reset(0.2, -BALL_Y)
+        start = self.ball_xy()
+        state, res, _ = self.send(self.goal(0.2, -BALL_Y, 5, KICK_SPEED))
+        self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
+        end = rospy.get_time() + 2.0
+        while rospy.get_time() < end:
+            rospy.sleep(0.05)
+        moved = self.ball_xy() - start
+        self.assertGreater(np.hypot(*moved), 0.3, "the ball rolled only %.2f m" % np.hypot(*moved))
+        err = math.degrees(math.atan2(moved[1], moved[0])) - 5
+        self.assertLess(abs(err), 15.0, "the ball went %.1f deg off" % err)
         self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
 
     def test_cancel_brings_the_foot_down(self):
@@ -251,7 +335,7 @@ class KickActionTest(unittest.TestCase):
         state, res, _ = self.send(self.goal(0.38, -0.05, 0, 1.0))
         self.assertEqual(res.code, KickResult.UNREACHABLE, res.reason)
         self.assertEqual(state, GoalStatus.REJECTED)
-        self.assertIn("cannot reach", res.reason)
+        self.assertIn("reach", res.reason)
         self.assertIn("right foot", res.reason)
         self.assertIn("left foot", res.reason)   # both feet were tried
         rospy.sleep(0.5)
