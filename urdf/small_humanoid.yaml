@@ -51,6 +51,7 @@ kick:
   foot_rise: 0.0326           # 0.13 x leg length 0.251 m
   max_foot_rise: 0.0526       # 0.21 x leg length: the highest the lifted foot may go
   max_foot_tilt: 0.2          # rad the kicking foot may tilt about its contact face's normal
+  max_foot_turn: 1.05         # rad the foot may turn to kick with the other face than the 45 degree rule's
   foot_distance: 0.107        # the standing stance (below)
   windup_distance: 0.11       # contact radius 0.070 + a third of the sole length 0.120 m
   follow_through: 0.02        # a sixth of the sole length

@@ -522,6 +522,7 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("foot_rise", _num(0.13 * L), "0.13 x leg length %.3f m" % L)
     add("max_foot_rise", _num(0.21 * L), "0.21 x leg length: the highest the lifted foot may go")
     add("max_foot_tilt", 0.2, "rad the kicking foot may tilt about its contact face's normal")
+    add("max_foot_turn", 1.05, "rad the foot may turn to kick with the other face than the 45 degree rule's")
     add("foot_distance", _num(stance), "the standing stance (below)")
     add("windup_distance", _num(ball_radius + S / 3), "contact radius %.3f + a third of the sole length %.3f m"
         % (ball_radius, S))
