@@ -8,7 +8,7 @@ from typing import List
 
 import numpy as np
 
-from .foot_selection import FRONT_KICK_LIMIT
+from .foot_selection import faces
 from .robot_config import other_side
 
 # How the flying foot gets from its raised pose to the kick-ready point (see windup_waypoints):
@@ -27,6 +27,8 @@ class Candidate:
     rise: float = 0.05           # sole height of the lifted foot on its way to the kick-ready point
     tilt: float = 0.0            # rad the kicking foot turns about the normal of its contact face
                                  # (roll for the toe, pitch for the side): the face stays upright
+    face: str = "front"          # the face that pushes the ball: "front" (the toe) or "side"
+    back: str = ""               # the path of move_back (WINDUP_PATHS); "" the windup's backwards
 
     @property
     def support(self):
@@ -44,11 +46,11 @@ def windup_distances(params, min_run_up=MIN_RUN_UP, count=9, longest=3.0) -> Lis
                                         key=lambda w: abs(w - p.windup_distance))
 
 
-def contact_offsets(kick_yaw: float, kicking_foot: str, sole_length: float, sole_width: float, count=5):
+def contact_offsets(face: str, kicking_foot: str, sole_length: float, sole_width: float, count=5):
     """Candidate `along` offsets, best first: the edge's middle, then towards the edge's end that moves
     the foot away from the support foot, then towards the other end. Up to 0.85 of the half edge
     (front kick: the toe; side kick: the side, the ball's reach kept off the corners)."""
-    front = abs(kick_yaw) <= FRONT_KICK_LIMIT
+    front = face == "front"
     half = sole_width / 2.0 if front else 0.6 * sole_length / 2.0 / 0.85
     away = (-1.0 if kicking_foot == "left" else 1.0) if front else -1.0
     steps = np.linspace(0.0, 0.85, (count + 1) // 2)[1:]
@@ -77,16 +79,31 @@ def tilts(params, count=3) -> List[float]:
 
 
 def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3) -> List[Candidate]:
-    """One foot's kicks (windup distance, contact point, tilt; the lowest rise and the straight path),
-    in the configured order: the configured windup first, the edge's middle, flat."""
-    along = contact_offsets(goal.kick_yaw, kicking, robot.sole_length, robot.sole_width, offsets)
-    return [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise) for w in windups for a in along
-            for t in tilts(params, tilt_count)]
+    """One foot's kicks (face, windup distance, contact point, tilt; the lowest rise and the straight
+    path), in the configured order: the 45 degree rule's face, the configured windup first, the edge's
+    middle, flat; then the other face where the foot need not turn beyond max_foot_turn."""
+    out = []
+    for face in faces(goal.kick_yaw, params.max_foot_turn):
+        along = contact_offsets(face, kicking, robot.sole_length, robot.sole_width, offsets)
+        out += [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face) for w in windups
+                for a in along for t in tilts(params, tilt_count)]
+    return out
 
 
 def paths(kick: Candidate, params, heights=3) -> List[Candidate]:
     """The ways of one kick's foot to its kick-ready point, lowest and straightest first."""
     return [replace(kick, via=via, rise=h) for h in rises(params, heights) for via in WINDUP_PATHS]
+
+
+# move_back's default path: the windup's backwards (a foot that crossed in front of the support foot
+# comes back the way it went)
+REVERSE_PATH = {"direct": "direct", "sideways_first": "forward_first", "forward_first": "sideways_first"}
+
+
+def back_paths(kick: Candidate) -> List[str]:
+    """move_back's paths to try, the windup's backwards first."""
+    first = kick.back or REVERSE_PATH[kick.via]
+    return [first] + [v for v in WINDUP_PATHS if v != first]
 
 
 def windup_waypoints(via, here, ready, rise):

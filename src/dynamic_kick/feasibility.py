@@ -8,6 +8,7 @@ members): joint_names, speed_limits, lower_limits, upper_limits (arrays in joint
 validate(samples, min_leg_distance) -> TrajectoryCheck (ok, index, kind, reason, angles),
 trajectory_angles(samples) -> (N, 12) or None, flying_in_support(support, angles) -> 4x4. Without it
 only the ball clearance and the `reachability` callback apply."""
+import re
 from dataclasses import dataclass, field
 from typing import Dict, Optional, Tuple
 
@@ -17,6 +18,8 @@ from .geometry import pose_matrices, pose_matrix
 from .keyframes import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
 
+# the phases in which the legs come closest to each other, to the ends of their reach and to the ball
+RISKY_PHASES = ("windup", "kick", "move_back")
 # how far a candidate got, for naming the one that came closest: a later stage is closer
 STAGES = ("reach", "ball", "ik", "collision", "limits", "contact_speed", "servo_speed", "final", "")
 
@@ -69,15 +72,27 @@ class Feasibility:
 
     def poses(self, samples) -> Verdict:
         """IK, joint limits and the legs' self-collision (one call to the robot model), then room at the
-        joint limits; the angles when they pass. Samples may be a whole trajectory or a few key poses."""
-        c = self.servos.validate(samples, self.params.min_leg_distance)
-        if not c.ok:
-            return Verdict(False, c.reason, "collision" if c.kind == "collision" else "ik",
-                           c.index / max(len(samples), 1), phase=samples[c.index].phase)
-        ok, reason, i = self.limit_room(samples, c.angles)
+        joint limits; the angles when they pass. Samples may be a whole trajectory or a few key poses.
+        The samples of the phases where the legs come closest (RISKY_PHASES) are checked first, so a
+        failing trajectory costs little; the angles come back in the samples' order."""
+        risky = [i for i, s in enumerate(samples) if s.phase in RISKY_PHASES]
+        order = risky + [i for i, s in enumerate(samples) if s.phase not in RISKY_PHASES]
+        parts = (order[:len(risky)], order[len(risky):]) if 0 < len(risky) < len(samples) else (order,)
+        angles = np.zeros((len(samples), len(self.servos.joint_names)))
+        for part in parts:
+            c = self.servos.validate([samples[i] for i in part], self.params.min_leg_distance)
+            if not c.ok:
+                i = part[c.index]
+                # the reason counts from the part's first sample: from the trajectory's instead
+                reason = re.sub(r"\(t=-?[\d.]+ s\)", "(t=%.2f s)" % (samples[i].t - samples[0].t), c.reason)
+                reason = re.sub(r"sample \d+", "sample %d" % i, reason)
+                return Verdict(False, reason, "collision" if c.kind == "collision" else "ik",
+                               i / max(len(samples), 1), phase=samples[i].phase)
+            angles[part] = c.angles
+        ok, reason, i = self.limit_room(samples, angles)
         if not ok:
             return Verdict(False, reason, "limits", i / max(len(samples), 1), phase=samples[i].phase)
-        return Verdict(True, angles=c.angles)
+        return Verdict(True, angles=angles)
 
     def contact_verdict(self, fraction, joint, speed) -> Verdict:
         if fraction >= self.params.min_contact_speed_fraction:
@@ -192,22 +207,29 @@ class Feasibility:
         return self._clamped_fraction(
             plan.samples(ts=np.arange(plan.t_contact - half, plan.t_contact + half + step / 2, step)), step)
 
-    def _clamped_fraction(self, samples, step):
+    def _clamped_fraction(self, samples, step, worst_steps=2):
+        """The fraction of the planned step of the foot that it makes with every joint clamped to its
+        speed limit, at the worst_steps steps where a joint exceeds its limit most (forward kinematics
+        for those only), and the joint."""
         limits = np.asarray(self.servos.speed_limits, float) * step
-        worst, joint = 1.0, ""
         angles = self.servos.trajectory_angles(samples)
         if angles is None:
             return 0.0, "the IK"
-        for s, prev, q in zip(samples[1:], angles[:-1], angles[1:]):
-            dq = q - prev
-            if np.any(np.abs(dq) > limits):
-                # the foot's step with every joint clamped to its speed limit, against the planned step
-                clamped = prev + np.clip(dq, -limits, limits)
-                start = self.servos.flying_in_support(s.support, prev)[:3, 3]
-                want = self.servos.flying_in_support(s.support, q)[:3, 3] - start
-                got = self.servos.flying_in_support(s.support, clamped)[:3, 3] - start
-                fraction = float(np.dot(got, want) / max(np.dot(want, want), 1e-12))
-                if fraction < worst:
-                    worst = fraction
-                    joint = self.servos.joint_names[int(np.argmax(np.abs(dq) / limits))]
+        dq = np.diff(angles, axis=0)
+        ratio = np.abs(dq) / limits
+        over = ratio.max(axis=1)
+        worst, joint = 1.0, ""
+        for k in np.argsort(-over)[:worst_steps]:
+            if over[k] <= 1.0:
+                break
+            prev, q = angles[k], angles[k + 1]
+            support = samples[k + 1].support
+            # the foot's step with every joint clamped to its speed limit, against the planned step
+            clamped = prev + np.clip(dq[k], -limits, limits)
+            start = self.servos.flying_in_support(support, prev)[:3, 3]
+            want = self.servos.flying_in_support(support, q)[:3, 3] - start
+            got = self.servos.flying_in_support(support, clamped)[:3, 3] - start
+            fraction = float(np.dot(got, want) / max(np.dot(want, want), 1e-12))
+            if fraction < worst:
+                worst, joint = fraction, self.servos.joint_names[int(np.argmax(ratio[k]))]
         return worst, joint

@@ -20,22 +20,35 @@ def select_kicking_foot(ball_x: float, ball_y: float, kick_yaw: float, corridor_
     return eq1_foot(math.atan2(ball_y, ball_x), kick_yaw)
 
 
-def foot_yaw(kick_yaw: float) -> float:
-    """Sect. 3.4, the 45 degree rule: within 45 degrees of the x axis the foot's front faces the kick
-    direction (yaw = kick direction); beyond it a side of the foot faces the ball, so the foot turns by
-    the kick direction minus (or plus) 90 degrees and never by more than 45 degrees."""
-    if abs(kick_yaw) <= FRONT_KICK_LIMIT:
+def preferred_face(kick_yaw: float) -> str:
+    """Sect. 3.4, the 45 degree rule: the foot's front within 45 degrees of the x axis, its side
+    beyond."""
+    return "front" if abs(kick_yaw) <= FRONT_KICK_LIMIT else "side"
+
+
+def faces(kick_yaw: float, max_turn: float):
+    """The faces of the foot that may push the ball, the 45 degree rule's first; the other one too when
+    the foot need not turn by more than max_turn (rad) for it (near 45 degrees both are as easy)."""
+    first = preferred_face(kick_yaw)
+    other = "side" if first == "front" else "front"
+    return [first] + ([other] if abs(foot_yaw(kick_yaw, other)) <= max_turn + 1e-9 else [])
+
+
+def foot_yaw(kick_yaw: float, face: str = "") -> float:
+    """The foot's yaw for a face (default: the 45 degree rule's): the front faces the kick direction
+    (yaw = kick direction), or a side does (the kick direction minus or plus 90 degrees)."""
+    if (face or preferred_face(kick_yaw)) == "front":
         return kick_yaw
     return kick_yaw - math.copysign(math.pi / 2, kick_yaw)
 
 
-def contact_point_in_foot(kick_yaw: float, sole_length: float, sole_width: float, along: float = 0.0):
+def contact_point_in_foot(kick_yaw: float, sole_length: float, sole_width: float, along: float = 0.0,
+                          face: str = ""):
     """The point of the flying foot's sole (in its own frame) that touches the ball: on the toe edge for
     a front kick, on the side edge that faces the kick direction for a side kick. `along` moves it along
     that edge (a flat edge pushes the ball along its normal wherever it touches), so the foot can keep
     clear of the support foot."""
-    if abs(kick_yaw) <= FRONT_KICK_LIMIT:
+    if (face or preferred_face(kick_yaw)) == "front":
         return (sole_length / 2.0, along)
     # kicking to the left (yaw > 0) pushes with the foot's left edge, to the right with its right edge
     return (along, math.copysign(sole_width / 2.0, kick_yaw))
-

@@ -8,11 +8,8 @@ from typing import Callable, Dict, Optional
 
 import numpy as np
 
-from .candidates import Candidate, windup_waypoints
-
-# the path of move_back: the windup's backwards
-REVERSE_PATH = {"direct": "direct", "sideways_first": "forward_first", "forward_first": "sideways_first"}
-from .foot_selection import FRONT_KICK_LIMIT, contact_point_in_foot, foot_yaw
+from .candidates import Candidate, back_paths, windup_waypoints
+from .foot_selection import contact_point_in_foot, foot_yaw
 from .geometry import pose_matrices, pose_matrix, rpy_matrix, wrap_angle
 from .kick_plan import PHASES, KickPlan, dedupe
 from .spline import PoseSpline
@@ -41,12 +38,14 @@ PHASE_TABLE = (
 )
 FOOT_TARGETS = {
     "start": "where the flying foot is when the phase starts (on the ground)",
-    "raised": "lifted to foot_rise, moved back along its axis until it keeps ball_clearance from the ball",
+    "raised": "lifted to the candidate's rise (foot_rise..max_foot_rise), moved back along its axis as far "
+              "as the way up needs to keep ball_clearance from the ball",
     "kick_ready": "Eq. (2): the contact point windup behind the ball, at kick_height, turned by the 45 "
                   "degree rule; through the candidate path's waypoints",
     "follow_through": "accelerate along the kick direction, constant speed contact_margin either side "
                       "of the contact, stop follow_through beyond it",
-    "raised_home": "foot_rise above its place in the stance",
+    "raised_home": "foot_rise above its place in the stance; by the windup's path backwards or another "
+                   "(candidate.back)",
     "home": "its place in the stance (foot_distance beside the support foot)",
 }
 assert tuple(p.name for p in PHASE_TABLE) == PHASES
@@ -132,10 +131,10 @@ class KickGeometry:
         ball = (footprint @ np.array([goal.ball_x, goal.ball_y, 0.0, 1.0]))[:2]
         yaw = fp_yaw + goal.kick_yaw
         d = np.array([math.cos(yaw), math.sin(yaw)])
-        sole_yaw = fp_yaw + foot_yaw(goal.kick_yaw)
-        k = contact_point_in_foot(goal.kick_yaw, robot.sole_length, robot.sole_width, candidate.along)
-        front = abs(goal.kick_yaw) <= FRONT_KICK_LIMIT
-        roll, pitch = (candidate.tilt, 0.0) if front else (0.0, candidate.tilt)
+        sole_yaw = fp_yaw + foot_yaw(goal.kick_yaw, candidate.face)
+        k = contact_point_in_foot(goal.kick_yaw, robot.sole_length, robot.sole_width, candidate.along,
+                                  candidate.face)
+        roll, pitch = (candidate.tilt, 0.0) if candidate.face == "front" else (0.0, candidate.tilt)
         offset = rpy_matrix(roll, pitch, sole_yaw) @ np.array([k[0], k[1], 0.0])
         return cls(ball=ball, direction=d, sole_yaw=sole_yaw, roll=roll, pitch=pitch, contact_offset=offset,
                    ready_point=ball - candidate.windup * d, contact_point=ball - params.contact_radius * d,
@@ -259,10 +258,8 @@ class KickKeyframes:
         self._trunk_at(pose, bias, self.t)
 
     def _move_back(self, phase):
-        # the windup's path backwards: a foot that crossed in front of the support foot comes back
-        # the way it went
         here = np.asarray(self.foot[-1][1], float)
-        self._move_foot(phase, windup_waypoints(REVERSE_PATH[self.candidate.via], here, self.raised_home,
+        self._move_foot(phase, windup_waypoints(back_paths(self.candidate)[0], here, self.raised_home,
                                                 self.candidate.rise))
 
     def _lower_foot(self, phase):

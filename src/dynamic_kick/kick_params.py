@@ -9,6 +9,8 @@ class KickParams:
     foot_rise: float = 0.05
     max_foot_rise: float = 0.08          # the lifted foot may rise up to this on its way to the ball
     max_foot_tilt: float = 0.2           # rad the kicking foot may tilt about its contact face's normal
+    max_foot_turn: float = 1.05          # rad the foot may turn to kick with its other face (the 45
+                                         # degree rule's face first; near 45 deg both are as easy)
     foot_distance: float = 0.16
     windup_distance: float = 0.13
     follow_through: float = 0.03

@@ -16,12 +16,12 @@ pass. Stage 1 and the limit on whole-plan checks are the default search's; the e
 
 One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
 the engine holds only the robot model and the parameters."""
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Optional
 
 import numpy as np
 
-from .candidates import Candidate, paths, windup_waypoints
+from .candidates import Candidate, back_paths, paths, windup_waypoints
 from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
@@ -30,12 +30,14 @@ from .kick_plan import KickSample
 
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
-    "default": dict(windups=dict(count=9, longest=3.0), offsets=5, tilts=3, heights=3, reach_prune=True,
-                    full_checks=8),
+    "default": dict(windups=dict(count=5, longest=3.0), offsets=3, tilts=3, heights=3, reach_prune=True,
+                    kick_checks=40, full_checks=6),
     "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, reach_prune=False,
-                       full_checks=None),
+                       kick_checks=None, full_checks=None),
 }
 REACH_TOLERANCE = 0.005   # m beyond the leg's span that the reach bound still lets through
+PROBE_AFTER = 3   # kicks tried in the plain order before the others are probed (search.probe)
+PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks
 COMFORTABLE_STRETCH = 0.9  # of the leg's span: kicks that stretch it less are tried in the configured order
 
 
@@ -52,8 +54,8 @@ class Start:
     bias_now: Optional[np.ndarray] = None
 
 
-def describe(c: Candidate, front: bool):
-    edge = "toe" if front else "side"
+def describe(c: Candidate):
+    edge = "toe" if c.face == "front" else "side"
     where = "the %s's middle" % edge if abs(c.along) < 1e-9 else "%.0f mm off the %s's middle" % (
         1000 * abs(c.along), edge)
     path = {"direct": "straight", "sideways_first": "sideways first",
@@ -70,20 +72,26 @@ class FootSearch:
         self.check = engine.feasibility()
         self.support = "right" if kicking == "left" else "left"
         self._balanced = {}
+        self._trunk_model = None
         self.best = None            # (closeness, candidate, verdict) of the closest miss
         self.full_checks = 0
+        self.kick_checks = 0
         side = 1.0 if kicking == "left" else -1.0
         self.home = np.array([0.0, side * self.params.foot_distance, 0.0, 0.0, 0.0, 0.0])
-        self.front = abs(goal.kick_yaw) <= np.pi / 4 + 1e-6
 
     def balance(self, foot):
-        """The balanced trunk (pose, CoM bias) for a flying foot pose, computed once per pose."""
+        """The balanced trunk (pose, CoM bias) for a flying foot pose, computed once per pose; the
+        iteration starts where the trunk model expects the trunk (it then takes one or two steps)."""
         key = tuple(np.round(np.asarray(foot, float), 7))
         if key not in self._balanced:
             p = self.params
             over_support = np.array([0.0, 0.0, p.trunk_height, 0.0, p.trunk_pitch, 0.0])
-            self._balanced[key] = self.engine.balanced_trunk(self.support, over_support, foot,
-                                                             self.start.com_bias)
+            bias = self.start.com_bias
+            if self._trunk_model is not None:
+                base, gain, raised = self._trunk_model
+                expected = base[:2] + gain @ (np.asarray(foot[:2]) - raised[:2])
+                bias = np.array([p.stabilizing_point_x, p.stabilizing_point_y]) - expected
+            self._balanced[key] = self.engine.balanced_trunk(self.support, over_support, foot, bias)
         return self._balanced[key]
 
     def miss(self, candidate, verdict: Verdict):
@@ -94,20 +102,23 @@ class FootSearch:
         if self.best is None:
             return "no candidate to try"
         _, c, v = self.best
-        return "%s (closest: %s)" % (v.reason, describe(c, self.front))
+        return "%s (closest: %s)" % (v.reason, describe(c))
 
     # ---------------------------------------------------------------- the search
     def run(self):
         """(plan, "") for the first candidate that passes, or (None, the closest miss's reason)."""
         p, s = self.params, self.start
         for base in self.ranked_kicks():
+            if self.mode["kick_checks"] is not None and self.kick_checks >= self.mode["kick_checks"]:
+                break
+            self.kick_checks += 1
             geometry = KickGeometry.of(self.goal, base, s.footprint, self.robot, p)
             verdict = self.kick_poses(base, geometry)
             if not verdict.ok:
                 self.miss(base, verdict)
                 continue
             for c in paths(base, p, self.mode["heights"]):
-                verdict = self.path(c, geometry)
+                verdict, c = self.path(c, geometry)
                 if not verdict.ok:
                     self.miss(c, verdict)
                     continue
@@ -121,39 +132,91 @@ class FootSearch:
         return None, self.reason()
 
     def ranked_kicks(self):
-        """The kicks (windup, contact point, tilt; path and rise still open) in the order to try.
-        Default search: those beyond the leg's span (the trunk where balancing will put it) are left
-        out, those that stretch the leg comfortably come first in the configured order (the configured
-        windup, the edge's middle, flat), then the others, least stretched first; exhaustive: every
-        one, in the configured order."""
+        """The kicks (face, windup, contact point, tilt; path and rise still open) in the order to try.
+        Exhaustive: every one, in the configured order. Default: those beyond the leg's span (the trunk
+        where balancing will put it) are left out; the first is the configured order's first that
+        stretches the leg comfortably; every next one is the candidate farthest from all tried so far
+        (in face, windup, contact point and tilt), less stretched ones preferred: what stops a kick
+        (the legs meeting at the kick-ready point, the servos at the contact) changes little between
+        neighbours, so the search spreads out instead of trying one neighbourhood through."""
         p, reach = self.params, self.engine.reach
         kicks = candidate_kicks(self.goal, self.kicking, self.robot, p, self.engine.windup_candidates(),
                                 self.mode["offsets"], self.mode["tilts"])
         if not self.mode["reach_prune"] or reach is None:
-            return kicks
+            yield from kicks
+            return
         spans = self.kick_spans(kicks)                   # (candidates, 4 poses)
         worst = np.argmax(spans, axis=1)
         names = ("ready", "contact in", "contact out", "end")
-        ranked = []
-        for order, (c, span, k) in enumerate(zip(kicks, spans, worst)):
+        kept = []
+        for c, span, k in zip(kicks, spans, worst):
             if span[k] > reach.span_max + REACH_TOLERANCE:
                 self.miss(c, Verdict(False, "the %s leg would have to reach %.3f m from hip to ankle at the %s "
                                      "pose, it spans %.3f m" % (self.kicking, span[k], names[k], reach.span_max),
                                      "reach", reach.span_max / span[k]))
-                continue
-            # within COMFORTABLE_STRETCH of the span the configured order holds; beyond, the stretch
-            ranked.append((max(span[k] / reach.span_max, COMFORTABLE_STRETCH), order, c))
-        return [c for _cost, _order, c in sorted(ranked)]
+            else:
+                kept.append((c, span[k] / reach.span_max))
+        if not kept:
+            return
+        features = self.features([c for c, _ in kept])
+        excess = np.array([max(0.0, r - COMFORTABLE_STRETCH) / (1.0 - COMFORTABLE_STRETCH) for _, r in kept])
+        untried = np.ones(len(kept), bool)
+        nearest = np.full(len(kept), np.inf)
+        penalty = excess
+        i = int(np.argmax(excess == excess.min()))     # the configured order's first, least stretched
+        for n in range(len(kept)):
+            untried[i] = False
+            yield kept[i][0]
+            if not untried.any():
+                return
+            if n + 1 == PROBE_AFTER:
+                # the easy kicks did not pass: the kick-ready pose of every other one through the robot
+                # model, the trunk where the trunk model puts it; those it passes are tried first
+                penalty = excess + 2.0 * ~self.probe([c for c, _ in kept], untried)
+            nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
+            score = np.where(untried, nearest - 0.5 * penalty, -np.inf)
+            i = int(np.argmax(score))
+
+    def probe(self, kicks, which):
+        """Whether each kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
+        with the trunk the trunk model expects (no balancing: a few mm off, so only for the order)."""
+        p = self.params
+        base, gain, raised = self.trunk_model()
+        out = np.ones(len(kicks), bool)
+        geometry = {}
+        for k in np.flatnonzero(which):
+            c = kicks[k]
+            key = (c.face, c.along, c.tilt)
+            if key not in geometry:
+                geometry[key] = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+            ready = geometry[key].kick_poses(c.windup, p)["ready"]
+            trunk = np.array(base, float)
+            trunk[:2] += gain @ (ready[:2] - raised[:2])
+            out[k] = self.check.servos.validate(
+                [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
+                            flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
+        return out
+
+    def features(self, kicks):
+        """Each kick's place in the candidate space, every axis scaled to about 0..1."""
+        p = self.params
+        w = np.array([c.windup for c in kicks])
+        half = max(self.robot.sole_length, self.robot.sole_width) / 2
+        return np.column_stack([
+            np.array([c.face != kicks[0].face for c in kicks], float),
+            (w - w.min()) / max(w.max() - w.min(), 1e-9),
+            0.5 * np.array([c.along for c in kicks]) / half,
+            0.5 * np.array([c.tilt for c in kicks]) / max(p.max_foot_tilt, 1e-9)])
 
     def kick_spans(self, kicks):
         """Hip-to-ankle distances (candidates, 4) of the kick's poses (KickGeometry.kick_poses: ready,
         contact in, contact out, end) with the trunk where the trunk model puts it for the kick-ready
         pose; all candidates at once (numpy)."""
         p, reach = self.params, self.engine.reach
-        contact = {}                                    # (along, tilt) -> the four poses at windup 0
+        contact = {}                              # (face, along, tilt) -> the four poses at windup 0
         rows, windups = [], np.array([c.windup for c in kicks])
         for c in kicks:
-            key = (c.along, c.tilt)
+            key = (c.face, c.along, c.tilt)
             if key not in contact:
                 g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
                 four = g.kick_poses(0.0, p)
@@ -162,7 +225,8 @@ class FootSearch:
             rows.append(contact[key][0])
         poses = np.array(rows)                                          # (n, 4, 6)
         # the kick-ready pose lies `windup` behind the ball: Eq. (2)
-        poses[:, 0, :2] -= windups[:, None] * contact[(kicks[0].along, kicks[0].tilt)][1][None, :]
+        direction = next(iter(contact.values()))[1]
+        poses[:, 0, :2] -= windups[:, None] * direction[None, :]
         feet = pose_matrices(poses.reshape(-1, 6)).reshape(len(kicks), 4, 4, 4)
         ankles = np.einsum("nkij,j->nki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3]
         base, gain, raised = self.trunk_model()
@@ -175,14 +239,16 @@ class FootSearch:
         """(trunk pose at the raised foot, gain, raised foot pose): balancing puts the trunk at
         trunk + gain @ (foot xy - raised xy) for a flying foot elsewhere, nearly (three balanced
         trunks; the CoM follows the leg's mass nearly linearly)."""
-        raised = self.home + [0, 0, self.params.foot_rise, 0, 0, 0]
-        base = np.array(self.balance(raised)[0], float)
-        gain = np.zeros((2, 2))
-        for axis in (0, 1):
-            moved = raised.copy()
-            moved[axis] += 0.1
-            gain[:, axis] = (self.balance(moved)[0][:2] - base[:2]) / 0.1
-        return base, gain, raised
+        if self._trunk_model is None:
+            raised = self.home + [0, 0, self.params.foot_rise, 0, 0, 0]
+            base = np.array(self.balance(raised)[0], float)
+            gain = np.zeros((2, 2))
+            for axis in (0, 1):
+                moved = raised.copy()
+                moved[axis] += 0.1
+                gain[:, axis] = (self.balance(moved)[0][:2] - base[:2]) / 0.1
+            self._trunk_model = (base, gain, raised)
+        return self._trunk_model
 
     def kick_poses(self, c: Candidate, g: KickGeometry) -> Verdict:
         """Stage 2: the kick's poses with the trunk the plan holds through the kick (IK, limits, the
@@ -202,28 +268,79 @@ class FootSearch:
                                                    g.foot_velocity)
         return self.check.contact_verdict(fraction, joint, g.foot_velocity)
 
-    def path(self, c: Candidate, g: KickGeometry) -> Verdict:
-        """Stage 3: the lifted foot's way to the kick-ready point against the ball (the segments between
-        rest keyframes are straight; a foot already moving when replanned is left to the whole check)."""
+    def path(self, c: Candidate, g: KickGeometry):
+        """Stage 3: (verdict, candidate with its move_back path) for the lifted foot's way to the
+        kick-ready point and back. The segments between rest keyframes are straight, and over a phase
+        of one segment the foot and the trunk follow the same rest-to-rest profile, so the poses in
+        between are known without the plan: the way there against the ball; the raise, a straight
+        windup and a straight way back through the robot model (IK, limits, the legs' collision).
+        Waypoint segments (their timing is the plan's) and a foot already moving when replanned are
+        left to the whole check."""
         s, p = self.start, self.params
         here = np.asarray(s.foot[-1][1], float)
         moving = len(s.foot[-1]) > 2 and np.any(np.abs(np.asarray(s.foot[-1][2], float)) > 1e-9)
-        ready = g.kick_poses(c.windup, p)["ready"]
+        poses = g.kick_poses(c.windup, p)
         points = [here]
         if s.first_phase <= 1:
             points.append(raised_pose(here, c.rise, g.ball, self.robot, p))
-        points += windup_waypoints(c.via, points[-1], ready, c.rise)
+        points += windup_waypoints(c.via, points[-1], poses["ready"], c.rise)
         first = 1 if moving else 0
-        u = np.linspace(0.0, 1.0, 12)
-        feet = [a + (b - a) * x for a, b in zip(points[first:], points[first + 1:]) for x in u]
-        if not feet:
+        feet = [a + (b - a) * x for a, b in zip(points[first:], points[first + 1:]) for x in PATH_STEPS]
+        if feet:
+            v = self.check.ball_clearance(g.ball, feet, pose_matrices(feet))
+            if not v.ok:
+                return v, c
+        if self.check.servos is None:
+            return Verdict(True), c
+        ready_trunk = self.balance(poses["ready"])[0]
+        segments = []                                # (phase, foot from, foot to, trunk from, trunk to)
+        if s.first_phase <= 1 and not moving:
+            segments.append(("raise_foot", points[0], points[1], self.balance(points[0])[0],
+                             self.balance(points[1])[0]))
+        if c.via == "direct" and not moving:
+            segments.append(("windup", points[-2], points[-1], self.balance(points[-2])[0], ready_trunk))
+        v = self.segments(segments)
+        if not v.ok:
+            return v, c
+        raised_home = self.home + [0, 0, p.foot_rise, 0, 0, 0]
+        back_trunk = self.balance(raised_home)[0]
+        for back in back_paths(c):
+            if back != "direct":
+                return Verdict(True), replace(c, back=back)     # the whole check tells
+            v = self.segments([("move_back", poses["end"], raised_home, ready_trunk, back_trunk)])
+            if v.ok:
+                return v, replace(c, back=back)
+        return v, c
+
+    def segments(self, segments) -> Verdict:
+        """The robot model on poses along straight segments of foot and trunk (one call)."""
+        samples = [KickSample(t=0.0, phase=phase, support=self.support,
+                              trunk=pose_matrix(ta + (tb - ta) * x), flying_foot=pose_matrix(fa + (fb - fa) * x),
+                              done=False)
+                   for phase, fa, fb, ta, tb in segments for x in PATH_STEPS[1:]]
+        if not samples:
             return Verdict(True)
-        return self.check.ball_clearance(g.ball, feet, pose_matrices(feet))
+        v = self.check.poses(samples)
+        v.reason = v.reason.replace(" (t=0.00 s)", "")
+        return v
 
     def whole(self, c: Candidate):
-        """Stage 4: (plan, verdict), the plan slowed where the servos lag; (None, verdict) with the miss
-        recorded when it fails."""
-        self.full_checks += 1
+        """Stage 4: (plan, verdict), the plan slowed where the servos lag, another way back when the
+        legs meet on it; (None, verdict) with the miss recorded when it fails."""
+        backs = back_paths(c)
+        for back in backs:
+            self.full_checks += 1
+            c = replace(c, back=back)
+            plan, verdict = self.slowed(c)
+            if plan is not None:
+                return plan, verdict
+            if verdict.phase != "move_back" or back == backs[-1] or (
+                    self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]):
+                break
+        self.miss(c, verdict)
+        return None, verdict
+
+    def slowed(self, c: Candidate):
         slow = {}
         for _ in range(4):
             plan = self.engine.build(self.goal, c, self.start, slow, balance=self.balance)
@@ -238,5 +355,4 @@ class FootSearch:
                 if verdict.ok:
                     return plan, verdict
             break
-        self.miss(c, verdict)
         return None, verdict

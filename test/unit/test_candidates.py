@@ -23,11 +23,11 @@ def test_configured_windup_first_then_nearest():
 
 
 def test_contact_offsets_middle_first_then_away_from_support_within_the_edge():
-    left = contact_offsets(0.0, "left", ROBOT.sole_length, ROBOT.sole_width)
-    right = contact_offsets(0.0, "right", ROBOT.sole_length, ROBOT.sole_width)
+    left = contact_offsets("front", "left", ROBOT.sole_length, ROBOT.sole_width)
+    right = contact_offsets("front", "right", ROBOT.sole_length, ROBOT.sole_width)
     assert left[0] == 0.0 and left[1] < 0 < right[1]   # the contact moves inward: the foot moves out
     assert max(abs(a) for a in left) < ROBOT.sole_width / 2
-    side = contact_offsets(math.radians(70), "left", ROBOT.sole_length, ROBOT.sole_width)
+    side = contact_offsets("side", "left", ROBOT.sole_length, ROBOT.sole_width)
     assert side[0] == 0.0 and max(abs(a) for a in side) < ROBOT.sole_length / 2
 
 
