@@ -30,13 +30,14 @@ from .kick_plan import KickSample
 
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
-    "default": dict(windups=dict(count=5, longest=3.0), offsets=3, tilts=3, heights=3, reach_prune=True,
+    "default": dict(windups=dict(count=9, longest=3.0), offsets=3, tilts=3, heights=3, reach_prune=True,
                     kick_checks=40, full_checks=6),
     "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, reach_prune=False,
                        kick_checks=None, full_checks=None),
 }
 REACH_TOLERANCE = 0.005   # m beyond the leg's span that the reach bound still lets through
 PROBE_AFTER = 3   # kicks tried in the plain order before the others are probed (search.probe)
+EXPLORE = 16      # kicks spread over the candidates before the search stays near the closest miss
 PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks
 COMFORTABLE_STRETCH = 0.9  # of the leg's span: kicks that stretch it less are tried in the configured order
 
@@ -138,7 +139,8 @@ class FootSearch:
         stretches the leg comfortably; every next one is the candidate farthest from all tried so far
         (in face, windup, contact point and tilt), less stretched ones preferred: what stops a kick
         (the legs meeting at the kick-ready point, the servos at the contact) changes little between
-        neighbours, so the search spreads out instead of trying one neighbourhood through."""
+        neighbours, so the search spreads out instead of trying one neighbourhood through; after
+        EXPLORE kicks it tries those nearest the closest miss so far."""
         p, reach = self.params, self.engine.reach
         kicks = candidate_kicks(self.goal, self.kicking, self.robot, p, self.engine.windup_candidates(),
                                 self.mode["offsets"], self.mode["tilts"])
@@ -163,6 +165,7 @@ class FootSearch:
         untried = np.ones(len(kept), bool)
         nearest = np.full(len(kept), np.inf)
         penalty = excess
+        index = {self._kick_key(c): k for k, (c, _) in enumerate(kept)}
         i = int(np.argmax(excess == excess.min()))     # the configured order's first, least stretched
         for n in range(len(kept)):
             untried[i] = False
@@ -174,8 +177,13 @@ class FootSearch:
                 # model, the trunk where the trunk model puts it; those it passes are tried first
                 penalty = excess + 2.0 * ~self.probe([c for c, _ in kept], untried)
             nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
-            score = np.where(untried, nearest - 0.5 * penalty, -np.inf)
-            i = int(np.argmax(score))
+            best = index.get(self._kick_key(self.best[1])) if self.best is not None else None
+            if n + 1 >= EXPLORE and best is not None:
+                # then near the closest miss so far: what stops it there is nearly overcome
+                score = -np.linalg.norm(features - features[best], axis=1) - 0.5 * penalty
+            else:
+                score = nearest - 0.5 * penalty
+            i = int(np.argmax(np.where(untried, score, -np.inf)))
 
     def probe(self, kicks, which):
         """Whether each kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
@@ -196,6 +204,10 @@ class FootSearch:
                 [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
                             flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
         return out
+
+    @staticmethod
+    def _kick_key(c):
+        return (c.face, c.windup, c.along, c.tilt)
 
     def features(self, kicks):
         """Each kick's place in the candidate space, every axis scaled to about 0..1."""

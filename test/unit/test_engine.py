@@ -1,5 +1,6 @@
 """Kick engine: the paper's equations on hand-worked cases, splines, phases, the feet never crossing."""
 import math
+import os
 import re
 
 import numpy as np
@@ -270,3 +271,35 @@ def test_shifted_plan_is_the_same_kick_later():
         assert a.phase == b.phase
         assert np.allclose(a.trunk, b.trunk) and np.allclose(a.flying_foot, b.flying_foot)
         assert np.allclose(plan.com_bias_at(t + 1.25), ref.com_bias_at(t))
+
+
+# ---- another humanoid: other proportions, names and axes (urdf/small_humanoid.*), nothing tuned to the kid
+@pytest.fixture(scope="module")
+def small():
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.robot_config import PACKAGE_ROOT
+    robot = load_robot_yaml(os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.yaml"))
+    with open(os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.urdf")) as f:
+        return robot, Kinematics(robot, f.read())
+
+
+@pytest.mark.parametrize("ahead,aside,deg,foot", [
+    (1.25, -1.0, 0, "right"), (1.25, -1.0, 30, "right"),    # ahead of the right foot: straight, 30 inward
+    (1.25, 0.6, 60, "right"), (1.1, -1.0, -90, "left"),      # side kicks
+])
+def test_another_humanoid_plans_in_its_own_proportions(small, ahead, aside, deg, foot):
+    from dynamic_kick.goal_places import GoalPlaces
+    robot, kin = small
+    e = KickEngine(robot, reachability=kin.check, com_model=kin.com_for_poses, servos=kin)
+    joints = dict(robot.standing_joints)
+    left, right = kin.soles_in_base(joints)
+    bias = kin.com_in_support("left", joints)[:2] - np.linalg.inv(left)[:2, 3]
+    goal = KickGoal(*GoalPlaces.of(robot, e.params).goal(ahead, aside, deg, 0.6))
+    plan = e.plan(goal, left, right, com_bias=bias, foot=foot)
+    samples = plan.samples(0.005)
+    check = kin.validate(samples, e.params.min_leg_distance)
+    assert check.ok, check.reason
+    v = plan.foot.sample(plan.t_contact, 1)[:2]
+    assert np.dot(v / np.linalg.norm(v), plan.direction) == pytest.approx(1.0, abs=1e-6)
+    # its legs' span comes from its own kinematics, not the kid's 0.339 m
+    assert e.reach.span_max < 0.3

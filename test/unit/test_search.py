@@ -1,0 +1,103 @@
+"""The search: the default finds the kicks the exhaustive search finds, quickly, in a sensible order, and
+an UNREACHABLE answer names each foot's closest candidate."""
+import math
+
+import numpy as np
+import pytest
+
+from dynamic_kick.engine import GoalUnreachable, KickEngine, KickGoal
+from dynamic_kick.geometry import footprint_from_soles, inverse, matrix_pose
+from dynamic_kick.kick_params import KickParams
+from dynamic_kick.reach import LegReach
+from dynamic_kick.robot_config import load_robot_yaml
+from dynamic_kick.search import SEARCHES, FootSearch, Start
+
+ROBOT = load_robot_yaml()
+
+
+def engine(kin, search="default"):
+    return KickEngine(ROBOT, reachability=kin.check, com_model=kin.com_for_poses, servos=kin, search=search)
+
+
+def start(kin, kicking):
+    joints = dict(ROBOT.standing_joints)
+    left, right = kin.soles_in_base(joints)
+    bias = kin.com_in_support("left", joints)[:2] - inverse(left)[:2, 3]
+    support, flying = (right, left) if kicking == "left" else (left, right)
+    to = inverse(support)
+    return Start(footprint=to @ footprint_from_soles(left, right), t0=0.0, trunk=[(0.0, matrix_pose(to))],
+                 foot=[(0.0, matrix_pose(to @ flying))], first_phase=0, com_bias=bias)
+
+
+def test_leg_span_comes_from_the_kinematics(kinematics):
+    reach = LegReach.from_kinematics(kinematics, ROBOT)
+    # the kid humanoid: hips 0.055 m either side, 0.072 m below base_link; ankles 0.039 m above the sole;
+    # thigh + shank 0.339 m
+    assert reach.hip["left"] == pytest.approx([0.0, 0.055, -0.072], abs=1e-4)
+    assert reach.hip["right"] == pytest.approx([0.0, -0.055, -0.072], abs=1e-4)
+    assert reach.ankle["left"] == pytest.approx([0.0, 0.0, 0.039], abs=1e-4)
+    assert 0.330 < reach.span_max <= 0.339
+
+
+def test_an_easy_kick_costs_one_whole_plan(kinematics):
+    s = FootSearch(engine(kinematics), KickGoal(0.2, -0.09, 0.0, 1.0), "right", start(kinematics, "right"))
+    plan, reason = s.run()
+    assert plan is not None, reason
+    assert s.full_checks == 1 and s.kick_checks == 1
+    # the configured windup and the toe's middle come first
+    assert plan.kick_ready_point == pytest.approx(plan.ball - ROBOT.kick_defaults["windup_distance"]
+                                                  * plan.direction)
+
+
+@pytest.mark.parametrize("bx,by,deg,foot", [
+    (0.26, -0.05, 0, "right"),      # far ahead: only a long windup (the trunk leans in) gives the servos speed
+    (0.17, 0.10, 45, "right"),      # 45 deg: the side of the foot, not its front
+    (0.17, -0.15, -60, "left"),     # a side kick found among few candidates
+])
+def test_default_finds_what_the_exhaustive_search_finds(kinematics, bx, by, deg, foot):
+    goal = KickGoal(bx, by, math.radians(deg), 1.0)
+    full, _ = FootSearch(engine(kinematics, "exhaustive"), goal, foot, start(kinematics, foot), "exhaustive").run()
+    assert full is not None
+    s = FootSearch(engine(kinematics), goal, foot, start(kinematics, foot))
+    plan, reason = s.run()
+    assert plan is not None, reason
+    assert s.kick_checks <= SEARCHES["default"]["kick_checks"]
+
+
+def test_unreachable_names_the_closest_candidate_of_each_foot(kinematics):
+    e = engine(kinematics)
+    joints = dict(ROBOT.standing_joints)
+    left, right = kinematics.soles_in_base(joints)
+    with pytest.raises(GoalUnreachable) as info:
+        e.plan(KickGoal(0.20, 0.15, math.radians(-90), 1.0), left, right)
+    reason = str(info.value)
+    for foot in ("left", "right"):
+        part = [p for p in reason.split("; ") if p.startswith(foot + " foot:")]
+        assert part and "(closest: windup" in part[0] and "contact" in part[0], reason
+    # the closest of the left foot's candidates: it stretches the leg least beyond its span
+    s = FootSearch(e, KickGoal(0.20, 0.15, math.radians(-90), 1.0), "left", start(kinematics, "left"))
+    s.run()
+    misses = [s.best[2]]
+    assert misses[0].kind in ("reach", "ik", "collision", "limits")
+
+
+def test_exhaustive_is_denser_and_unpruned():
+    d, x = SEARCHES["default"], SEARCHES["exhaustive"]
+    assert x["windups"]["count"] > d["windups"]["count"] and x["offsets"] > d["offsets"]
+    assert x["tilts"] >= d["tilts"] and x["heights"] >= d["heights"]
+    assert not x["reach_prune"] and x["full_checks"] is None and x["kick_checks"] is None
+    with pytest.raises(ValueError):
+        KickEngine(ROBOT, search="fastest")
+
+
+def test_candidate_order_spreads_out(kinematics):
+    s = FootSearch(engine(kinematics), KickGoal(0.17, -0.15, math.radians(-60), 1.0), "left",
+                   start(kinematics, "left"))
+    order = []
+    for c in s.ranked_kicks():
+        order.append(c)
+        if len(order) == 6:
+            break
+    # the first six kicks do not all share one windup or one contact point
+    assert len({c.windup for c in order}) > 2 and len({(c.along, c.tilt, c.face) for c in order}) > 2
+    assert KickParams.from_dict(ROBOT.kick_defaults).windup_distance in {c.windup for c in order}
