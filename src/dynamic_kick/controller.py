@@ -66,7 +66,7 @@ class KickController:
         self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
         self.starting = False                        # begin() was called, no step since
         self.last_command: Optional[Command] = None  # the running kick's last command
-        self.holds = 0                               # control steps held since the start
+        self.held_time = 0.0                         # s the running plans were moved later by holds
 
     @property
     def active(self):
@@ -126,7 +126,7 @@ class KickController:
             self.plan.shift(dt)
             if self.next_plan is not None:
                 self.next_plan.shift(dt)
-        self.holds += 1
+            self.held_time += dt
         self.last_command = replace(last, t=t)
         return self.last_command
 

@@ -85,7 +85,7 @@ class Snapshot:
     t: float
     sensors: Sensors
     running: Optional[KickPlan]        # the kick a new goal would re-aim, or None
-    holds: int = 0                     # the controller's hold count then (a hold moves the plan later)
+    held_time: float = 0.0             # the controller's held time then (a hold moves the plans later)
 
 
 @dataclass
@@ -94,7 +94,7 @@ class Prepared:
     goal: KickGoal
     plan: KickPlan
     replaces: Optional[KickPlan]       # the running plan it re-aims, or None (a kick from standing)
-    holds: int = 0
+    held_time: float = 0.0
 
 
 @dataclass
@@ -243,7 +243,7 @@ class KickSession:
             raise GoalRejected("the last kick is being canceled; send the goal again once it has ended")
         return Snapshot(t=t, sensors=self.sensors(t),
                         running=self.controller.plan if self.controller.active else None,
-                        holds=self.controller.holds)
+                        held_time=self.controller.held_time)
 
     def prepare(self, goal_id: str, goal: KickGoal, snap: Snapshot, lead: float = 0.0) -> Prepared:
         """Plan the goal from the snapshot (raises GoalRejected / GoalUnreachable). Changes nothing, so
@@ -255,7 +255,7 @@ class KickSession:
             plan = self.controller.engine.replan(goal, snap.running, snap.t + lead)
         else:
             plan = self.controller.plan_kick(goal, snap.sensors)
-        return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, holds=snap.holds)
+        return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
 
     def commit(self, prepared: Prepared, now: Optional[float] = None) -> List[GoalEvent]:
         """Start the prepared plan (the first control step starts a kick from standing; a re-aimed
@@ -267,9 +267,12 @@ class KickSession:
             return [GoalEvent(gid, "canceled", ABORTED, "canceled before the kick started; nothing moved")]
         try:
             if prepared.replaces is not None:
-                if self.controller.holds != prepared.holds:
-                    raise GoalRejected("the kick held (stale joint_states) while the new goal was planned; "
-                                       "send it again")
+                held = self.controller.held_time - prepared.held_time
+                if held > 0:
+                    # the running kick held (stale joint_states) while this was planned: the new plan
+                    # takes over from the same state, that much later
+                    prepared.plan.shift(held)
+                    prepared.held_time = self.controller.held_time
                 if self.canceling:
                     raise GoalRejected("the kick is being brought to an end; send the goal again once it has "
                                        "ended")

@@ -454,3 +454,45 @@ def test_a_cancel_in_any_phase_ends_standing(kinematics, sim, phase):
         assert sum(end.pressure[side]) > 0.25 * weight, "the %s foot carries no weight" % side
     if PHASES.index(phase) < PHASES.index("kick"):
         assert np.hypot(*(np.array(sim.ball_state()[0][:2]) - ball0)) < 0.01, "the ball moved"
+
+
+def test_a_goal_planned_beside_the_loop_takes_over_smoothly_after_a_hold(kinematics):
+    """A re-aimed goal is planned beside the loop while the running kick holds (the joints stall for
+    150 ms): the new plan takes over from the state the running kick is in, without a jump of the
+    foot, and the kick goes to the new goal."""
+    s = fed(kinematics)
+    s.submit("a", GOAL, 0.0)
+    s.step(0.0)
+    t0, t1 = next((a, b) for name, a, b in s.controller.plan.phases if name == "raise_foot")
+    t = 0.0
+    while t < t0 + 0.3 * (t1 - t0):            # the foot rising
+        t += DT
+        feed(s, t)
+        s.step(t)
+    snap = s.snapshot(t)
+    prepared = s.prepare("b", replace(GOAL, kick_yaw=math.radians(15)), snap, lead=0.2)
+    cmds = []
+    right = ROBOT.legs["right"].joints
+    for _ in range(75):                       # 150 ms without the right leg's joints: the kick holds
+        t += DT
+        joints = standing_joints()
+        names = [n for n in joints if n not in right]
+        s.on_joints(names, [joints[n] for n in names], t)
+        s.on_pressure([9.0] * 4, [9.0] * 4, t)
+        s.on_imu(UPRIGHT, (0.0, 0.0, 0.0), t)
+        cmds.append(s.step(t).command)
+    assert s.holding
+    events = s.commit(prepared, now=t)
+    assert [(e.goal_id, e.status) for e in events] == [("b", "accepted"), ("a", "aborted")]
+    done = []
+    while not done and t < 10.0:
+        t += DT
+        feed(s, t)
+        out = s.step(t)
+        done = out.events
+        cmds.append(out.command)
+    assert [(e.goal_id, e.status) for e in done] == [("b", "succeeded")]
+    feet = np.array([c.flying_foot[:3, 3] for c in cmds if c is not None])
+    jumps = np.linalg.norm(np.diff(feet, axis=0), axis=1)
+    # at most the kick's own foot speed per step (1 m/s here): no jump where the new plan took over
+    assert jumps.max() < 2.5 * GOAL.kick_speed * DT, jumps.max()
