@@ -139,6 +139,9 @@ def test_generated_kick_keys_are_parameters_within_the_cfg_ranges(small_generate
     for g in (yaml.safe_load(small_generated_text)["kick"], kid_generated["kick"]):
         for key, value in g.items():
             assert key in known_kick_keys() | set(cfg.min), key
+            if key == "kickable_x" and "kickable_x_min" in cfg.min:   # a pair in the YAML, two in the cfg
+                assert cfg.min["kickable_x_min"] <= value[0] <= cfg.max["kickable_x_min"]
+                assert cfg.min["kickable_x_max"] <= value[1] <= cfg.max["kickable_x_max"]
             low, high = cfg.min.get(key), cfg.max.get(key)
             if isinstance(low, (int, float)) and not isinstance(low, bool):
                 assert low <= value <= high, "kick.%s = %r outside %r..%r of cfg/DynamicKick.cfg" % (key, value, low, high)
