@@ -32,12 +32,13 @@ class Verdict:
     kind: str = ""         # "" when ok, else one of STAGES
     progress: float = 0.0  # how far along the trajectory it held (0..1), or how nearly it passed
     phase: str = ""        # the phase of the failing sample, when known
+    badness: float = 0.0   # how far it missed within its stage (m of leg distance, rad of room, speed)
     angles: Optional[np.ndarray] = None                       # (N, 12) when the IK reached all samples
     overload: Dict[str, Tuple[float, str]] = field(default_factory=dict)   # phase -> (ratio, joint)
 
     @property
     def closeness(self):
-        return (STAGES.index(self.kind), self.progress)
+        return (STAGES.index(self.kind), self.progress, -self.badness)
 
 
 class Feasibility:
@@ -86,12 +87,17 @@ class Feasibility:
                 # the reason counts from the part's first sample: from the trajectory's instead
                 reason = re.sub(r"\(t=-?[\d.]+ s\)", "(t=%.2f s)" % (samples[i].t - samples[0].t), c.reason)
                 reason = re.sub(r"sample \d+", "sample %d" % i, reason)
-                return Verdict(False, reason, "collision" if c.kind == "collision" else "ik",
-                               i / max(len(samples), 1), phase=samples[i].phase)
+                collision = c.kind == "collision"
+                return Verdict(False, reason, "collision" if collision else "ik", i / max(len(samples), 1),
+                               phase=samples[i].phase,
+                               badness=self.params.min_leg_distance - c.distance if collision else 0.0)
             angles[part] = c.angles
         ok, reason, i = self.limit_room(samples, angles)
         if not ok:
-            return Verdict(False, reason, "limits", i / max(len(samples), 1), phase=samples[i].phase)
+            m = self.params.joint_limit_margin
+            room = np.minimum(angles - np.asarray(self.servos.lower_limits), np.asarray(self.servos.upper_limits) - angles)
+            return Verdict(False, reason, "limits", i / max(len(samples), 1), phase=samples[i].phase,
+                           badness=float(m - room.min()))
         return Verdict(True, angles=angles)
 
     def contact_verdict(self, fraction, joint, speed) -> Verdict:
@@ -99,7 +105,7 @@ class Feasibility:
             return Verdict(True)
         return Verdict(False, "the servos would move the foot at only %.0f%% of the %.2f m/s the kick needs "
                        "through the contact (%s is at its speed limit)" % (100 * fraction, speed, joint),
-                       "contact_speed", progress=max(fraction, 0.0))
+                       "contact_speed", badness=self.params.min_contact_speed_fraction - fraction)
 
     def final_word(self, samples) -> Verdict:
         """The configured reachability check (on a robot: the IK node's service) on the plan that passed

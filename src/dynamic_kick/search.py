@@ -25,7 +25,7 @@ from .candidates import Candidate, back_paths, paths, windup_waypoints
 from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
-from .keyframes import KickGeometry, raised_pose
+from .keyframes import KickGeometry, foot_distance, raised_pose, rest_time
 from .kick_plan import KickSample
 
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
@@ -38,7 +38,8 @@ SEARCHES = {
 REACH_TOLERANCE = 0.005   # m beyond the leg's span that the reach bound still lets through
 PROBE_AFTER = 3   # kicks tried in the plain order before the others are probed (search.probe)
 EXPLORE = 16      # kicks spread over the candidates before the search stays near the closest miss
-PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks
+PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks for the ball
+PATH_SAMPLES = 8                        # poses per segment the path stage checks with the robot model
 COMFORTABLE_STRETCH = 0.9  # of the leg's span: kicks that stretch it less are tried in the configured order
 
 
@@ -65,6 +66,12 @@ def describe(c: Candidate):
     return "windup %.2f m, contact %s%s, foot up to %.2f m, %s" % (c.windup, where, tilt, c.rise, path)
 
 
+def quintic_profile(u):
+    """Where a rest-to-rest quintic is at the fraction u of its time (0..1 of the way)."""
+    u = min(max(float(u), 0.0), 1.0)
+    return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
+
+
 class FootSearch:
     def __init__(self, engine, goal, kicking, start: Start, search="default"):
         self.engine, self.goal, self.kicking, self.start = engine, goal, kicking, start
@@ -75,6 +82,7 @@ class FootSearch:
         self._balanced = {}
         self._trunk_model = None
         self.best = None            # (closeness, candidate, verdict) of the closest miss
+        self.near = None            # (badness, kick) of the kick whose poses nearly passed
         self.full_checks = 0
         self.kick_checks = 0
         side = 1.0 if kicking == "left" else -1.0
@@ -95,9 +103,17 @@ class FootSearch:
             self._balanced[key] = self.engine.balanced_trunk(self.support, over_support, foot, bias)
         return self._balanced[key]
 
-    def miss(self, candidate, verdict: Verdict):
-        if self.best is None or verdict.closeness > self.best[0]:
-            self.best = (verdict.closeness, candidate, verdict)
+    def miss(self, candidate, verdict: Verdict, stage=0):
+        """Record a candidate that failed at `stage` (0 reach, 1 the kick's poses, 2 the path, 3 the whole
+        plan): the closest miss (latest stage, then latest check, then least short) names the reason;
+        the kick whose poses came nearest to passing (legs, joint room, servo speed) is where the search
+        looks between the grid's points."""
+        closeness = (stage,) + verdict.closeness
+        if self.best is None or closeness > self.best[0]:
+            self.best = (closeness, candidate, verdict)
+        if stage == 1 and verdict.kind in ("collision", "limits", "contact_speed") and (
+                self.near is None or verdict.badness < self.near[0]):
+            self.near = (verdict.badness, candidate)
 
     def reason(self):
         if self.best is None:
@@ -116,12 +132,12 @@ class FootSearch:
             geometry = KickGeometry.of(self.goal, base, s.footprint, self.robot, p)
             verdict = self.kick_poses(base, geometry)
             if not verdict.ok:
-                self.miss(base, verdict)
+                self.miss(base, verdict, 1)
                 continue
             for c in paths(base, p, self.mode["heights"]):
                 verdict, c = self.path(c, geometry)
                 if not verdict.ok:
-                    self.miss(c, verdict)
+                    self.miss(c, verdict, 2)
                     continue
                 plan, verdict = self.whole(c)
                 if plan is not None:
@@ -177,13 +193,59 @@ class FootSearch:
                 # model, the trunk where the trunk model puts it; those it passes are tried first
                 penalty = excess + 2.0 * ~self.probe([c for c, _ in kept], untried)
             nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
+            if n + 1 >= EXPLORE:
+                break
+            i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
+        # then near the closest miss so far, by turns between the grid's points (what stops it there is
+        # nearly overcome: the legs a few mm too close, a joint a little short of room) and on the grid
+        tried = {self._kick_key(c) for (c, _), t in zip(kept, untried) if not t}
+        steps = self.grid_steps([c for c, _ in kept])
+        between = True
+        while True:
+            c = self.refinement(tried, steps, [c for c, _ in kept]) if between else None
+            between = not between
+            if c is not None:
+                tried.add(self._kick_key(c))
+                if self.kick_spans([c])[0].max() <= reach.span_max + REACH_TOLERANCE:
+                    yield c
+                continue
+            if not untried.any():
+                return
             best = index.get(self._kick_key(self.best[1])) if self.best is not None else None
-            if n + 1 >= EXPLORE and best is not None:
-                # then near the closest miss so far: what stops it there is nearly overcome
-                score = -np.linalg.norm(features - features[best], axis=1) - 0.5 * penalty
-            else:
-                score = nearest - 0.5 * penalty
+            score = (-np.linalg.norm(features - features[best], axis=1) if best is not None else nearest) - 0.5 * penalty
             i = int(np.argmax(np.where(untried, score, -np.inf)))
+            untried[i] = False
+            tried.add(self._kick_key(kept[i][0]))
+            yield kept[i][0]
+
+    def grid_steps(self, kicks):
+        """The grid's spacing in windup, contact point and tilt."""
+        def step(values):
+            v = np.unique(np.round(values, 9))
+            return float(np.min(np.diff(v))) if len(v) > 1 else 0.0
+        return {"windup": step([c.windup for c in kicks]), "along": step([c.along for c in kicks]),
+                "tilt": step([c.tilt for c in kicks])}
+
+    def refinement(self, tried, steps, grid):
+        """The next untried kick between the grid's points next to the closest miss (a half, then a
+        quarter of a step along each axis), or None."""
+        if self.near is None:
+            return None
+        b = self.near[1]
+        same_face = [c for c in grid if c.face == b.face] or grid
+        bounds = {axis: (min(getattr(c, axis) for c in same_face), max(getattr(c, axis) for c in same_face))
+                  for axis in ("windup", "along", "tilt")}
+        for fraction in (0.5, 0.25):
+            for axis in ("along", "tilt", "windup"):
+                for sign in (1.0, -1.0):
+                    value = getattr(b, axis) + sign * fraction * steps[axis]
+                    lo, hi = bounds[axis]
+                    if steps[axis] <= 0 or not lo - 1e-9 <= value <= hi + 1e-9:
+                        continue
+                    c = replace(b, via="direct", rise=self.params.foot_rise, back="", **{axis: float(value)})
+                    if self._kick_key(c) not in tried:
+                        return c
+        return None
 
     def probe(self, kicks, which):
         """Whether each kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
@@ -282,12 +344,12 @@ class FootSearch:
 
     def path(self, c: Candidate, g: KickGeometry):
         """Stage 3: (verdict, candidate with its move_back path) for the lifted foot's way to the
-        kick-ready point and back. The segments between rest keyframes are straight, and over a phase
-        of one segment the foot and the trunk follow the same rest-to-rest profile, so the poses in
-        between are known without the plan: the way there against the ball; the raise, a straight
-        windup and a straight way back through the robot model (IK, limits, the legs' collision).
-        Waypoint segments (their timing is the plan's) and a foot already moving when replanned are
-        left to the whole check."""
+        kick-ready point and back. Between rest keyframes the foot moves straight; over a phase the
+        trunk runs one rest-to-rest profile from its pose at the phase's start to its pose at the end,
+        so the poses in between follow from the waypoints and the legs' durations (exactly for one
+        segment; for more, the durations the distances give, which the servos rarely stretch): the way
+        there against the ball, the raise, the windup and the way back through the robot model (IK,
+        limits, the legs' collision). A foot already moving when replanned is left to the whole check."""
         s, p = self.start, self.params
         here = np.asarray(s.foot[-1][1], float)
         moving = len(s.foot[-1]) > 2 and np.any(np.abs(np.asarray(s.foot[-1][2], float)) > 1e-9)
@@ -295,41 +357,50 @@ class FootSearch:
         points = [here]
         if s.first_phase <= 1:
             points.append(raised_pose(here, c.rise, g.ball, self.robot, p))
-        points += windup_waypoints(c.via, points[-1], poses["ready"], c.rise)
+        windup = windup_waypoints(c.via, points[-1], poses["ready"], c.rise)
+        points += windup
         first = 1 if moving else 0
         feet = [a + (b - a) * x for a, b in zip(points[first:], points[first + 1:]) for x in PATH_STEPS]
         if feet:
             v = self.check.ball_clearance(g.ball, feet, pose_matrices(feet))
             if not v.ok:
                 return v, c
-        if self.check.servos is None:
+        if self.check.servos is None or moving:
             return Verdict(True), c
         ready_trunk = self.balance(poses["ready"])[0]
-        segments = []                                # (phase, foot from, foot to, trunk from, trunk to)
-        if s.first_phase <= 1 and not moving:
-            segments.append(("raise_foot", points[0], points[1], self.balance(points[0])[0],
-                             self.balance(points[1])[0]))
-        if c.via == "direct" and not moving:
-            segments.append(("windup", points[-2], points[-1], self.balance(points[-2])[0], ready_trunk))
-        v = self.segments(segments)
+        phases = []                                   # (phase, foot waypoints from the start, trunk from, to)
+        if s.first_phase <= 1:
+            raised = points[1]
+            phases.append(("raise_foot", [points[0], raised], self.balance(points[0])[0], self.balance(raised)[0]))
+        start = points[-len(windup) - 1]
+        phases.append(("windup", [start] + windup, self.balance(start)[0], ready_trunk))
+        v = self.phases(phases)
         if not v.ok:
             return v, c
         raised_home = self.home + [0, 0, p.foot_rise, 0, 0, 0]
         back_trunk = self.balance(raised_home)[0]
         for back in back_paths(c):
-            if back != "direct":
-                return Verdict(True), replace(c, back=back)     # the whole check tells
-            v = self.segments([("move_back", poses["end"], raised_home, ready_trunk, back_trunk)])
+            way = [poses["end"]] + windup_waypoints(back, poses["end"], raised_home, c.rise)
+            v = self.phases([("move_back", way, ready_trunk, back_trunk)])
             if v.ok:
                 return v, replace(c, back=back)
         return v, c
 
-    def segments(self, segments) -> Verdict:
-        """The robot model on poses along straight segments of foot and trunk (one call)."""
-        samples = [KickSample(t=0.0, phase=phase, support=self.support,
-                              trunk=pose_matrix(ta + (tb - ta) * x), flying_foot=pose_matrix(fa + (fb - fa) * x),
-                              done=False)
-                   for phase, fa, fb, ta, tb in segments for x in PATH_STEPS[1:]]
+    def phases(self, phases) -> Verdict:
+        """The robot model (one call) on poses through phases given as (name, the foot's rest waypoints,
+        trunk at the start, trunk at the end): the foot's legs timed by their distances at foot_speed."""
+        p = self.params
+        samples = []
+        for name, way, ta, tb in phases:
+            legs = [rest_time(foot_distance(a, b), p.foot_speed, p.min_phase_time) for a, b in zip(way, way[1:])]
+            ends = np.cumsum(legs) / sum(legs)
+            for u in np.linspace(0.0, 1.0, PATH_SAMPLES * len(legs) + 1)[1:]:
+                k = min(int(np.searchsorted(ends, u - 1e-12)), len(legs) - 1)
+                u0 = ends[k - 1] if k else 0.0
+                x = quintic_profile((u - u0) / (ends[k] - u0))
+                samples.append(KickSample(t=0.0, phase=name, support=self.support,
+                                          trunk=pose_matrix(ta + (tb - ta) * quintic_profile(u)),
+                                          flying_foot=pose_matrix(way[k] + (way[k + 1] - way[k]) * x), done=False))
         if not samples:
             return Verdict(True)
         v = self.check.poses(samples)
@@ -349,7 +420,7 @@ class FootSearch:
             if verdict.phase != "move_back" or back == backs[-1] or (
                     self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]):
                 break
-        self.miss(c, verdict)
+        self.miss(c, verdict, 3)
         return None, verdict
 
     def slowed(self, c: Candidate):
