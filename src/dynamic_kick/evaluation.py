@@ -33,7 +33,7 @@ from .sim_kick import run_kick
 from .stabilizer import StabilizerParams
 
 
-def task(kick="dynamic", goal=(0.2, -0.09, 0.0, 1.0), **kw):
+def task(kick, goal, **kw):
     t = dict(kick=kick, goal=tuple(goal), stabilizer=None, friction=1.0, torso_offset=None, push=None,
              ball_offset=(0.0, 0.0), verify_rejection=False, params={}, seed=None, realism="ideal")
     t.update(kw)
@@ -197,8 +197,8 @@ def goal_grid(xs, ys, directions_deg, speeds):
     return [(x, y, math.radians(d), v) for v in speeds for d in directions_deg for x in xs for y in ys]
 
 
-def random_goals(n, seed, x_range=(0.10, 0.30), y_range=(-0.20, 0.20), yaw_range=(-90.0, 90.0),
-                 speed_range=(0.5, 1.5)):
+def random_goals(n, seed, x_range, y_range, speed_range, yaw_range=(-90.0, 90.0)):
+    """n goals drawn uniformly in the ranges (metres and m/s of the robot: dynamic_kick.goal_places)."""
     rng = np.random.default_rng(seed)
     return [(float(rng.uniform(*x_range)), float(rng.uniform(*y_range)),
              math.radians(float(rng.uniform(*yaw_range))), float(rng.uniform(*speed_range)))

@@ -648,9 +648,9 @@ class KidSim:
         rpos = np.array(p.getBasePositionAndOrientation(self.body)[0])
         bpos = np.array(p.getBasePositionAndOrientation(self.ball)[0])
         if target is None:
-            target = [(rpos[0] + bpos[0]) / 2, (rpos[1] + bpos[1]) / 2, 0.3]
+            target = [(rpos[0] + bpos[0]) / 2, (rpos[1] + bpos[1]) / 2, 0.7 * self.robot_config.trunk_height]
         if distance is None:
-            distance = 1.3 + 0.5 * float(np.linalg.norm(rpos[:2] - bpos[:2]))
+            distance = 3.1 * self.robot_config.trunk_height + 0.5 * float(np.linalg.norm(rpos[:2] - bpos[:2]))
         view = p.computeViewMatrixFromYawPitchRoll(target, distance, yaw, pitch, 0, 2)
         proj = p.computeProjectionMatrixFOV(50, width / height, 0.05, 20)
         img = p.getCameraImage(width, height, view, proj, renderer=pybullet.ER_TINY_RENDERER,

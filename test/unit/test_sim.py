@@ -8,6 +8,14 @@ from dynamic_kick.robot_config import load_robot_yaml
 from dynamic_kick.sim import GRAVITY, KidSim
 
 ROBOT = load_robot_yaml()
+# joints by their role, from the robot's YAML (hip yaw, roll, pitch, knee, ankle pitch, roll per leg)
+L_HIP_YAW, L_HIP_ROLL, L_HIP_PITCH, L_KNEE, L_ANKLE_PITCH, _L_ANKLE_ROLL = ROBOT.legs["left"].joints
+R_HIP_YAW, _R_HIP_ROLL, _R_HIP_PITCH, R_KNEE, _R_ANKLE_PITCH, _R_ANKLE_ROLL = ROBOT.legs["right"].joints
+
+
+def other_joint(sim):
+    """A joint that is not a leg's (a head or arm servo)."""
+    return next(n for n in sim.joint_names if n not in ROBOT.leg_joints)
 
 
 @pytest.fixture(scope="module")
@@ -114,8 +122,9 @@ def _run_sequence(seed):
     out = []
     for k in range(600):
         a = 0.15 * math.sin(2 * math.pi * 1.0 * sim.time)
-        sim.set_joint_goals({"LHipPitch": -0.4252 - a, "LKnee": 0.8477 + 2 * a,
-                             "LAnklePitch": -0.4225 - a, "HeadPan": a})
+        stand = ROBOT.standing_joints
+        sim.set_joint_goals({L_HIP_PITCH: stand.get(L_HIP_PITCH, 0.0) - a, L_KNEE: stand.get(L_KNEE, 0.0) + 2 * a,
+                             L_ANKLE_PITCH: stand.get(L_ANKLE_PITCH, 0.0) - a, other_joint(sim): a})
         if k == 300:
             sim.push((5.0, 0.0, 0.0), 0.1)
         sim.step()
@@ -137,7 +146,7 @@ def test_reset_is_deterministic():
     runs = []
     for _ in range(2):
         sim.reset(ball_position=(0.2, 0.0))
-        sim.set_joint_goals({"RKnee": 1.2})
+        sim.set_joint_goals({R_KNEE: 1.2})
         for _ in range(200):
             sim.step()
         runs.append(np.array(sim.joint_states()[1] + list(sim.robot_state()[0][0])))
@@ -147,26 +156,27 @@ def test_reset_is_deterministic():
 
 def test_validate_joint_goals():
     sim = KidSim(robot=ROBOT, imu_noise=False)
-    assert sim.validate_joint_goals(["LKnee", "RHipYaw"], [1.0, 0.2]) is None
-    assert "unknown" in sim.validate_joint_goals(["LKneee"], [1.0])
-    assert sim.validate_joint_goals(["LKnee"], [float("nan")]) is not None
-    assert sim.validate_joint_goals(["LKnee"], [float("inf")]) is not None
-    assert "limits" in sim.validate_joint_goals(["LKnee"], [-0.5])
-    assert sim.validate_joint_goals(["LKnee", "RKnee"], [1.0]) is not None
+    assert sim.validate_joint_goals([L_KNEE, R_HIP_YAW], [1.0, 0.2]) is None
+    assert "unknown" in sim.validate_joint_goals([L_KNEE + "e"], [1.0])
+    assert sim.validate_joint_goals([L_KNEE], [float("nan")]) is not None
+    assert sim.validate_joint_goals([L_KNEE], [float("inf")]) is not None
+    assert "limits" in sim.validate_joint_goals([L_KNEE], [sim.limits[L_KNEE][0] - 0.5])
+    assert sim.validate_joint_goals([L_KNEE, R_KNEE], [1.0]) is not None
     before = sim.joint_goals()
     with pytest.raises(ValueError):
-        sim.set_joint_goals({"LKnee": 1.0, "RKnee": 9.0})
+        sim.set_joint_goals({L_KNEE: 1.0, R_KNEE: sim.limits[R_KNEE][1] + 1.0})
     assert sim.joint_goals() == before      # refused whole
-    sim.set_joint_goals({"LKnee": 1.0})
-    assert sim.joint_goals()["LKnee"] == 1.0
+    sim.set_joint_goals({L_KNEE: 1.0})
+    assert sim.joint_goals()[L_KNEE] == 1.0
     sim.close()
 
 
 def test_servo_tracks_goal_with_lag():
     sim = KidSim(robot=ROBOT, imu_noise=False)
-    sim.set_joint_goals({"HeadPan": 1.0})
+    joint = other_joint(sim)
+    sim.set_joint_goals({joint: 1.0})
     names = sim.joint_states()[0]
-    i = names.index("HeadPan")
+    i = names.index(joint)
     for _ in range(25):       # 50 ms: moving, not there yet (velocity limit 6.6 rad/s)
         sim.step()
     mid = sim.joint_states()[1][i]
@@ -232,7 +242,7 @@ def test_legs_collide_with_each_other():
         # excluded: links touching in the standing pose, never a pair across the legs
         assert not (a[0] != b[0] and {a[0], b[0]} == {"l", "r"}), (a, b)
     # swing the left leg in under the right one: hip roll inward and the foot turned in
-    goals = {"LHipRoll": -0.45, "LHipYaw": -0.6, "LHipPitch": -0.9, "LKnee": 1.2}
+    goals = {L_HIP_ROLL: -0.45, L_HIP_YAW: -0.6, L_HIP_PITCH: -0.9, L_KNEE: 1.2}
     sim.set_joint_goals(goals)
     touched = set()
     for _ in range(500):
