@@ -33,8 +33,8 @@ generate_dynamic_reconfigure_options(cfg/DynamicKick.cfg)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES dynamic_kick_ik
-  CATKIN_DEPENDS roscpp rospy message_runtime std_msgs geometry_msgs sensor_msgs trajectory_msgs
-    visualization_msgs nav_msgs actionlib_msgs dynamic_reconfigure kdl_parser
+  CATKIN_DEPENDS roscpp rospy message_runtime std_msgs std_srvs geometry_msgs sensor_msgs trajectory_msgs
+    visualization_msgs nav_msgs actionlib actionlib_msgs dynamic_reconfigure kdl_parser
   DEPENDS fcl orocos_kdl)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${orocos_kdl_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
@@ -48,11 +48,17 @@ add_executable(ik_node src/ik_node.cpp)
 add_dependencies(ik_node ${PROJECT_NAME}_generate_messages_cpp)
 target_link_libraries(ik_node dynamic_kick_ik ${catkin_LIBRARIES})
 
-# The binding lands inside the devel space's dynamic_kick Python package: dynamic_kick._leg_ik
-pybind11_add_module(_leg_ik src/ik_binding.cpp)
-target_link_libraries(_leg_ik PRIVATE dynamic_kick_ik)
-set_target_properties(_leg_ik PROPERTIES
+# The binding lands inside the devel space's dynamic_kick Python package: dynamic_kick._leg_ik.
+# pybind11_add_module's steps spelt out (a Python extension module, hidden symbols, the extension's
+# suffix, stripped), so that catkin_lint sees the target.
+add_library(_leg_ik MODULE src/ik_binding.cpp)
+target_link_libraries(_leg_ik PRIVATE dynamic_kick_ik pybind11::module pybind11::lto Python3::Module)
+pybind11_extension(_leg_ik)
+set_target_properties(_leg_ik PROPERTIES CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY ${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_PYTHON_DESTINATION})
+if(NOT CMAKE_BUILD_TYPE MATCHES "Debug|RelWithDebInfo")
+  pybind11_strip(_leg_ik)
+endif()
 
 # rosrun dynamic_kick ik_benchmark [--urdf F] [--robot-yaml F] [--poses N] [--rounds N]: both-leg solve times
 add_executable(ik_benchmark src/ik_benchmark.cpp)
@@ -63,9 +69,23 @@ target_compile_definitions(ik_benchmark PRIVATE
 install(TARGETS ik_benchmark RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- Install ----
-# files only: a __pycache__ left by importing a script is not a node
-file(GLOB NODE_SCRIPTS LIST_DIRECTORIES false ${PROJECT_SOURCE_DIR}/scripts/*)
-catkin_install_python(PROGRAMS ${NODE_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# every file of scripts/ (test/unit/test_install.py checks that none is missing from this list)
+catkin_install_python(PROGRAMS
+  scripts/base_footprint_publisher
+  scripts/fake_robot
+  scripts/kick_benchmark
+  scripts/kick_demo
+  scripts/kick_node
+  scripts/make_robot_yaml
+  scripts/perf_benchmark
+  scripts/reach_benchmark
+  scripts/record_animation_kick
+  scripts/sim_benchmark
+  scripts/sim_node
+  scripts/soak_test
+  scripts/stabilizer_benchmark
+  scripts/tune_stabilizer
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS dynamic_kick_ik ik_node
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

@@ -35,9 +35,10 @@
   <depend>kdl_parser</depend>
   <depend>urdfdom</depend>
   <depend>fcl</depend>
-  <depend>tf2_ros</depend>
-  <depend>tf2_geometry_msgs</depend>
 
+  <!-- the kick node transforms goals in Python: run-time only -->
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>tf2_geometry_msgs</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>rosbash</exec_depend>
   <exec_depend>rviz</exec_depend>

@@ -34,6 +34,9 @@ MAX_LOAD_FACTOR = 4.0             # a foot sensor's load beyond +-(this x the ro
 QUATERNION_NORM_TOLERANCE = 0.1   # an IMU orientation whose norm is further from 1 is no orientation
 MAX_ANGULAR_RATE = 35.0           # rad/s (2000 deg/s, the usual gyro's full scale)
 GRAVITY = 9.81
+# a goal within these of the running kick's is the same goal (a behaviour re-sending its decision): the
+# kick goes on for it unchanged instead of being re-planned at every re-send
+SAME_BALL, SAME_YAW, SAME_SPEED = 0.005, math.radians(1.0), 0.02
 
 
 @dataclass
@@ -77,6 +80,7 @@ class GoalEvent:
     status: str          # "accepted", "rejected", "succeeded", "aborted" or "canceled"
     code: int = SUCCESS  # the result code (not used for "accepted")
     reason: str = ""
+    same: bool = False   # "accepted": the same goal as the running kick's, which goes on unchanged
 
 
 @dataclass
@@ -86,15 +90,18 @@ class Snapshot:
     sensors: Sensors
     running: Optional[KickPlan]        # the kick a new goal would re-aim, or None
     held_time: float = 0.0             # the controller's held time then (a hold moves the plans later)
+    running_goal: Optional[KickGoal] = None   # the goal the running kick kicks, and its id
+    running_id: Optional[str] = None
 
 
 @dataclass
 class Prepared:
     goal_id: str
     goal: KickGoal
-    plan: KickPlan
+    plan: Optional[KickPlan]           # None: the same goal as the running kick's, which goes on for it
     replaces: Optional[KickPlan]       # the running plan it re-aims, or None (a kick from standing)
     held_time: float = 0.0
+    same_as: Optional[str] = None      # the running goal's id when plan is None
 
 
 @dataclass
@@ -127,6 +134,7 @@ class KickSession:
         self.dropped = Counter()                # (source, kind) -> readings dropped since the start
         self.kick_dropped = Counter()           # the same, during the running kick
         self.goal_id: Optional[str] = None      # the goal the running kick belongs to
+        self.goal: Optional[KickGoal] = None    # and that goal (as planned)
         self.foot = ""
         self.canceling = False
         self.ending_reason: Optional[str] = None   # why the running kick is being brought to an end
@@ -243,14 +251,20 @@ class KickSession:
             raise GoalRejected("the last kick is being canceled; send the goal again once it has ended")
         return Snapshot(t=t, sensors=self.sensors(t),
                         running=self.controller.plan if self.controller.active else None,
-                        held_time=self.controller.held_time)
+                        held_time=self.controller.held_time,
+                        running_goal=self.goal if self.controller.active else None,
+                        running_id=self.goal_id if self.controller.active else None)
 
     def prepare(self, goal_id: str, goal: KickGoal, snap: Snapshot, lead: float = 0.0) -> Prepared:
         """Plan the goal from the snapshot (raises GoalRejected / GoalUnreachable). Changes nothing, so
         it may run beside the control loop; a re-aimed kick then takes over `lead` s after the
         snapshot, and the control loop runs the old plan until then. The kick direction is wrapped to
-        -pi..pi first (345 deg is -15 deg)."""
+        -pi..pi first (345 deg is -15 deg). The same goal as the running kick's (within SAME_BALL,
+        SAME_YAW, SAME_SPEED) is not re-planned: the kick goes on for it."""
         goal = replace(goal, kick_yaw=wrap_angle(goal.kick_yaw)) if math.isfinite(goal.kick_yaw) else goal
+        if snap.running is not None and snap.running_goal is not None and same_goal(goal, snap.running_goal):
+            return Prepared(goal_id=goal_id, goal=goal, plan=None, replaces=snap.running,
+                            held_time=snap.held_time, same_as=snap.running_id)
         if snap.running is not None:
             plan = self.controller.engine.replan(goal, snap.running, snap.t + lead)
         else:
@@ -265,6 +279,8 @@ class KickSession:
         if gid in self.cancel_requested:
             self.cancel_requested.discard(gid)
             return [GoalEvent(gid, "canceled", ABORTED, "canceled before the kick started; nothing moved")]
+        if prepared.plan is None:
+            return self._adopt(prepared)
         try:
             if prepared.replaces is not None:
                 held = self.controller.held_time - prepared.held_time
@@ -290,7 +306,24 @@ class KickSession:
         events = [GoalEvent(gid, "accepted", reason="kicking with the %s foot" % prepared.plan.kicking_foot)]
         if self.goal_id is not None and self.goal_id != gid:
             events.append(GoalEvent(self.goal_id, "aborted", ABORTED, "replaced by a newer goal"))
-        self.goal_id, self.foot = gid, prepared.plan.kicking_foot
+        self.goal_id, self.goal, self.foot = gid, prepared.goal, prepared.plan.kicking_foot
+        return events
+
+    def _adopt(self, prepared: Prepared) -> List[GoalEvent]:
+        """The same goal again: the running kick goes on, now for the newer goal id."""
+        gid = prepared.goal_id
+        if not self.controller.active or self.goal_id != prepared.same_as:
+            return [GoalEvent(gid, "rejected", REJECTED, "the kick changed while this goal was planned; send it "
+                                                         "again")]
+        if self.canceling:
+            return [GoalEvent(gid, "rejected", REJECTED, "the kick is being brought to an end; send the goal "
+                                                         "again once it has ended")]
+        events = [GoalEvent(gid, "accepted", reason="the same goal as the running kick: it goes on, with the %s "
+                                                    "foot" % self.foot, same=True)]
+        if self.goal_id != gid:
+            events.append(GoalEvent(self.goal_id, "aborted", ABORTED,
+                                    "replaced by a newer goal (the same one: the kick goes on for it)"))
+        self.goal_id = gid
         return events
 
     def submit(self, goal_id: str, goal: KickGoal, t: float) -> List[GoalEvent]:
@@ -385,7 +418,7 @@ class KickSession:
             reason += " (sensor readings dropped during the kick: %s)" % ", ".join(
                 "%s %s %d" % (source, kind, n) for (source, kind), n in sorted(self.kick_dropped.items()))
         event = GoalEvent(self.goal_id or "", status, code, reason)
-        self.goal_id, self.canceling, self.ending_reason, self.holding = None, False, None, False
+        self.goal_id, self.goal, self.canceling, self.ending_reason, self.holding = None, None, False, None, False
         self.kick_dropped.clear()
         if self.pending_params is not None:
             self.controller.engine.params, self.pending_params = self.pending_params, None
@@ -394,6 +427,11 @@ class KickSession:
     def feedback(self, t: float):
         """(phase, percent done, kicking foot, time to contact) of the running kick."""
         return self.controller.feedback(t)
+
+
+def same_goal(a: KickGoal, b: KickGoal) -> bool:
+    return (math.hypot(a.ball_x - b.ball_x, a.ball_y - b.ball_y) <= SAME_BALL
+            and abs(wrap_angle(a.kick_yaw - b.kick_yaw)) <= SAME_YAW and abs(a.kick_speed - b.kick_speed) <= SAME_SPEED)
 
 
 def _names(names, most=4):

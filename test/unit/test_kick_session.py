@@ -496,3 +496,37 @@ def test_a_goal_planned_beside_the_loop_takes_over_smoothly_after_a_hold(kinemat
     jumps = np.linalg.norm(np.diff(feet, axis=0), axis=1)
     # at most the kick's own foot speed per step (1 m/s here): no jump where the new plan took over
     assert jumps.max() < 2.5 * GOAL.kick_speed * DT, jumps.max()
+
+
+def test_the_same_goal_re_sent_at_20_hz_does_not_hold_the_kick_back(kinematics):
+    """A behaviour re-sending its decision every 50 ms from the first send on: the kick goes on unchanged
+    for each re-send (no re-plan, which from the trunk shift would start the phase over every time), the
+    previous goal ends ABORTED "replaced", and the last one sent before the kick's end succeeds."""
+    s = fed(kinematics)
+    s.submit("g0", GOAL, 0.0)
+    plan = s.controller.plan
+    t, n, events, finished = 0.0, 0, [], []
+    while not finished and t < 10.0:
+        t += DT
+        feed(s, t)
+        if round(t / DT) % 25 == 0:
+            n += 1
+            events += s.submit("g%d" % n, GOAL, t)
+        finished = s.step(t).events
+    assert finished and t < plan.end_time + 0.01       # on time: the re-sends never held it back
+    assert s.controller.plan is None and n > 50
+    accepted = [e for e in events if e.status == "accepted"]
+    assert len(accepted) == n and all(e.same for e in accepted)
+    aborted = [e for e in events if e.status == "aborted"]
+    assert [e.goal_id for e in aborted] == ["g%d" % i for i in range(n)]
+    assert all("replaced" in e.reason for e in aborted)
+    assert [(e.goal_id, e.status) for e in finished] == [("g%d" % n, "succeeded")]
+
+
+def test_a_goal_a_little_different_is_re_planned(kinematics):
+    s = fed(kinematics)
+    s.submit("a", GOAL, 0.0)
+    plan = s.controller.plan
+    events = s.submit("b", replace(GOAL, ball_x=GOAL.ball_x + 0.01), 0.1)
+    assert events[0].status == "accepted" and not events[0].same
+    assert s.controller.next_plan is not None or s.controller.plan is not plan
