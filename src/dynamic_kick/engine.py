@@ -20,7 +20,7 @@ from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachabl
                         KickSample, dedupe)
 from .reach import LegReach
 from .robot_config import RobotConfig, other_side
-from .search import SEARCHES, FootSearch, Start
+from .search import SEARCHES, FootSearch, Start, search_feet
 from .spline import PoseSpline
 
 __all__ = ["KickEngine", "KickParams", "KickGoal", "KickPlan", "KickSample", "GoalRejected",
@@ -120,21 +120,23 @@ class KickEngine:
         preferred = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, self.params.corridor_width)
         if foot is not None and foot not in ("left", "right"):
             raise ValueError("foot must be 'left' or 'right', not %r" % (foot,))
-        reasons = []
+        searches = []
         for kicking in (preferred, other_side(preferred)) if foot is None else (foot,):
             support = other_side(kicking)
             support_in_base = left_in_base if support == "left" else right_in_base
             flying_in_base = right_in_base if support == "left" else left_in_base
             to_support = inverse(support_in_base)
             start = Start(footprint=to_support @ footprint_in_base, t0=t0,
-                           trunk=[(t0, matrix_pose(to_support))],
-                           foot=[(t0, matrix_pose(to_support @ flying_in_base))],
-                           first_phase=0, com_bias=com_bias, bias_now=None)
-            ok, result = self._first_feasible(goal, kicking, start)
-            if ok:
-                return result
-            reasons.append("%s foot: %s" % (kicking, result))
-        raise GoalUnreachable("; ".join(reasons))
+                          trunk=[(t0, matrix_pose(to_support))],
+                          foot=[(t0, matrix_pose(to_support @ flying_in_base))],
+                          first_phase=0, com_bias=com_bias, bias_now=None)
+            searches.append(FootSearch(self, goal, kicking, start, self.search))
+        # the preferred foot first; the feet take turns, so that one that cannot kick does not spend
+        # the time the other needs
+        plan = search_feet(searches, SEARCHES[self.search]["turn"])
+        if plan is not None:
+            return plan
+        raise GoalUnreachable("; ".join("%s foot: %s" % (f.kicking, f.reason()) for f in searches))
 
     def replan(self, goal: KickGoal, plan: KickPlan, t: float) -> KickPlan:
         """Re-aim a running kick at a new goal from its state at time t (same support foot)."""

@@ -31,11 +31,11 @@ from .kick_plan import KickSample
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
     "default": dict(windups=dict(count=9, longest=3.0), offsets=3, tilts=3, heights=3, reach_prune=True,
-                    kick_checks=40, full_checks=6),
+                    kick_checks=48, full_checks=6, turn=12),
     "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, reach_prune=False,
-                       kick_checks=None, full_checks=None),
+                       kick_checks=None, full_checks=None, turn=None),
 }
-REACH_TOLERANCE = 0.005   # m beyond the leg's span that the reach bound still lets through
+REACH_TOLERANCE = 0.02    # m beyond the leg's span that the reach bound lets through (the trunk model errs by mm)
 PROBE_AFTER = 3   # kicks tried in the plain order before the others are probed (search.probe)
 EXPLORE = 16      # kicks spread over the candidates before the search stays near the closest miss
 PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks for the ball
@@ -124,15 +124,27 @@ class FootSearch:
     # ---------------------------------------------------------------- the search
     def run(self):
         """(plan, "") for the first candidate that passes, or (None, the closest miss's reason)."""
+        steps = self.steps()
+        while True:
+            try:
+                next(steps)
+            except StopIteration as done:
+                plan = done.value
+                return (plan, "") if plan is not None else (None, self.reason())
+
+    def steps(self):
+        """The search as a generator: yields after each kick tried (its poses, paths and whole plans),
+        returns the plan or None (then reason() says why)."""
         p, s = self.params, self.start
         for base in self.ranked_kicks():
             if self.mode["kick_checks"] is not None and self.kick_checks >= self.mode["kick_checks"]:
-                break
+                return None
             self.kick_checks += 1
             geometry = KickGeometry.of(self.goal, base, s.footprint, self.robot, p)
             verdict = self.kick_poses(base, geometry)
             if not verdict.ok:
                 self.miss(base, verdict, 1)
+                yield
                 continue
             for c in paths(base, p, self.mode["heights"]):
                 verdict, c = self.path(c, geometry)
@@ -141,12 +153,14 @@ class FootSearch:
                     continue
                 plan, verdict = self.whole(c)
                 if plan is not None:
-                    return plan, ""
+                    return plan
                 if self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]:
-                    return None, self.reason()
+                    return None
                 if verdict.phase in ("trunk_to_support", "kick"):
                     break       # the same for every path of this windup and contact point
-        return None, self.reason()
+            yield
+        return None
+
 
     def ranked_kicks(self):
         """The kicks (face, windup, contact point, tilt; path and rise still open) in the order to try.
@@ -187,7 +201,7 @@ class FootSearch:
             untried[i] = False
             yield kept[i][0]
             if not untried.any():
-                return
+                break
             if n + 1 == PROBE_AFTER:
                 # the easy kicks did not pass: the kick-ready pose of every other one through the robot
                 # model, the trunk where the trunk model puts it; those it passes are tried first
@@ -200,9 +214,13 @@ class FootSearch:
         # nearly overcome: the legs a few mm too close, a joint a little short of room) and on the grid
         tried = {self._kick_key(c) for (c, _), t in zip(kept, untried) if not t}
         steps = self.grid_steps([c for c, _ in kept])
+        bounds = {face: {axis: (min(getattr(c, axis) for c, _ in kept if c.face == face),
+                                max(getattr(c, axis) for c, _ in kept if c.face == face))
+                         for axis in ("windup", "along", "tilt")}
+                  for face in {c.face for c, _ in kept}}
         between = True
         while True:
-            c = self.refinement(tried, steps, [c for c, _ in kept]) if between else None
+            c = self.refinement(tried, steps, bounds) if between else None
             between = not between
             if c is not None:
                 tried.add(self._kick_key(c))
@@ -226,15 +244,13 @@ class FootSearch:
         return {"windup": step([c.windup for c in kicks]), "along": step([c.along for c in kicks]),
                 "tilt": step([c.tilt for c in kicks])}
 
-    def refinement(self, tried, steps, grid):
-        """The next untried kick between the grid's points next to the closest miss (a half, then a
-        quarter of a step along each axis), or None."""
-        if self.near is None:
+    def refinement(self, tried, steps, bounds):
+        """The next untried kick between the grid's points next to the kick that nearly passed (a half,
+        then a quarter of a step along each axis, within the grid's bounds for its face), or None."""
+        if self.near is None or self.near[1].face not in bounds:
             return None
         b = self.near[1]
-        same_face = [c for c in grid if c.face == b.face] or grid
-        bounds = {axis: (min(getattr(c, axis) for c in same_face), max(getattr(c, axis) for c in same_face))
-                  for axis in ("windup", "along", "tilt")}
+        bounds = bounds[b.face]
         for fraction in (0.5, 0.25):
             for axis in ("along", "tilt", "windup"):
                 for sign in (1.0, -1.0):
@@ -439,3 +455,21 @@ class FootSearch:
                     return plan, verdict
             break
         return None, verdict
+
+
+def search_feet(searches, turn=None):
+    """The first plan of several FootSearches (the preferred foot's first), or None. turn: kicks each
+    foot tries before the next one has its turn (so that a foot that cannot kick does not spend the
+    time the other needs); None: each foot to its end."""
+    running = [(f, f.steps()) for f in searches]
+    while running:
+        for f, steps in list(running):
+            for _ in range(turn or 10 ** 9):
+                try:
+                    next(steps)
+                except StopIteration as done:
+                    if done.value is not None:
+                        return done.value
+                    running.remove((f, steps))
+                    break
+    return None
