@@ -14,7 +14,8 @@ from .candidates import MIN_RUN_UP, windup_distances
 from .feasibility import Feasibility
 from .foot_selection import select_kicking_foot
 from .geometry import distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, wrap_angle
-from .keyframes import KickGeometry, KickKeyframes, ball_reach, balanced_trunk, rest_time
+from .ball import ball_reach
+from .keyframes import KickGeometry, KickKeyframes, balanced_trunk, rest_time
 from .kick_params import KickParams
 from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachable, KickGoal, KickPlan,
                         KickSample, dedupe)

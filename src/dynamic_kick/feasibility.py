@@ -15,7 +15,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from .geometry import pose_matrices, pose_matrix
-from .keyframes import foot_ball_gap
+from .ball import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
 
 # the phases in which the legs come closest to each other, to the ends of their reach and to the ball

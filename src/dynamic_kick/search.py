@@ -1,18 +1,21 @@
 """The search for one foot's kick: candidates (candidates.py) screened cheapest first, so that few of
-them cost a whole trajectory.
+them cost a whole trajectory, tried in the order kick_order.py gives.
 
   1. reach: the kick's poses (kick-ready, through the contact, the follow-through) against the leg's
-     span hip-to-ankle (reach.py), no inverse kinematics;
-  2. kick poses: the same poses with the trunk balanced for the kick-ready pose (as the plan holds it
-     through the kick) in one call to the robot model: IK, joint limits, the legs' self-collision,
-     room at the limits; the joints' speed through the contact against the servos;
-  3. path: the lifted foot's way to the kick-ready point (straight segments between rest keyframes
-     from a standing start) against the ball;
+     span hip-to-ankle (reach.py), no inverse kinematics (default search only);
+  2. the kick's poses with the trunk balanced for the kick-ready pose (as the plan holds it through
+     the kick) in one call to the robot model: IK, joint limits, the legs' self-collision, room at the
+     limits; then the servos' speed along the straight stretch through the contact (exact: the plan
+     runs it at constant speed with the trunk held);
+  3. the path: the lifted foot's way there against the ball, the raise, the windup and the way back
+     through the robot model (exact for a phase of one straight segment; waypoint legs timed by their
+     distances, which the servos rarely stretch);
   4. the whole plan: keyframes.py's splines, every sample through feasibility.py, phases slowed where
-     the servos lag; the configured reachability check has the last word.
-Stages 2 and 3 only check poses the plan passes through: they reject nothing the whole check would
-pass. Stage 1 and the limit on whole-plan checks are the default search's; the exhaustive search
-(`search="exhaustive"`) drops both and tries denser windups, contact points and heights.
+     the servos lag, another way back where the legs meet on it; the configured reachability check
+     has the last word.
+The default search has budgets (kicks and whole plans per foot, the feet taking turns); the exhaustive
+search (`search="exhaustive"`) has none, no reach bound, and denser windups, contact points, tilts and
+heights: what it plans and the default does not is what the default misses (scripts/reach_benchmark).
 
 One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
 the engine holds only the robot model and the parameters."""
@@ -22,10 +25,11 @@ from typing import Optional
 import numpy as np
 
 from .candidates import Candidate, back_paths, paths, windup_waypoints
-from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
-from .keyframes import KickGeometry, foot_distance, raised_pose, rest_time
+from .ball import raised_pose
+from .keyframes import KickGeometry, foot_distance, rest_time
+from .kick_order import KickOrder
 from .kick_plan import KickSample
 
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
@@ -35,12 +39,8 @@ SEARCHES = {
     "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, reach_prune=False,
                        kick_checks=None, full_checks=None, turn=None),
 }
-REACH_TOLERANCE = 0.02    # m beyond the leg's span that the reach bound lets through (the trunk model errs by mm)
-PROBE_AFTER = 3   # kicks tried in the plain order before the others are probed (search.probe)
-EXPLORE = 16      # kicks spread over the candidates before the search stays near the closest miss
 PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks for the ball
 PATH_SAMPLES = 8                        # poses per segment the path stage checks with the robot model
-COMFORTABLE_STRETCH = 0.9  # of the leg's span: kicks that stretch it less are tried in the configured order
 
 
 @dataclass
@@ -72,7 +72,7 @@ def quintic_profile(u):
     return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
 
 
-class FootSearch:
+class FootSearch(KickOrder):
     def __init__(self, engine, goal, kicking, start: Start, search="default"):
         self.engine, self.goal, self.kicking, self.start = engine, goal, kicking, start
         self.robot, self.params = engine.robot, engine.params
@@ -161,169 +161,6 @@ class FootSearch:
             yield
         return None
 
-
-    def ranked_kicks(self):
-        """The kicks (face, windup, contact point, tilt; path and rise still open) in the order to try.
-        Exhaustive: every one, in the configured order. Default: those beyond the leg's span (the trunk
-        where balancing will put it) are left out; the first is the configured order's first that
-        stretches the leg comfortably; every next one is the candidate farthest from all tried so far
-        (in face, windup, contact point and tilt), less stretched ones preferred: what stops a kick
-        (the legs meeting at the kick-ready point, the servos at the contact) changes little between
-        neighbours, so the search spreads out instead of trying one neighbourhood through; after
-        EXPLORE kicks it tries those nearest the closest miss so far."""
-        p, reach = self.params, self.engine.reach
-        kicks = candidate_kicks(self.goal, self.kicking, self.robot, p, self.engine.windup_candidates(),
-                                self.mode["offsets"], self.mode["tilts"])
-        if not self.mode["reach_prune"] or reach is None:
-            yield from kicks
-            return
-        spans = self.kick_spans(kicks)                   # (candidates, 4 poses)
-        worst = np.argmax(spans, axis=1)
-        names = ("ready", "contact in", "contact out", "end")
-        kept = []
-        for c, span, k in zip(kicks, spans, worst):
-            if span[k] > reach.span_max + REACH_TOLERANCE:
-                self.miss(c, Verdict(False, "the %s leg would have to reach %.3f m from hip to ankle at the %s "
-                                     "pose, it spans %.3f m" % (self.kicking, span[k], names[k], reach.span_max),
-                                     "reach", reach.span_max / span[k]))
-            else:
-                kept.append((c, span[k] / reach.span_max))
-        if not kept:
-            return
-        features = self.features([c for c, _ in kept])
-        excess = np.array([max(0.0, r - COMFORTABLE_STRETCH) / (1.0 - COMFORTABLE_STRETCH) for _, r in kept])
-        untried = np.ones(len(kept), bool)
-        nearest = np.full(len(kept), np.inf)
-        penalty = excess
-        index = {self._kick_key(c): k for k, (c, _) in enumerate(kept)}
-        i = int(np.argmax(excess == excess.min()))     # the configured order's first, least stretched
-        for n in range(len(kept)):
-            untried[i] = False
-            yield kept[i][0]
-            if not untried.any():
-                break
-            if n + 1 == PROBE_AFTER:
-                # the easy kicks did not pass: the kick-ready pose of every other one through the robot
-                # model, the trunk where the trunk model puts it; those it passes are tried first
-                penalty = excess + 2.0 * ~self.probe([c for c, _ in kept], untried)
-            nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
-            if n + 1 >= EXPLORE:
-                break
-            i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
-        # then near the closest miss so far, by turns between the grid's points (what stops it there is
-        # nearly overcome: the legs a few mm too close, a joint a little short of room) and on the grid
-        tried = {self._kick_key(c) for (c, _), t in zip(kept, untried) if not t}
-        steps = self.grid_steps([c for c, _ in kept])
-        bounds = {face: {axis: (min(getattr(c, axis) for c, _ in kept if c.face == face),
-                                max(getattr(c, axis) for c, _ in kept if c.face == face))
-                         for axis in ("windup", "along", "tilt")}
-                  for face in {c.face for c, _ in kept}}
-        between = True
-        while True:
-            c = self.refinement(tried, steps, bounds) if between else None
-            between = not between
-            if c is not None:
-                tried.add(self._kick_key(c))
-                if self.kick_spans([c])[0].max() <= reach.span_max + REACH_TOLERANCE:
-                    yield c
-                continue
-            if not untried.any():
-                return
-            best = index.get(self._kick_key(self.best[1])) if self.best is not None else None
-            score = (-np.linalg.norm(features - features[best], axis=1) if best is not None else nearest) - 0.5 * penalty
-            i = int(np.argmax(np.where(untried, score, -np.inf)))
-            untried[i] = False
-            tried.add(self._kick_key(kept[i][0]))
-            yield kept[i][0]
-
-    def grid_steps(self, kicks):
-        """The grid's spacing in windup, contact point and tilt."""
-        def step(values):
-            v = np.unique(np.round(values, 9))
-            return float(np.min(np.diff(v))) if len(v) > 1 else 0.0
-        return {"windup": step([c.windup for c in kicks]), "along": step([c.along for c in kicks]),
-                "tilt": step([c.tilt for c in kicks])}
-
-    def refinement(self, tried, steps, bounds):
-        """The next untried kick between the grid's points next to the kick that nearly passed (a half,
-        then a quarter of a step along each axis, within the grid's bounds for its face), or None."""
-        if self.near is None or self.near[1].face not in bounds:
-            return None
-        b = self.near[1]
-        bounds = bounds[b.face]
-        for fraction in (0.5, 0.25):
-            for axis in ("along", "tilt", "windup"):
-                for sign in (1.0, -1.0):
-                    value = getattr(b, axis) + sign * fraction * steps[axis]
-                    lo, hi = bounds[axis]
-                    if steps[axis] <= 0 or not lo - 1e-9 <= value <= hi + 1e-9:
-                        continue
-                    c = replace(b, via="direct", rise=self.params.foot_rise, back="", **{axis: float(value)})
-                    if self._kick_key(c) not in tried:
-                        return c
-        return None
-
-    def probe(self, kicks, which):
-        """Whether each kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
-        with the trunk the trunk model expects (no balancing: a few mm off, so only for the order)."""
-        p = self.params
-        base, gain, raised = self.trunk_model()
-        out = np.ones(len(kicks), bool)
-        geometry = {}
-        for k in np.flatnonzero(which):
-            c = kicks[k]
-            key = (c.face, c.along, c.tilt)
-            if key not in geometry:
-                geometry[key] = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
-            ready = geometry[key].kick_poses(c.windup, p)["ready"]
-            trunk = np.array(base, float)
-            trunk[:2] += gain @ (ready[:2] - raised[:2])
-            out[k] = self.check.servos.validate(
-                [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
-                            flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
-        return out
-
-    @staticmethod
-    def _kick_key(c):
-        return (c.face, c.windup, c.along, c.tilt)
-
-    def features(self, kicks):
-        """Each kick's place in the candidate space, every axis scaled to about 0..1."""
-        p = self.params
-        w = np.array([c.windup for c in kicks])
-        half = max(self.robot.sole_length, self.robot.sole_width) / 2
-        return np.column_stack([
-            np.array([c.face != kicks[0].face for c in kicks], float),
-            (w - w.min()) / max(w.max() - w.min(), 1e-9),
-            0.5 * np.array([c.along for c in kicks]) / half,
-            0.5 * np.array([c.tilt for c in kicks]) / max(p.max_foot_tilt, 1e-9)])
-
-    def kick_spans(self, kicks):
-        """Hip-to-ankle distances (candidates, 4) of the kick's poses (KickGeometry.kick_poses: ready,
-        contact in, contact out, end) with the trunk where the trunk model puts it for the kick-ready
-        pose; all candidates at once (numpy)."""
-        p, reach = self.params, self.engine.reach
-        contact = {}                              # (face, along, tilt) -> the four poses at windup 0
-        rows, windups = [], np.array([c.windup for c in kicks])
-        for c in kicks:
-            key = (c.face, c.along, c.tilt)
-            if key not in contact:
-                g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
-                four = g.kick_poses(0.0, p)
-                contact[key] = (np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]]),
-                                g.direction)
-            rows.append(contact[key][0])
-        poses = np.array(rows)                                          # (n, 4, 6)
-        # the kick-ready pose lies `windup` behind the ball: Eq. (2)
-        direction = next(iter(contact.values()))[1]
-        poses[:, 0, :2] -= windups[:, None] * direction[None, :]
-        feet = pose_matrices(poses.reshape(-1, 6)).reshape(len(kicks), 4, 4, 4)
-        ankles = np.einsum("nkij,j->nki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3]
-        base, gain, raised = self.trunk_model()
-        trunk = pose_matrix(base)
-        hips = (trunk[:3, :3] @ reach.hip[self.kicking] + trunk[:3, 3])[None, :].repeat(len(kicks), 0)
-        hips[:, :2] += (poses[:, 0, :2] - raised[None, :2]) @ gain.T
-        return np.linalg.norm(ankles - hips[:, None, :], axis=2)
 
     def trunk_model(self):
         """(trunk pose at the raised foot, gain, raised foot pose): balancing puts the trunk at

@@ -11,7 +11,7 @@ from dynamic_kick.engine import (PHASES, GoalRejected, GoalUnreachable, KickEngi
 from dynamic_kick.foot_selection import (contact_point_in_foot, eq1_foot, foot_yaw,
                                          select_kicking_foot)
 from dynamic_kick.geometry import pose_matrix
-from dynamic_kick.keyframes import foot_ball_gap
+from dynamic_kick.ball import foot_ball_gap
 from dynamic_kick.robot_config import load_robot_yaml
 from dynamic_kick.spline import Keyframe, QuinticSpline
 

@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 
 from dynamic_kick.candidates import Candidate
-from dynamic_kick.keyframes import (FOOT_TARGETS, PHASE_TABLE, KickGeometry, KickKeyframes, ball_reach,
-                                    rest_time)
+from dynamic_kick.ball import ball_reach
+from dynamic_kick.keyframes import FOOT_TARGETS, PHASE_TABLE, KickGeometry, KickKeyframes, rest_time
 from dynamic_kick.kick_params import KickParams
 from dynamic_kick.kick_plan import PHASES, KickGoal
 from dynamic_kick.robot_config import load_robot_yaml
