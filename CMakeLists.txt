@@ -92,7 +92,23 @@ install(TARGETS dynamic_kick_ik ik_node
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(TARGETS _leg_ik LIBRARY DESTINATION ${CATKIN_PACKAGE_PYTHON_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch urdf cfg DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+# the files, not the links: in the workspace the package folder is links to the repository (Makefile),
+# and install(DIRECTORY) copies a link as a link (catkin_lint cannot follow REALPATH: hence the pragma)
+foreach(dir launch urdf cfg)
+  get_filename_component(real_dir ${PROJECT_SOURCE_DIR}/${dir} REALPATH)
+  #catkin_lint: ignore_once external_directory
+  install(DIRECTORY ${real_dir}/ DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/${dir})
+endforeach()
+# catkin_package() installs package.xml as it finds it, a link into the repository: the file instead
+# (DESTDIR honoured as file(INSTALL) does)
+get_filename_component(PACKAGE_XML_FILE ${PROJECT_SOURCE_DIR}/package.xml REALPATH)
+#catkin_lint: ignore_once env_var
+install(CODE "
+  set(xml \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}/package.xml\")
+  if(IS_SYMLINK \"\${xml}\")
+    file(REMOVE \"\${xml}\")
+    file(COPY \"${PACKAGE_XML_FILE}\" DESTINATION \"\$ENV{DESTDIR}\${CMAKE_INSTALL_PREFIX}/${CATKIN_PACKAGE_SHARE_DESTINATION}\")
+  endif()")
 
 # ---- Tests (Python unit tests run through pytest by tools/run_tests) ----
 if(CATKIN_ENABLE_TESTING)
