@@ -22,7 +22,7 @@ def other_joint(sim):
 def standing():
     """30 s of sim time standing in the default pose; sensor samples after 1 s of settling."""
     sim = KidSim(robot=ROBOT, imu_noise=True, seed=1)
-    samples = {"tilt": [], "sum": [], "cop_l": [], "cop_r": [], "acc": [], "gyro": []}
+    samples = {"tilt": [], "sum": [], "cop_l": [], "cop_r": [], "acc": [], "gyro": [], "loads": [], "joints": []}
     n = int(round(30.0 / sim.time_step))
     for k in range(n):
         sim.step()
@@ -33,6 +33,9 @@ def standing():
         samples["sum"].append(sum(left) + sum(right))
         samples["cop_l"].append(sim.cop("left"))
         samples["cop_r"].append(sim.cop("right"))
+        samples["loads"].append((sum(left), sum(right)))
+        names, pos, _vel, _eff = sim.joint_states()
+        samples["joints"].append(dict(zip(names, pos)))
         _, gyro, acc = sim.imu()
         samples["acc"].append(acc)
         samples["gyro"].append(gyro)
@@ -49,11 +52,33 @@ def test_stands_30s(standing):
 
 
 def test_cop_inside_soles(standing):
-    _, s = standing
-    for side in ("cop_l", "cop_r"):
-        for c in s[side]:
-            assert c is not None
+    """The centres of pressure the foot sensors give, against the physics: standing still, the two feet's
+    CoPs weighted by their loads fall on the centre of mass's ground projection (static equilibrium;
+    the CoM from the URDF's masses at the measured joints). A sensor order, cleat layout or load split
+    that is wrong moves the measured CoP off it (the CoP is clamped to the cleats' rectangle, so lying
+    inside the sole alone could not fail)."""
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.robot_config import DEFAULT_URDF
+    with open(DEFAULT_URDF) as f:
+        kin = Kinematics(ROBOT, f.read())
+    errors = []
+    for cop_l, cop_r, (load_l, load_r), joints in zip(s_of(standing, "cop_l"), s_of(standing, "cop_r"),
+                                                        s_of(standing, "loads"), s_of(standing, "joints")):
+        assert cop_l is not None and cop_r is not None
+        for c in (cop_l, cop_r):
             assert abs(c[0]) <= ROBOT.sole_length / 2 and abs(c[1]) <= ROBOT.sole_width / 2
+        left, right = kin.soles_in_base(joints)
+        right_in_left = np.linalg.inv(left) @ right
+        r = (right_in_left @ np.array([cop_r[0], cop_r[1], 0.0, 1.0]))[:2]
+        net = (load_l * np.array(cop_l) + load_r * r) / (load_l + load_r)
+        errors.append(np.linalg.norm(net - kin.com_in_support("left", joints)[:2]))
+    assert np.median(errors) < 0.002, "the measured CoP is %.1f mm from the CoM's projection" % (
+        1e3 * np.median(errors))
+    assert max(errors) < 0.005
+
+
+def s_of(standing, key):
+    return standing[1][key]
 
 
 def test_imu_reads_gravity(standing):
