@@ -111,9 +111,13 @@ class FootSearch(KickOrder):
         closeness = (stage,) + verdict.closeness
         if self.best is None or closeness > self.best[0]:
             self.best = (closeness, candidate, verdict)
-        if stage == 1 and verdict.kind in ("collision", "limits", "contact_speed") and (
-                self.near is None or verdict.badness < self.near[0]):
-            self.near = (verdict.badness, candidate)
+        if stage == 1 and verdict.kind in ("collision", "limits", "contact_speed"):
+            # how far short, in the units of each check: the legs' distance, the joints' room, the speed
+            p = self.params
+            scale = {"collision": max(p.min_leg_distance, 0.005), "limits": max(p.joint_limit_margin, 0.01),
+                     "contact_speed": 0.1}[verdict.kind]
+            if self.near is None or verdict.badness / scale < self.near[0]:
+                self.near = (verdict.badness / scale, candidate)
 
     def reason(self):
         if self.best is None:
