@@ -19,7 +19,8 @@ from .keyframes import KickGeometry
 from .kick_plan import KickSample
 
 REACH_TOLERANCE = 0.02    # m beyond the leg's span that the reach bound lets through (the trunk model errs by mm)
-PROBE_AFTER = 3   # kicks tried in the plain order before the others are probed (search.probe)
+PROBE_AFTER = 3   # kicks tried before the next ones are probed first (KickOrder.probe)
+PROBES_PER_KICK = 6   # probes at most before each kick while spreading out
 EXPLORE = 16      # kicks spread over the candidates before the search stays near the closest miss
 COMFORTABLE_STRETCH = 0.9  # of the leg's span: kicks that stretch it less are tried in the configured order
 
@@ -62,7 +63,8 @@ class KickOrder:
         excess = np.array([max(0.0, r - COMFORTABLE_STRETCH) / (1.0 - COMFORTABLE_STRETCH) for _, r in kept])
         untried = np.ones(len(kept), bool)
         nearest = np.full(len(kept), np.inf)
-        penalty = excess
+        penalty = excess.copy()
+        probed = np.zeros(len(kept), bool)
         index = {kick_key(c): k for k, (c, _) in enumerate(kept)}
         i = int(np.argmax(excess == excess.min()))     # the configured order's first, least stretched
         for n in range(len(kept)):
@@ -70,13 +72,18 @@ class KickOrder:
             yield kept[i][0]
             if not untried.any():
                 break
-            if n + 1 == PROBE_AFTER:
-                # the easy kicks did not pass: the kick-ready pose of every other one through the robot
-                # model, the trunk where the trunk model puts it; those it passes are tried first
-                penalty = excess + 2.0 * ~self.probe([c for c, _ in kept], untried)
             nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
             if n + 1 >= EXPLORE:
                 break
+            for _ in range(PROBES_PER_KICK if n + 1 >= PROBE_AFTER else 0):
+                # the easy kicks did not pass: the next one's kick-ready pose through the robot model
+                # first (the trunk where the trunk model puts it); a kick it fails goes to the back
+                i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
+                if probed[i]:
+                    break
+                probed[i] = True
+                if not self.probe(kept[i][0]):
+                    penalty[i] += 2.0
             i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
         # then near the closest miss so far, by turns between the grid's points (what stops it there is
         # nearly overcome: the legs a few mm too close, a joint a little short of room) and on the grid
@@ -131,25 +138,17 @@ class KickOrder:
                         return c
         return None
 
-    def probe(self, kicks, which):
-        """Whether each kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
+    def probe(self, c: Candidate) -> bool:
+        """Whether the kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
         with the trunk the trunk model expects (no balancing: a few mm off, so only for the order)."""
         p = self.params
         base, gain, raised = self.trunk_model()
-        out = np.ones(len(kicks), bool)
-        geometry = {}
-        for k in np.flatnonzero(which):
-            c = kicks[k]
-            key = (c.face, c.along, c.tilt)
-            if key not in geometry:
-                geometry[key] = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
-            ready = geometry[key].kick_poses(c.windup, p)["ready"]
-            trunk = np.array(base, float)
-            trunk[:2] += gain @ (ready[:2] - raised[:2])
-            out[k] = self.check.servos.validate(
-                [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
-                            flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
-        return out
+        ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(c.windup, p)["ready"]
+        trunk = np.array(base, float)
+        trunk[:2] += gain @ (ready[:2] - raised[:2])
+        return self.check.servos.validate(
+            [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
+                        flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
 
     def features(self, kicks):
         """Each kick's place in the candidate space, every axis scaled to about 0..1."""
