@@ -303,3 +303,18 @@ def test_another_humanoid_plans_in_its_own_proportions(small, ahead, aside, deg,
     assert np.dot(v / np.linalg.norm(v), plan.direction) == pytest.approx(1.0, abs=1e-6)
     # its legs' span comes from its own kinematics, not the kid's 0.339 m
     assert e.reach.span_max < 0.3
+
+
+def test_replan_in_the_windup_with_the_robot_model(kinematics):
+    e, left, right, bias = in_process(kinematics)
+    plan = e.plan(KickGoal(0.2, -0.09, 0.0, 1.0), left, right, com_bias=bias)
+    t = plan.phase_times("windup")[0] + 0.05
+    goal = KickGoal(0.22, -0.06, math.radians(25), 1.2)
+    new = e.replan(goal, plan, t)
+    assert new.kicking_foot == plan.kicking_foot
+    assert np.allclose(new.sample(t).flying_foot, plan.sample(t).flying_foot, atol=1e-9)
+    assert np.allclose(new.foot.sample(t, 1), plan.foot.sample(t, 1), atol=1e-9)
+    check = kinematics.validate(new.samples(0.005), e.params.min_leg_distance)
+    assert check.ok, check.reason
+    v = new.foot.sample(new.t_contact, 1)[:2]
+    assert np.dot(v / np.linalg.norm(v), new.direction) == pytest.approx(1.0, abs=1e-6)
