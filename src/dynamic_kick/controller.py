@@ -56,10 +56,15 @@ class KickController:
                  stabilizer_params: StabilizerParams = None, reachability=None):
         self.robot = robot
         self.kinematics = kinematics
-        self.engine = KickEngine(robot, engine_params,
-                                 reachability=reachability or getattr(kinematics, "check", None),
-                                 com_model=getattr(kinematics, "com_for_poses", None),
-                                 servos=kinematics if hasattr(kinematics, "trajectory_angles") else None)
+        # with the in-process robot model the engine checks every plan it returns in full (IK, limits,
+        # the legs' self-collision at min_leg_distance, the same LegTrajectoryChecker as the IK node):
+        # a further reachability check then only when one is given (the IK node's service); without
+        # that model, the kinematics' check
+        servos = kinematics if hasattr(kinematics, "trajectory_angles") else None
+        if reachability is None and servos is None:
+            reachability = getattr(kinematics, "check", None)
+        self.engine = KickEngine(robot, engine_params, reachability=reachability,
+                                 com_model=getattr(kinematics, "com_for_poses", None), servos=servos)
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
         self.cleats = robot.cleat_positions()
         self.plan: Optional[KickPlan] = None
