@@ -6,8 +6,9 @@ A task is a plain dict, so it crosses process boundaries and lands in the JSON a
   kick: "dynamic" or "animation"; goal: (ball x, ball y, kick yaw rad, speed m/s);
   stabilizer: mode or None (the YAML's); friction; torso_offset: (kg, (x, y, z)) or None;
   push: (s after start, (fx, fy, fz) N, duration s) or None; ball_offset: (dx, dy) m;
-  verify_rejection: for a goal the dynamic kick rejects as unreachable, search harder (more windups,
-  both feet) and kick any plan found, to tell a right rejection from a miss;
+  verify_rejection: for a goal the dynamic kick rejects as unreachable, search exhaustively (every
+  candidate of a denser set, both feet: KickEngine(search="exhaustive")) and kick any plan found, to
+  tell a right rejection from a miss;
   params: engine and stabilizer parameters that differ from the robot YAML's (tuning);
   seed: the sensor noise's seed for this kick (None: the worker's stream goes on), so a rerun (in-process
   or over ROS) is the same run; realism: "ideal", "robot" or "randomized" (dynamic_kick.realism: a
@@ -25,7 +26,7 @@ import numpy as np
 
 from .animation import Animation, AnimationKick
 from .controller import KickController
-from .engine import KickEngine, KickGoal, KickParams
+from .engine import KickGoal, KickParams
 from .kinematics import Kinematics
 from .robot_config import DEFAULT_ANIMATION, DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
 from .sim import KidSim
@@ -38,16 +39,6 @@ def task(kick, goal, **kw):
              ball_offset=(0.0, 0.0), verify_rejection=False, params={}, seed=None, realism="ideal")
     t.update(kw)
     return t
-
-
-class ExhaustiveEngine(KickEngine):
-    """The engine with a denser search (nineteen windups from the shortest to 5 times the configured):
-    finds a plan wherever the normal search could have missed one."""
-
-    def windup_candidates(self):
-        p = self.params
-        shortest = p.contact_radius + p.contact_margin + self.min_run_up
-        return list(np.linspace(shortest, max(p.windup_distance * 5.0, shortest), 19))
 
 
 class Worker:
@@ -67,16 +58,16 @@ class Worker:
                                     torso_mass_offset=torso_offset, realism=realism)
         return self.sims[key]
 
-    def controller(self, t, engine_cls=KickEngine):
+    def controller(self, t, search="default"):
+        """The kick's controller for a task; search "exhaustive": every candidate of a denser set
+        (KickEngine's measuring search), to tell a right rejection from a miss."""
         defaults = dict(self.robot.kick_defaults)
         defaults.update(t.get("params") or {})
         stab = StabilizerParams.from_dict(defaults)
         if t["stabilizer"]:
             stab = replace(stab, stabilizer=t["stabilizer"])
         c = KickController(self.robot, self.kinematics, KickParams.from_dict(defaults), stab)
-        if engine_cls is not KickEngine:
-            c.engine = engine_cls(self.robot, c.engine.params, reachability=c.engine.reachability,
-                                  com_model=c.engine.com_model)
+        c.engine.search = search
         return c
 
     def run(self, t):
@@ -96,7 +87,7 @@ class Worker:
         d["task"] = t
         d["wrongly_rejected"] = None
         if o.status == "unreachable" and t["verify_rejection"]:
-            second = run_kick(sim, self.controller(t, ExhaustiveEngine), goal,
+            second = run_kick(sim, self.controller(t, search="exhaustive"), goal,
                               ball_offset=t["ball_offset"], push=push, seed=t.get("seed"))
             d["wrongly_rejected"] = bool(second.success)
         d["wall_time"] = time.perf_counter() - started
