@@ -43,10 +43,12 @@ def test_reconfigure_values_reach_the_parameter_classes():
     assert StabilizerParams.from_dict(values).max_com_offset == 0.05
 
 
-@pytest.mark.parametrize("path", sorted(glob.glob(os.path.join(PACKAGE_ROOT, "urdf", "*.yaml"))))
+ROBOT_YAMLS = sorted(p for p in glob.glob(os.path.join(PACKAGE_ROOT, "urdf", "*.yaml"))
+                     if not p.endswith("_kick_animation.yaml"))     # the animations are not robots
+
+
+@pytest.mark.parametrize("path", ROBOT_YAMLS)
 def test_the_robot_yamls_pass_the_nodes_start_up_check(path):
-    if path.endswith("_kick_animation.yaml"):
-        pytest.skip("an animation, not a robot")
     kick_node.check_kick_defaults(load_robot_yaml(path).kick_defaults)
 
 
