@@ -37,6 +37,11 @@ class KickParams:
     fall_tilt: float = 0.6               # torso tilt (rad) at which a running kick is given up as fallen
     joint_limit_margin: float = 0.05     # planned joints keep this far from their limits (rad): room
                                          # for the stabilizer's corrections
+    # lower_foot ends on the flying foot's load (touchdown.py), within these bounds
+    touchdown_load: float = 0.15         # of the robot's weight on the flying foot's cells: it is down
+    touchdown_depth: float = 0.015       # m the foot may go on down past the plan's end
+    touchdown_speed: float = 0.05        # m/s it goes on down at
+    touchdown_wait: float = 0.1          # s it waits at that depth for a load before the trunk goes back
     kickable_x: Tuple[float, float] = (-0.05, 0.40)
     kickable_y: float = 0.30
 
