@@ -68,6 +68,7 @@ kick:
   kick_speed_gain: 1.0
   max_kick_speed: 1.5
   max_foot_speed: 2.0
+  ball_deceleration: 0.3   # m/s^2 a rolling ball slows down on the field (the simulation's grass)
   kick_height: 0.058
   contact_radius: 0.07
   contact_margin: 0.04

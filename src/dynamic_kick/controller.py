@@ -143,8 +143,9 @@ class KickController:
             return None
         if self.starting:
             self.starting = False
-            if s.t > plan.start_time:
-                plan.shift(s.t - plan.start_time)
+            delay = plan.first_step_delay(s.t)
+            if delay > 0:
+                plan.shift(delay)
         sample = plan.sample(s.t)
         support = plan.support
         com = self.kinematics.com_in_support(support, s.joints)

@@ -6,6 +6,7 @@ turns one into a KickPlan (kick_plan.py), feasibility.py says whether it can be 
 no ROS: the action server node, the in-process benchmark and the tests all use it.
 """
 import math
+from dataclasses import replace
 from typing import Callable, Optional, Sequence, Tuple
 
 import numpy as np
@@ -15,6 +16,7 @@ from .feasibility import Feasibility
 from .foot_selection import select_kicking_foot
 from .geometry import distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, wrap_angle
 from .ball import ball_reach
+from .intercept import intercept, is_rolling, wanted_speed
 from .keyframes import KickGeometry, KickKeyframes, balanced_trunk, rest_time
 from .kick_params import KickParams
 from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachable, KickGoal, KickPlan,
@@ -74,22 +76,30 @@ class KickEngine:
 
     # ---------------------------------------------------------------- goal checks
     def validate_goal(self, goal: KickGoal):
-        """Raise GoalRejected with a reason a user can act on."""
+        """Raise GoalRejected with a reason a user can act on. A rolling ball's kickable-area check is
+        where it will be at the contact (intercept.py), not where it is now."""
         p = self.params
-        for name in ("ball_x", "ball_y", "kick_yaw", "kick_speed"):
+        for name in ("ball_x", "ball_y", "kick_yaw", "kick_speed", "ball_vx", "ball_vy", "kick_distance"):
             if not math.isfinite(getattr(goal, name)):
                 raise GoalRejected("%s is %s; every number of the goal must be finite"
                                    % (name, getattr(goal, name)))
-        if goal.kick_speed <= 0:
+        if goal.kick_distance < 0:
+            raise GoalRejected("kick_distance %.3f m must not be negative (0: kick_speed says how hard)"
+                               % goal.kick_distance)
+        speed = wanted_speed(goal, p)
+        asked = ("kick_speed %.2f m/s" % speed if goal.kick_distance <= 0 else
+                 "kick_distance %.2f m (a ball speed of %.2f m/s at ball_deceleration %.2f m/s^2)"
+                 % (goal.kick_distance, speed, p.ball_deceleration))
+        if speed <= 0:
             raise GoalRejected("kick_speed %.3f m/s must be positive" % goal.kick_speed)
-        if goal.kick_speed > p.max_kick_speed:
-            raise GoalRejected("kick_speed %.2f m/s is above max_kick_speed %.2f m/s"
-                               % (goal.kick_speed, p.max_kick_speed))
-        if goal.kick_speed / p.kick_speed_gain > p.max_foot_speed:
-            raise GoalRejected("kick_speed %.2f m/s needs a foot speed of %.2f m/s, above the servos' "
-                               "%.2f m/s" % (goal.kick_speed, goal.kick_speed / p.kick_speed_gain,
-                                             p.max_foot_speed))
-        if not (p.kickable_x[0] <= goal.ball_x <= p.kickable_x[1]) or abs(goal.ball_y) > p.kickable_y:
+        if speed > p.max_kick_speed:
+            raise GoalRejected("%s is above max_kick_speed %.2f m/s" % (asked, p.max_kick_speed))
+        if speed / p.kick_speed_gain > p.max_foot_speed:
+            raise GoalRejected("%s needs a foot speed of %.2f m/s, above the servos' "
+                               "%.2f m/s" % (asked, speed / p.kick_speed_gain, p.max_foot_speed))
+        if is_rolling(goal):
+            pass
+        elif not (p.kickable_x[0] <= goal.ball_x <= p.kickable_x[1]) or abs(goal.ball_y) > p.kickable_y:
             raise GoalRejected("ball (%.3f, %.3f) m is outside the kickable area x %.2f..%.2f m, "
                                "|y| <= %.2f m of base_footprint"
                                % (goal.ball_x, goal.ball_y, p.kickable_x[0], p.kickable_x[1],
@@ -114,13 +124,26 @@ class KickEngine:
         com_bias: where the centre of mass lies relative to base_link (x, y), so the planned trunk
         puts the CoM, not base_link, over the stabilizing point. foot: kick with this foot only
         (default: the preferred foot by Eq. (1), then the other)."""
-        com_bias = np.asarray(com_bias, float)
         self.validate_goal(goal)
+        if foot is not None and foot not in ("left", "right"):
+            raise ValueError("foot must be 'left' or 'right', not %r" % (foot,))
+
+        def plan_lying(lying):
+            self.validate_goal(lying)
+            return self._plan_lying(lying, left_in_base, right_in_base, t0, com_bias, foot)
+        if is_rolling(goal):
+            return intercept(goal, self.params, self.robot, t0, plan_lying, can_wait=True)
+        if goal.kick_distance > 0:
+            plan = plan_lying(replace(goal, kick_speed=wanted_speed(goal, self.params), kick_distance=0.0))
+            plan.goal = goal
+            return plan
+        return self._plan_lying(goal, left_in_base, right_in_base, t0, com_bias, foot)
+
+    def _plan_lying(self, goal, left_in_base, right_in_base, t0, com_bias, foot):
+        com_bias = np.asarray(com_bias, float)
         footprint_in_base = footprint_from_soles(left_in_base, right_in_base)
         self._reject_ball_inside_feet(goal, footprint_in_base, left_in_base, right_in_base)
         preferred = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, self.params.corridor_width)
-        if foot is not None and foot not in ("left", "right"):
-            raise ValueError("foot must be 'left' or 'right', not %r" % (foot,))
         searches = []
         for kicking in (preferred, other_side(preferred)) if foot is None else (foot,):
             support = other_side(kicking)
@@ -140,16 +163,35 @@ class KickEngine:
         raise GoalUnreachable("; ".join("%s foot: %s" % (f.kicking, f.reason()) for f in searches))
 
     def replan(self, goal: KickGoal, plan: KickPlan, t: float) -> KickPlan:
-        """Re-aim a running kick at a new goal from its state at time t (same support foot)."""
+        """Re-aim a running kick at a new goal from its state at time t (same support foot). While the
+        kick still waits for a rolling ball (standing in double support) the new kick may wait too;
+        once the trunk moves, a rolling ball is met at the foot's own contact time."""
         self.validate_goal(goal)
         phase = plan.phase_at(t)
-        if phase not in REPLANNABLE_PHASES:
+        if phase not in REPLANNABLE_PHASES and phase != "wait":
             raise GoalRejected("the kick is past its windup (phase %s); it finishes first" % phase)
         start = Start(footprint=plan.footprint, t0=t,
                        trunk=[(t, plan.trunk.sample(t), plan.trunk.sample(t, 1), plan.trunk.sample(t, 2))],
                        foot=[(t, plan.foot.sample(t), plan.foot.sample(t, 1), plan.foot.sample(t, 2))],
-                       first_phase=PHASES.index(phase), com_bias=plan.com_bias_frames[-1][1],
-                       bias_now=plan.com_bias_at(t))
+                       first_phase=0 if phase == "wait" else PHASES.index(phase),
+                       com_bias=plan.com_bias_frames[-1][1], bias_now=plan.com_bias_at(t))
+        if is_rolling(goal) or goal.kick_distance > 0:
+            def plan_lying(lying):
+                self.validate_goal(lying)
+                ok, result = self._first_feasible(lying, plan.kicking_foot, start)
+                if not ok:
+                    raise GoalUnreachable(result)
+                return result
+            try:
+                if not is_rolling(goal):
+                    result = plan_lying(replace(goal, kick_speed=wanted_speed(goal, self.params), kick_distance=0.0))
+                    result.goal = goal
+                    return result
+                return intercept(goal, self.params, self.robot, t, plan_lying, can_wait=phase == "wait",
+                                 first_guess=plan.t_contact)
+            except GoalUnreachable as e:
+                raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
+                                      % (plan.kicking_foot, e)) if phase != "wait" else e
         ok, result = self._first_feasible(goal, plan.kicking_foot, start)
         if not ok:
             raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
@@ -198,7 +240,7 @@ def stop_plan(engine: KickEngine, plan: KickPlan, t: float) -> KickPlan:
     tt = t
     # the CoM bias holds while the foot comes down, then returns to the standing one
     bias = [(t, plan.com_bias_at(t))]
-    if phase in ("trunk_to_support",) or foot_now[2] < 1e-3 and phase in ("trunk_back", "done"):
+    if phase in ("wait", "trunk_to_support") or foot_now[2] < 1e-3 and phase in ("trunk_back", "done"):
         pass  # the flying foot is still (or again) on the ground: only the trunk moves back
     else:
         raised = final_foot + [0, 0, max(p.foot_rise, foot_now[2]), 0, 0, 0]
@@ -225,4 +267,4 @@ def stop_plan(engine: KickEngine, plan: KickPlan, t: float) -> KickPlan:
                     trunk=PoseSpline(dedupe(trunk)), foot=PoseSpline(dedupe(foot)), phases=phases,
                     t_contact=plan.t_contact, ball=plan.ball, direction=plan.direction,
                     kick_ready_point=plan.kick_ready_point, foot_velocity=plan.foot_velocity,
-                    footprint=plan.footprint, com_bias_frames=dedupe(bias))
+                    footprint=plan.footprint, com_bias_frames=dedupe(bias), ball_motion=plan.ball_motion)

@@ -45,6 +45,7 @@ class KickParams:
     kickable_x: Tuple[float, float] = (-0.05, 0.40)
     kickable_y: float = 0.30
 
+    ball_deceleration: float = 0.3       # m/s^2 a rolling ball slows down on the field (ball_motion.py)
     @classmethod
     def from_dict(cls, values):
         names = {f.name for f in fields(cls)}

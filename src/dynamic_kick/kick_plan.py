@@ -3,7 +3,7 @@ support sole's frame, its phases and contact), samples of it, and the two ways a
 
 Plain data and sampling, no planning: the engine makes KickPlans, the controller runs them."""
 from dataclasses import dataclass, field
-from typing import List, Tuple
+from typing import List, Optional, Tuple
 
 import numpy as np
 
@@ -17,11 +17,17 @@ REPLANNABLE_PHASES = PHASES[:3]
 
 @dataclass
 class KickGoal:
-    """A goal in base_footprint: ball centre (x, y), kick direction yaw (rad), ball speed (m/s)."""
+    """A goal in base_footprint: ball centre (x, y), kick direction yaw (rad), ball speed (m/s); a
+    rolling ball's velocity (m/s; the ball is at (x, y) at `stamp`, None: when the goal is planned),
+    and the distance the kicked ball should roll (m; 0: kick_speed says how hard)."""
     ball_x: float
     ball_y: float
     kick_yaw: float
     kick_speed: float
+    ball_vx: float = 0.0
+    ball_vy: float = 0.0
+    kick_distance: float = 0.0
+    stamp: Optional[float] = None
 
 
 class GoalRejected(Exception):
@@ -59,6 +65,14 @@ class KickPlan:
     # where the plan expects the CoM relative to base_link (x, y), as (t, xy) keyframes: the
     # stabilizer drives the measured CoM to trunk(t) + com_bias_at(t)
     com_bias_frames: List[Tuple[float, np.ndarray]] = field(default_factory=list)
+    # a rolling ball's predicted motion (ball_motion.BallMotion, base_footprint), None for a lying one
+    ball_motion: Optional[object] = None
+
+    def first_step_delay(self, t) -> float:
+        """How much later the plan must start when its first control step comes at t: a plan that
+        waits for a rolling ball absorbs the delay in its wait (its contact time stays), others move."""
+        start = self.phases[1][1] if self.phases and self.phases[0][0] == "wait" else self.start_time
+        return max(0.0, t - start)
 
     @property
     def start_time(self):

@@ -541,6 +541,8 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("max_foot_speed", _num(1.65 * v_servo, 3), "m/s: 1.65 x %.3f m/s, the flying foot's forward speed at the kick "
         "pose with no joint above %g of its URDF <limit velocity> (%s limits it)"
         % (v_servo, SERVO_SPEED_FRACTION, servo_joint))
+    add("ball_deceleration", 0.3, "m/s^2 a rolling ball slows down on the field (the simulation's grass; measure "
+        "it on yours)")
     add("kick_height", _num(kick_height(facts, ball_radius)), "ball radius %.3f - height %.4f m of the foot box's centre above the "
         "sole: the toe's face meets the ball's equator" % (ball_radius, face))
     add("ball_radius", _num(ball_radius), "m: the ball (--ball-radius)")

@@ -592,6 +592,14 @@ class KidSim:
         vel, _ = self._p.getBaseVelocity(self.ball)
         return tuple(pos), tuple(vel)
 
+    def roll_ball(self, velocity):
+        """Set the ball rolling (without slipping) from where it is with velocity (vx, vy) in the
+        robot's base_footprint frame."""
+        _x, _y, yaw = self.base_footprint()
+        c, s = math.cos(yaw), math.sin(yaw)
+        wx, wy = c * float(velocity[0]) - s * float(velocity[1]), s * float(velocity[0]) + c * float(velocity[1])
+        self._p.resetBaseVelocity(self.ball, [wx, wy, 0.0], [-wy / BALL_RADIUS, wx / BALL_RADIUS, 0.0])
+
     def robot_state(self):
         """((position, quaternion xyzw), (linear, angular velocity)) of base_link in the world."""
         pos, q = self._p.getBasePositionAndOrientation(self.body)

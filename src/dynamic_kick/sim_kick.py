@@ -2,8 +2,8 @@
 its binding) as the ROS nodes, without ROS transport, so hundreds of kicks take minutes. The simulation
 steps in lockstep with the controller, so the outcome does not depend on the machine's load."""
 import math
-from dataclasses import asdict, dataclass, field
-from typing import List
+from dataclasses import asdict, dataclass, field, replace
+from typing import List, Optional
 
 import numpy as np
 
@@ -34,6 +34,7 @@ class KickOutcome:
     leg_contacts: int = 0            # simulation ticks in which the two legs touched
     leg_contact_links: List[str] = field(default_factory=list)   # "l_foot/r_foot": which links touched
     frames: List[str] = field(default_factory=list)
+    contact_time: Optional[float] = None   # a rolling ball: when its velocity jumped (s after the kick's start)
 
     @property
     def success(self):
@@ -119,21 +120,40 @@ class DynamicKick:
         return None if cmd is None else self.ik.joint_goals(cmd)
 
 
+def ball_in_footprint(sim):
+    """(position xy, velocity xy) of the ball in base_footprint (what a perfect ball estimate says)."""
+    (px, py, _), (vx, vy, _) = sim.ball_state()
+    fx, fy, fyaw = sim.base_footprint()
+    c, s = math.cos(fyaw), math.sin(fyaw)
+    dx, dy = px - fx, py - fy
+    return (c * dx + s * dy, -s * dx + c * dy), (c * vx + s * vy, -s * vx + c * vy)
+
+
 def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
              ball_offset=(0.0, 0.0), push=None, render_every=None, render_prefix=None,
-             roll_until=None, seed=None) -> KickOutcome:
+             roll_until=None, seed=None, ball_velocity=None) -> KickOutcome:
     """Reset the sim with the ball at the goal's position (plus ball_offset: the goal is wrong by that
     much), stand, kick, and watch `after` seconds past the kick's end (longer while the ball still rolls
     and roll_until metres are not reached). push = (time after start, force xyz, duration).
     `kick`: a KickController (the dynamic kick), or anything with start(goal, sensors) and
     joint_goals(sensors) such as DynamicKick or animation.AnimationKick. seed: the sensor noise's seed
-    for this run (None: the simulation's stream goes on)."""
+    for this run (None: the simulation's stream goes on).
+    ball_velocity (vx, vy) in base_footprint: a rolling ball, set rolling from the goal's position
+    when the robot has stood settle_before; the goal then carries the ball's position and velocity
+    in base_footprint then, and the ball's direction, speed and distance count from the contact."""
     if isinstance(kick, KickController):
         kick = DynamicKick(kick)
+    moving_ball = ball_velocity is not None and math.hypot(*ball_velocity) > 0
     sim.reset(ball_position=(goal.ball_x + ball_offset[0], goal.ball_y + ball_offset[1]), seed=seed)
     stand(sim, settle_before)
+    if moving_ball:
+        sim.roll_ball(ball_velocity)
+        (bx, by), (vx, vy) = ball_in_footprint(sim)
+        goal = replace(goal, ball_x=bx - ball_offset[0], ball_y=by - ball_offset[1], ball_vx=vx, ball_vy=vy,
+                       stamp=sim.time)
     outcome = KickOutcome(goal=asdict(goal), status="kicked")
     ball0 = np.array(sim.ball_state()[0])
+    last_velocity = np.array(sim.ball_state()[1][:2])
     fp_x, fp_y, fp_yaw = sim.base_footprint()
     try:
         outcome.kicking_foot, outcome.duration = kick.start(goal, sensors_of(sim))
@@ -169,7 +189,14 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
             outcome.fell = True
         pos, vel = sim.ball_state()
         speed = math.hypot(vel[0], vel[1])
-        peak_speed = max(peak_speed, speed)
+        if moving_ball and outcome.contact_time is None:
+            # the rolling ball loses 0.3 m/s^2 x 2 ms a tick: a jump in its velocity is the contact
+            if np.linalg.norm(np.array(vel[:2]) - last_velocity) > 0.02:
+                outcome.contact_time = sim.time - t_start
+                ball0 = np.array(pos)
+            last_velocity = np.array(vel[:2])
+        if not moving_ball or outcome.contact_time is not None:
+            peak_speed = max(peak_speed, speed)
         moved = np.array(pos) - ball0
         if render_every and frame % render_every == 0:
             path = "%s%04d.png" % (render_prefix, frame // render_every)
@@ -185,7 +212,7 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
     dist = math.hypot(moved[0], moved[1])
     outcome.ball_distance = dist
     outcome.ball_speed = peak_speed
-    outcome.ball_hit = dist > 0.05
+    outcome.ball_hit = dist > 0.05 and (not moving_ball or outcome.contact_time is not None)
     if outcome.ball_hit:
         outcome.ball_direction = wrap_angle(math.atan2(moved[1], moved[0]) - fp_yaw)
         outcome.direction_error = abs(math.degrees(wrap_angle(outcome.ball_direction - goal.kick_yaw)))
