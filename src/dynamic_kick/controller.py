@@ -15,8 +15,10 @@ from .geometry import inverse, tilt_of_quaternion
 from .pressure import centre_of_pressure
 from .robot_config import RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
+from .touchdown import Touchdown
 
 SINGLE_SUPPORT_PHASES = ("raise_foot", "windup", "kick", "move_back", "lower_foot")
+GRAVITY = 9.81
 
 
 @dataclass
@@ -43,6 +45,7 @@ class Command:
     stabilizer_mode: str
     done: bool
     fell: bool = False           # the torso tilted past fall_tilt: the kick was given up
+    touchdown: Optional[str] = None   # how lower_foot ended (touchdown.py), once it has
 
 
 def roll_pitch_of_quaternion(x, y, z, w):
@@ -72,6 +75,11 @@ class KickController:
         self.starting = False                        # begin() was called, no step since
         self.last_command: Optional[Command] = None  # the running kick's last command
         self.held_time = 0.0                         # s the running plans were moved later by holds
+        # lower_foot ends on the flying foot's load; without a mass model (a stand-in), on the clock
+        mass = kinematics.total_mass() if hasattr(kinematics, "total_mass") else None
+        self.weight = mass * GRAVITY if mass else None
+        self.touchdown = Touchdown(self.engine.params, self.weight) if self.weight else None
+        self.last_step_t: Optional[float] = None
 
     @property
     def active(self):
@@ -94,6 +102,9 @@ class KickController:
         self.starting = True
         self.last_command = None
         self.stabilizer.reset()
+        self.last_step_t = None
+        if self.weight:
+            self.touchdown = Touchdown(self.engine.params, self.weight)   # the kick's own parameters
 
     def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
         """Plan a kick and start it."""
@@ -146,8 +157,17 @@ class KickController:
             delay = plan.first_step_delay(s.t)
             if delay > 0:
                 plan.shift(delay)
+        touch = self._touchdown(plan, s)
+        self.last_step_t = s.t
         sample = plan.sample(s.t)
         support = plan.support
+        flying = sample.flying_foot
+        if touch is not None:
+            if touch.waiting:          # the clock waits at lower_foot's end, the foot goes on down
+                sample.phase, sample.done = "lower_foot", False
+            if touch.dz:
+                flying = flying.copy()
+                flying[2, 3] += touch.dz
         com = self.kinematics.com_in_support(support, s.joints)
         cop = None
         if s.pressure is not None:
@@ -167,9 +187,9 @@ class KickController:
             trunk = sample.trunk
             self.stabilizer.reset()
         cmd = Command(t=s.t, phase=sample.phase, support=support, trunk=trunk,
-                      flying_foot=sample.flying_foot, planned_trunk=sample.trunk, com=com, cop=cop,
+                      flying_foot=flying, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,
-                      done=sample.done)
+                      done=sample.done, touchdown=touch.touched if touch is not None else None)
         if s.imu_orientation is not None and tilt_of_quaternion(*s.imu_orientation) > self.engine.params.fall_tilt:
             # nothing the kick can still do: give it up and say so (the behaviour gets up)
             cmd.fell, cmd.done = True, True
@@ -179,6 +199,17 @@ class KickController:
         if sample.done:
             self.plan = self.last_command = None
         return cmd
+
+    def _touchdown(self, plan: KickPlan, s: Sensors):
+        """lower_foot's end from the flying foot's load (touchdown.py); may move the plan."""
+        if self.touchdown is None:
+            return None
+        dt = 0.0 if self.last_step_t is None else max(s.t - self.last_step_t, 0.0)
+        load = stamp = None
+        if s.pressure is not None:
+            load, stamp = float(sum(s.pressure[plan.kicking_foot])), s.pressure_stamp
+        fresh = stamp is not None and s.t - stamp <= self.stabilizer.params.pressure_timeout
+        return self.touchdown.update(plan, s.t, dt, load, stamp, fresh)
 
     @staticmethod
     def _fade(plan: KickPlan, t: float) -> float:
