@@ -24,7 +24,7 @@ from typing import Dict, List, Optional, Sequence
 
 from .controller import Command, KickController, Sensors
 from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams, KickPlan
-from .geometry import wrap_angle, yaw_of_quaternion
+from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
 
 # result codes, numbered as in action/Kick.action
 SUCCESS, UNREACHABLE, ABORTED, REJECTED = 0, 1, 2, 3
@@ -247,6 +247,10 @@ class KickSession:
         problem = self._sensor_problem(t)
         if problem:
             raise GoalRejected("%s; the kick needs fresh sensors to start" % problem)
+        tilt = tilt_of_quaternion(*self.imu_orientation)
+        if not self.controller.active and tilt > self.controller.engine.params.fall_tilt:
+            raise GoalRejected("the robot is not upright (torso tilted %.0f deg, fall_tilt %.0f deg): get up "
+                               "first" % (math.degrees(tilt), math.degrees(self.controller.engine.params.fall_tilt)))
         if self.controller.active and self.canceling:
             raise GoalRejected("the last kick is being canceled; send the goal again once it has ended")
         return Snapshot(t=t, sensors=self.sensors(t),

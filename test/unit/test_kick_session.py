@@ -157,6 +157,14 @@ def test_a_fall_ends_the_kick_aborted(kinematics):
     _, events, _ = run_until_done(s, 0.0, orientation=(math.sin(lean / 2), 0.0, 0.0, math.cos(lean / 2)))
     assert [(e.status, e.code) for e in events] == [("aborted", ABORTED)]
     assert "fell" in events[0].reason and not s.active
+    # lying there, the next goal gets a clear answer, nothing moves; standing again, it kicks
+    t = 20.0
+    feed(s, t, orientation=(math.sin(lean / 2), 0.0, 0.0, math.cos(lean / 2)))
+    again = s.submit("b", GOAL, t)
+    assert [(e.status, e.code) for e in again] == [("rejected", REJECTED)]
+    assert "not upright" in again[0].reason and not s.active
+    feed(s, t + DT)
+    assert s.submit("c", GOAL, t + DT)[0].status == "accepted"
 
 
 def test_unreachable_goal_is_rejected_with_the_reason(kinematics):
