@@ -69,6 +69,9 @@ class Feasibility:
         if over:
             return Verdict(False, "the servos cannot follow the plan even slowed down", "servo_speed",
                            angles=v.angles, overload=over)
+        run_up = self.run_up_verdict(plan)
+        if not run_up.ok:
+            return run_up
         return Verdict(True, angles=v.angles)
 
     def poses(self, samples) -> Verdict:
@@ -202,6 +205,50 @@ class Feasibility:
                                                                              - np.asarray(contact_in))[None, :])
         return self._clamped_fraction([KickSample(t=float(t), phase="kick", support=support, trunk=trunk,
                                                   flying_foot=f, done=False) for t, f in zip(ts, feet)], step)
+
+    def run_up_verdict(self, plan: KickPlan, step=0.004) -> Verdict:
+        """The servos on the run-up to the ball: a joint at its speed limit falls behind the plan and
+        catches up through the contact, so the foot meets the ball faster than planned (a heavy leg on
+        slow servos: the teen humanoid's hip pitch made a 1.27 m/s kick a 1.91 m/s ball). Refused below
+        min_contact_speed_fraction of the planned speed and above 1 + half that slack (the servo's own lag
+        makes the real catch-up about twice what the clamped model below says)."""
+        fraction, joint = self.tracked_contact_fraction(plan, step)
+        low = self.params.min_contact_speed_fraction
+        high = 1.0 + (1.0 - low) / 2
+        if fraction < low:
+            return self.contact_verdict(fraction, joint, plan.foot_velocity)
+        if fraction > high:
+            return Verdict(False, "%s would fall behind on the run-up and catch up through the contact: the foot "
+                           "would meet the ball at %.0f%% of the %.2f m/s planned" % (joint, 100 * fraction,
+                                                                                   plan.foot_velocity),
+                           "contact_speed", badness=fraction - high)
+        return Verdict(True)
+
+    def tracked_contact_fraction(self, plan: KickPlan, step=0.004):
+        """The fraction of the planned foot speed through the contact that the foot gets when every leg
+        joint follows the plan from the kick phase's start clamped to its speed limit, and the joint
+        furthest behind through the contact: (1.0, "") without servos or a kick phase."""
+        kick = plan.phase_times("kick")
+        if self.servos is None or kick is None:
+            return 1.0, ""
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        ts = np.arange(kick[0], plan.t_contact + half + step / 2, step)
+        angles = self.servos.trajectory_angles(plan.samples(ts=ts))
+        if angles is None:
+            return 0.0, "the IK"
+        limits = np.asarray(self.servos.speed_limits, float) * step
+        tracked = np.empty_like(angles)
+        tracked[0] = angles[0]
+        for k in range(1, len(angles)):
+            tracked[k] = tracked[k - 1] + np.clip(angles[k] - tracked[k - 1], -limits, limits)
+        i = min(int(np.searchsorted(ts, plan.t_contact - half)), len(ts) - 2)
+        planned = self.servos.flying_in_support(plan.support, angles[-1])[:3, 3] - \
+            self.servos.flying_in_support(plan.support, angles[i])[:3, 3]
+        got = self.servos.flying_in_support(plan.support, tracked[-1])[:3, 3] - \
+            self.servos.flying_in_support(plan.support, tracked[i])[:3, 3]
+        lag = np.abs(angles[i:] - tracked[i:]).max(axis=0)
+        joint = self.servos.joint_names[int(np.argmax(lag))] if lag.max() > 1e-9 else ""
+        return float(np.dot(got, planned) / max(np.dot(planned, planned), 1e-12)), joint
 
     def contact_speed_fraction(self, plan: KickPlan, step=0.004):
         """The smallest fraction of the planned foot speed that the servos can give the flying foot

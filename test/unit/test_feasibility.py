@@ -77,3 +77,55 @@ def test_closeness_orders_the_stages():
     assert Verdict(False, kind="collision", progress=0.2).closeness < Verdict(False, kind="collision",
                                                                               progress=0.7).closeness
     assert STAGES.index("contact_speed") > STAGES.index("limits") > STAGES.index("ik")
+
+
+
+class OneJointLeg:
+    """A stand-in robot model whose flying foot's x is its one joint's angle (m), speed limit 1 m/s."""
+    joint_names = ["slide"]
+    speed_limits = [1.0]
+
+    def trajectory_angles(self, samples):
+        return np.array([[s.flying_foot[0, 3]] for s in samples])
+
+    def flying_in_support(self, support, angles):
+        return pose_matrix([angles[0], 0.0, 0.0, 0, 0, 0])
+
+
+class RunUpPlan:
+    """A stand-in plan: the foot runs at `run_up` m/s for 0.3 s, then at `contact` m/s through the
+    contact stretch (contact_margin either side of t_contact)."""
+
+    def __init__(self, run_up, contact, margin):
+        self.run_up, self.foot_velocity, self.support = run_up, contact, "right"
+        self.half = margin / contact
+        self.t_contact = 0.3 + self.half
+
+    def phase_times(self, name):
+        return (0.0, self.t_contact + 2 * self.half) if name == "kick" else None
+
+    def samples(self, ts):
+        x = np.where(ts < 0.3, self.run_up * ts, self.run_up * 0.3 + self.foot_velocity * (ts - 0.3))
+        return [sample([float(v), 0.0, 0.0, 0, 0, 0], phase="kick") for v in x]
+
+
+@pytest.mark.parametrize("run_up,contact,ok,words", [
+    (0.8, 0.8, True, ""),                 # within the servo's speed: the foot gets the planned speed
+    (1.6, 0.8, False, "catch up"),        # behind on the run-up, it catches up through the contact
+    (0.8, 1.6, False, "only"),            # too fast for the servo at the contact itself
+])
+def test_servo_behind_on_the_run_up(run_up, contact, ok, words):
+    """The servos on the run-up: a joint driven beyond its speed limit before the contact falls behind
+    and catches up through the contact, so the ball would go faster than asked (the teen humanoid's hip
+    pitch did that in simulation); the check refuses it and names the joint, as it refuses a contact
+    the servo cannot drive fast enough."""
+    f = Feasibility(ROBOT, params(min_contact_speed_fraction=0.8), servos=OneJointLeg())
+    plan = RunUpPlan(run_up, contact, f.params.contact_margin)
+    fraction, joint = f.tracked_contact_fraction(plan)
+    v = f.run_up_verdict(plan)
+    assert v.ok == ok, (fraction, v.reason)
+    if ok:
+        assert fraction == pytest.approx(1.0, abs=0.02)
+    else:
+        assert v.kind == "contact_speed" and "slide" in v.reason and words in v.reason
+        assert (fraction > 1.1) if words == "catch up" else (fraction < 0.8)
