@@ -52,8 +52,12 @@ test: build
 demo: build
 	@$(ENV) && python3 scripts/kick_demo
 
+# the kick benchmark on both robots: the kid humanoid's full grid (with 2 ROS goals per direction and
+# distance), the teen humanoid's quick grid (1 per direction and distance over ROS)
 benchmark: build
 	@$(ENV) && python3 scripts/kick_benchmark --ros 2 --json $(BUILD)/benchmark/kick_benchmark.json
+	@$(ENV) && python3 scripts/kick_benchmark --urdf urdf/teen_humanoid.urdf --robot-yaml urdf/teen_humanoid.yaml \
+	  --quick --ros 1 --plots $(BUILD)/benchmark/teen --json $(BUILD)/benchmark/kick_benchmark_teen.json
 
 clean:
 	rm -rf $(BUILD)
