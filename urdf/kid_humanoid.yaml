@@ -69,6 +69,8 @@ kick:
   max_kick_speed: 1.5
   max_foot_speed: 2.0
   ball_deceleration: 0.3   # m/s^2 a rolling ball slows down on the field (the simulation's grass)
+  ball_roll_gain: 0.46     # a kicked ball rolls on at 0.46 x its kick speed + 0.24 m/s once it stops sliding
+  ball_roll_offset: 0.24   # (lying-ball kicks at 0.5..1.4 m/s in the simulation, rolled to a stop)
   kick_height: 0.058
   contact_radius: 0.07
   contact_margin: 0.04

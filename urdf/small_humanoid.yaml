@@ -66,6 +66,8 @@ kick:
   max_kick_speed: 0.72        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
   max_foot_speed: 0.953       # m/s: 1.65 x 0.578 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (r_hip_pitch limits it)
   ball_deceleration: 0.3      # m/s^2 a rolling ball slows down on the field (the simulation's grass; measure it on yours)
+  ball_roll_gain: 0.46        # a kicked ball rolls on at ball_roll_gain x its kick speed + ball_roll_offset (the kid humanoid's kicks in the simulation; measure yours: kick_benchmark --rolling's rolled/asked)
+  ball_roll_offset: 0.24      # m/s
   kick_height: 0.066          # ball radius 0.070 - height 0.0040 m of the foot box's centre above the sole: the toe's face meets the ball's equator
   ball_radius: 0.07           # m: the ball (--ball-radius)
   contact_radius: 0.07        # the ball radius: the foot's edge meets the ball's equator

@@ -12,11 +12,6 @@ from typing import Tuple
 
 import numpy as np
 
-# A kicked ball leaves the foot sliding, without spin, and the ground's friction turns it into rolling:
-# a thin-walled (hollow) ball, I = 2/3 m r^2, rolls on with 1 / (1 + 2/3) = 3/5 of its speed.
-HOLLOW_BALL_ROLLING_FRACTION = 3.0 / 5.0
-
-
 @dataclass(frozen=True)
 class BallMotion:
     """A ball at (x, y) at time t0, rolling with velocity (vx, vy), decelerating at `deceleration` m/s^2."""
@@ -70,17 +65,27 @@ class BallMotion:
         return [self.position_at(t) for t in np.linspace(self.t0, max(t_end, self.t0), steps)]
 
 
-def rolled_distance(speed: float, deceleration: float,
-                    rolling_fraction: float = HOLLOW_BALL_ROLLING_FRACTION) -> float:
-    """How far a ball kicked (sliding, no spin) at `speed` rolls until it stops."""
-    v = rolling_fraction * max(speed, 0.0)
+def rolling_speed(kick_speed: float, roll_gain: float, roll_offset: float) -> float:
+    """The speed a kicked ball rolls on at once it stops sliding: it leaves the foot at kick_speed with
+    little spin and the ground's friction turns sliding into rolling (a hollow ball keeps 3/5 of a
+    spinless ball's speed; the foot's push gives it some spin): roll_gain x kick_speed + roll_offset,
+    never more than kick_speed (slow kicks roll on at nearly their speed)."""
+    v = max(kick_speed, 0.0)
+    return min(v, roll_gain * v + roll_offset)
+
+
+def rolled_distance(kick_speed: float, deceleration: float, roll_gain: float, roll_offset: float) -> float:
+    """How far a ball kicked at kick_speed rolls until it stops."""
+    v = rolling_speed(kick_speed, roll_gain, roll_offset)
     return math.inf if deceleration <= 0 else v * v / (2.0 * deceleration)
 
 
-def speed_for_distance(distance: float, deceleration: float,
-                       rolling_fraction: float = HOLLOW_BALL_ROLLING_FRACTION) -> float:
+def speed_for_distance(distance: float, deceleration: float, roll_gain: float, roll_offset: float) -> float:
     """The kick speed (ball speed right after contact) that makes the ball roll `distance` m; the
     inverse of rolled_distance."""
     if distance <= 0:
         return 0.0
-    return math.sqrt(2.0 * deceleration * distance) / rolling_fraction
+    v_roll = math.sqrt(2.0 * deceleration * distance)
+    if roll_gain >= 1.0 or v_roll <= roll_offset / (1.0 - roll_gain):
+        return v_roll          # the range where the ball rolls on at its kick speed
+    return (v_roll - roll_offset) / roll_gain

@@ -14,7 +14,7 @@ import numpy as np
 from .candidates import MIN_RUN_UP, windup_distances
 from .feasibility import Feasibility
 from .foot_selection import select_kicking_foot
-from .geometry import distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, wrap_angle
+from .geometry import distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, pose_matrix, wrap_angle
 from .ball import ball_reach
 from .intercept import intercept, is_rolling, wanted_speed
 from .keyframes import KickGeometry, KickKeyframes, balanced_trunk, rest_time
@@ -23,7 +23,7 @@ from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachabl
                         KickSample, dedupe)
 from .reach import LegReach
 from .robot_config import RobotConfig, other_side
-from .search import SEARCHES, FootSearch, Start, search_feet
+from .search import SEARCHES, FootSearch, Start, plan_feet
 from .spline import PoseSpline
 
 __all__ = ["KickEngine", "KickParams", "KickGoal", "KickPlan", "KickSample", "GoalRejected",
@@ -119,11 +119,13 @@ class KickEngine:
 
     # ---------------------------------------------------------------- planning
     def plan(self, goal: KickGoal, left_in_base: np.ndarray, right_in_base: np.ndarray,
-             t0: float = 0.0, com_bias=(0.0, 0.0), foot: Optional[str] = None) -> KickPlan:
+             t0: float = 0.0, com_bias=(0.0, 0.0), foot: Optional[str] = None,
+             contact_guess: Optional[float] = None) -> KickPlan:
         """Plan a kick from standing. left/right_in_base: the soles in base_link now (from FK).
         com_bias: where the centre of mass lies relative to base_link (x, y), so the planned trunk
         puts the CoM, not base_link, over the stabilizing point. foot: kick with this foot only
-        (default: the preferred foot by Eq. (1), then the other)."""
+        (default: the preferred foot by Eq. (1), then the other). A rolling ball (intercept.py):
+        contact_guess, the contact time to try first (a kick it replaces)."""
         self.validate_goal(goal)
         if foot is not None and foot not in ("left", "right"):
             raise ValueError("foot must be 'left' or 'right', not %r" % (foot,))
@@ -132,7 +134,7 @@ class KickEngine:
             self.validate_goal(lying)
             return self._plan_lying(lying, left_in_base, right_in_base, t0, com_bias, foot)
         if is_rolling(goal):
-            return intercept(goal, self.params, self.robot, t0, plan_lying, can_wait=True)
+            return intercept(goal, self.params, self.robot, t0, plan_lying, can_wait=True, first_guess=contact_guess)
         if goal.kick_distance > 0:
             plan = plan_lying(replace(goal, kick_speed=wanted_speed(goal, self.params), kick_distance=0.0))
             plan.goal = goal
@@ -144,7 +146,7 @@ class KickEngine:
         footprint_in_base = footprint_from_soles(left_in_base, right_in_base)
         self._reject_ball_inside_feet(goal, footprint_in_base, left_in_base, right_in_base)
         preferred = select_kicking_foot(goal.ball_x, goal.ball_y, goal.kick_yaw, self.params.corridor_width)
-        searches = []
+        starts = {}
         for kicking in (preferred, other_side(preferred)) if foot is None else (foot,):
             support = other_side(kicking)
             support_in_base = left_in_base if support == "left" else right_in_base
@@ -154,26 +156,35 @@ class KickEngine:
                           trunk=[(t0, matrix_pose(to_support))],
                           foot=[(t0, matrix_pose(to_support @ flying_in_base))],
                           first_phase=0, com_bias=com_bias, bias_now=None)
-            searches.append(FootSearch(self, goal, kicking, start, self.search))
+            starts[kicking] = start
         # the preferred foot first; the feet take turns, so that one that cannot kick does not spend
-        # the time the other needs
-        plan = search_feet(searches, SEARCHES[self.search]["turn"])
+        # the time the other needs; the search's passes one after the other (search.PASSES)
+        plan, searches = plan_feet(self, goal, starts, self.search)
         if plan is not None:
             return plan
         raise GoalUnreachable("; ".join("%s foot: %s" % (f.kicking, f.reason()) for f in searches))
 
     def replan(self, goal: KickGoal, plan: KickPlan, t: float) -> KickPlan:
         """Re-aim a running kick at a new goal from its state at time t (same support foot). While the
-        kick still waits for a rolling ball (standing in double support) the new kick may wait too;
-        once the trunk moves, a rolling ball is met at the foot's own contact time."""
+        kick still waits for a rolling ball (standing in double support) the goal is planned as from
+        standing (either foot, waiting too); once the trunk moves, a rolling ball is met at the foot's
+        own contact time."""
         self.validate_goal(goal)
         phase = plan.phase_at(t)
-        if phase not in REPLANNABLE_PHASES and phase != "wait":
+        if phase == "wait":
+            # the robot still stands on both feet, as planned: a kick from standing, either foot
+            trunk = plan.trunk.sample(t)
+            support_in_base = inverse(pose_matrix(trunk))
+            flying_in_base = support_in_base @ pose_matrix(plan.foot.sample(t))
+            left, right = ((support_in_base, flying_in_base) if plan.support == "left"
+                           else (flying_in_base, support_in_base))
+            return self.plan(goal, left, right, t0=t, com_bias=plan.com_bias_frames[-1][1], contact_guess=plan.t_contact)
+        if phase not in REPLANNABLE_PHASES:
             raise GoalRejected("the kick is past its windup (phase %s); it finishes first" % phase)
         start = Start(footprint=plan.footprint, t0=t,
                        trunk=[(t, plan.trunk.sample(t), plan.trunk.sample(t, 1), plan.trunk.sample(t, 2))],
                        foot=[(t, plan.foot.sample(t), plan.foot.sample(t, 1), plan.foot.sample(t, 2))],
-                       first_phase=0 if phase == "wait" else PHASES.index(phase),
+                       first_phase=PHASES.index(phase),
                        com_bias=plan.com_bias_frames[-1][1], bias_now=plan.com_bias_at(t))
         if is_rolling(goal) or goal.kick_distance > 0:
             def plan_lying(lying):
@@ -187,11 +198,11 @@ class KickEngine:
                     result = plan_lying(replace(goal, kick_speed=wanted_speed(goal, self.params), kick_distance=0.0))
                     result.goal = goal
                     return result
-                return intercept(goal, self.params, self.robot, t, plan_lying, can_wait=phase == "wait",
+                return intercept(goal, self.params, self.robot, t, plan_lying, can_wait=False,
                                  first_guess=plan.t_contact)
             except GoalUnreachable as e:
                 raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
-                                      % (plan.kicking_foot, e)) if phase != "wait" else e
+                                      % (plan.kicking_foot, e))
         ok, result = self._first_feasible(goal, plan.kicking_foot, start)
         if not ok:
             raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"

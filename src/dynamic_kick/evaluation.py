@@ -12,7 +12,10 @@ A task is a plain dict, so it crosses process boundaries and lands in the JSON a
   params: engine and stabilizer parameters that differ from the robot YAML's (tuning);
   seed: the sensor noise's seed for this kick (None: the worker's stream goes on), so a rerun (in-process
   or over ROS) is the same run; realism: "ideal", "robot" or "randomized" (dynamic_kick.realism: a
-  randomized robot's faults are drawn from the seed).
+  randomized robot's faults are drawn from the seed);
+  ball_velocity: (vx, vy) m/s in base_footprint, a rolling ball (set rolling from the goal's place when
+  the robot has stood); kick_distance: m the ball should roll (0: the goal's speed); the run then
+  watches the ball until it stops (ball_distance: how far it rolled from the contact).
 """
 import math
 import multiprocessing
@@ -74,6 +77,11 @@ class Worker:
         started = time.perf_counter()
         sim = self.sim(t["friction"], t["torso_offset"], t.get("realism", "ideal"))
         goal = KickGoal(*t["goal"])
+        if t.get("kick_distance"):
+            goal = replace(goal, kick_distance=float(t["kick_distance"]))
+        rolling = dict(ball_velocity=tuple(t["ball_velocity"])) if t.get("ball_velocity") else {}
+        if t.get("kick_distance"):
+            rolling["roll_until"] = 100.0      # until it stops
         if t["kick"] == "animation":
             if self.animation is None:
                 raise RuntimeError("no animation baseline: run scripts/record_animation_kick")
@@ -82,13 +90,13 @@ class Worker:
             kick = self.controller(t)
         push = t["push"]
         sim_start = sim.time       # the simulation's clock runs on across resets
-        o = run_kick(sim, kick, goal, ball_offset=t["ball_offset"], push=push, seed=t.get("seed"))
+        o = run_kick(sim, kick, goal, ball_offset=t["ball_offset"], push=push, seed=t.get("seed"), **rolling)
         d = o.as_dict()
         d["task"] = t
         d["wrongly_rejected"] = None
         if o.status == "unreachable" and t["verify_rejection"]:
             second = run_kick(sim, self.controller(t, search="exhaustive"), goal,
-                              ball_offset=t["ball_offset"], push=push, seed=t.get("seed"))
+                              ball_offset=t["ball_offset"], push=push, seed=t.get("seed"), **rolling)
             d["wrongly_rejected"] = bool(second.success)
         d["wall_time"] = time.perf_counter() - started
         d["sim_time"] = sim.time - sim_start
@@ -151,7 +159,7 @@ def summarize(results):
     rejected = [r for r in results if r["status"] == "rejected"]
     success = [r for r in kicked if r["success"]]
     errors = [r["direction_error"] for r in kicked if r["ball_hit"]]
-    ratios = [r["ball_speed"] / r["goal"]["kick_speed"] for r in kicked if r["ball_hit"]]
+    ratios = [r["ball_speed"] / r["goal"]["kick_speed"] for r in kicked if r["ball_hit"] and r["goal"]["kick_speed"] > 0]
     verified = [r for r in unreachable if r["wrongly_rejected"] is not None]
     return {
         "goals": n,

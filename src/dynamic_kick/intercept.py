@@ -29,7 +29,7 @@ from .spline import PoseSpline
 MIN_FOOT_SPEED = 0.1      # m/s: a slower foot does not kick (a ball arriving faster would bounce off)
 START_LEAD = 0.1          # s: a kick from standing waits at least this long (the transport's latency)
 TIME_STEP = 0.1           # s between the contact times tried when one cannot be kicked
-MAX_PLANS = 8             # lying-ball plans per rolling goal
+MAX_PLANS = 12            # lying-ball plans per rolling goal
 MAX_JUMP = 0.4           # s: a plan whose contact comes later than this after the one tried is not followed
 TOLERANCE = 0.004         # s: a natural contact this much after the wanted one is on time
 ROLLING = 1e-3            # m/s: a slower ball lies
@@ -42,7 +42,8 @@ def is_rolling(goal: KickGoal) -> bool:
 def wanted_speed(goal: KickGoal, params) -> float:
     """The ball speed the goal asks for: kick_speed, or the one that rolls kick_distance m."""
     if goal.kick_distance > 0:
-        return speed_for_distance(goal.kick_distance, params.ball_deceleration)
+        return speed_for_distance(goal.kick_distance, params.ball_deceleration, params.ball_roll_gain,
+                                  params.ball_roll_offset)
     return goal.kick_speed
 
 

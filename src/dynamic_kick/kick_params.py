@@ -42,10 +42,12 @@ class KickParams:
     touchdown_depth: float = 0.015       # m the foot may go on down past the plan's end
     touchdown_speed: float = 0.05        # m/s it goes on down at
     touchdown_wait: float = 0.1          # s it waits at that depth for a load before the trunk goes back
+    ball_deceleration: float = 0.3       # m/s^2 a rolling ball slows down on the field (ball_motion.py)
+    ball_roll_gain: float = 0.46         # a kicked ball rolls on at ball_roll_gain x its kick speed
+    ball_roll_offset: float = 0.24       # + this (m/s) once it stops sliding (kick_distance; measured)
     kickable_x: Tuple[float, float] = (-0.05, 0.40)
     kickable_y: float = 0.30
 
-    ball_deceleration: float = 0.3       # m/s^2 a rolling ball slows down on the field (ball_motion.py)
     @classmethod
     def from_dict(cls, values):
         names = {f.name for f in fields(cls)}

@@ -543,6 +543,9 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
         % (v_servo, SERVO_SPEED_FRACTION, servo_joint))
     add("ball_deceleration", 0.3, "m/s^2 a rolling ball slows down on the field (the simulation's grass; measure "
         "it on yours)")
+    add("ball_roll_gain", 0.46, "a kicked ball rolls on at ball_roll_gain x its kick speed + ball_roll_offset (the "
+        "kid humanoid's kicks in the simulation; measure yours: kick_benchmark --rolling's rolled/asked)")
+    add("ball_roll_offset", 0.24, "m/s")
     add("kick_height", _num(kick_height(facts, ball_radius)), "ball radius %.3f - height %.4f m of the foot box's centre above the "
         "sole: the toe's face meets the ball's equator" % (ball_radius, face))
     add("ball_radius", _num(ball_radius), "m: the ball (--ball-radius)")

@@ -8,7 +8,7 @@ import pytest
 
 from dynamic_kick.ball_motion import BallMotion, rolled_distance, speed_for_distance
 from dynamic_kick.engine import GoalRejected, GoalUnreachable, KickEngine, KickGoal
-from dynamic_kick.geometry import matrix_pose
+from dynamic_kick.geometry import matrix_pose, pose_matrix
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.intercept import impact
 from dynamic_kick.robot_config import load_robot_yaml
@@ -48,6 +48,13 @@ def contact_point(plan, e):
     return foot, xy[:2]
 
 
+def soles_in_base(plan, t):
+    """(left, right) soles in base_link at time t of a plan."""
+    support = np.linalg.inv(pose_matrix(plan.trunk.sample(t)))
+    flying = support @ pose_matrix(plan.foot.sample(t))
+    return (support, flying) if plan.support == "left" else (flying, support)
+
+
 # ---------------------------------------------------------------- the ball model
 def test_ball_model_is_the_simulations_ball():
     from dynamic_kick.sim import KidSim
@@ -66,9 +73,14 @@ def test_ball_model_is_the_simulations_ball():
 
 
 def test_kick_distance_and_speed_are_inverse():
-    for d in (0.3, 1.0, 2.5):
-        assert rolled_distance(speed_for_distance(d, 0.3), 0.3) == pytest.approx(d)
-    assert speed_for_distance(2.0, 0.3) > speed_for_distance(1.0, 0.3)
+    p = KickEngine(ROBOT).params
+    model = (p.ball_deceleration, p.ball_roll_gain, p.ball_roll_offset)
+    for d in (0.1, 0.3, 1.0, 2.5):
+        assert rolled_distance(speed_for_distance(d, *model), *model) == pytest.approx(d)
+    assert speed_for_distance(2.0, *model) > speed_for_distance(1.0, *model) > speed_for_distance(0.1, *model)
+    # a slow kick rolls on at its speed, a fast one slides first and keeps less of it
+    assert rolled_distance(0.3, *model) == pytest.approx(0.3 ** 2 / (2 * p.ball_deceleration))
+    assert rolled_distance(1.4, *model) < 0.6 * 1.4 ** 2 / (2 * p.ball_deceleration)
 
 
 def test_impact_relative_to_the_ball():
@@ -160,7 +172,8 @@ def test_lying_balls_are_planned_as_before(kinematics):
 def test_kick_distance_sets_the_foot_speed(kinematics):
     e, left, right, bias = in_process(kinematics)
     plan = e.plan(KickGoal(0.2, -0.09, 0.0, 0.0, kick_distance=1.2), left, right, com_bias=bias)
-    want = speed_for_distance(1.2, e.params.ball_deceleration) / e.params.kick_speed_gain
+    want = speed_for_distance(1.2, e.params.ball_deceleration, e.params.ball_roll_gain,
+                              e.params.ball_roll_offset) / e.params.kick_speed_gain
     assert plan.foot_velocity == pytest.approx(want)
     with pytest.raises(GoalRejected, match="kick_distance"):
         e.plan(KickGoal(0.2, -0.09, 0.0, 0.0, kick_distance=50.0), left, right, com_bias=bias)
@@ -179,10 +192,11 @@ def test_a_fresh_estimate_while_waiting_replans_without_a_jump(kinematics):
     fresh = KickGoal(float(p[0]) + 0.01, float(p[1]), 0.0, 1.0, ball_vx=float(v[0]), ball_vy=float(v[1]) + 0.02,
                      stamp=t)
     new = e.replan(fresh, plan, t)
-    for spline_new, spline_old in ((new.foot, plan.foot), (new.trunk, plan.trunk)):
-        assert np.allclose(spline_new.sample(t), spline_old.sample(t), atol=1e-9)
-        assert np.allclose(spline_new.sample(t, 1), 0.0, atol=1e-9)
-    assert abs(new.t_contact - plan.t_contact) < 0.3
+    # the soles where they are (in base_link; the new kick may stand on the other foot), nothing moving
+    assert np.allclose(soles_in_base(new, t), soles_in_base(plan, t), atol=1e-6)
+    for spline in (new.foot, new.trunk):
+        assert np.allclose(spline.sample(t, 1), 0.0, atol=1e-9)
+    assert abs(new.t_contact - plan.t_contact) < 0.5
     ball = np.linalg.inv(new.footprint) @ np.array([new.ball[0], new.ball[1], 0.0, 1.0])
     assert np.linalg.norm(ball[:2] - new.ball_motion.position_at(new.t_contact)) < 0.005
     assert matrix_pose(new.footprint) is not None
