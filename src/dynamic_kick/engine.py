@@ -181,6 +181,10 @@ class KickEngine:
             return self.plan(goal, left, right, t0=t, com_bias=plan.com_bias_frames[-1][1], contact_guess=plan.t_contact)
         if phase not in REPLANNABLE_PHASES:
             raise GoalRejected("the kick is past its windup (phase %s); it finishes first" % phase)
+        if phase == "trunk_to_support" and (is_rolling(goal) or plan.ball_motion is not None):
+            # a rolling ball's kick: the trunk's shift goes on as planned (re-sent estimates would
+            # otherwise start it over each time), the new kick from where the shift ends
+            t, phase = plan.phase_times("trunk_to_support")[1], "raise_foot"
         start = Start(footprint=plan.footprint, t0=t,
                        trunk=[(t, plan.trunk.sample(t), plan.trunk.sample(t, 1), plan.trunk.sample(t, 2))],
                        foot=[(t, plan.foot.sample(t), plan.foot.sample(t, 1), plan.foot.sample(t, 2))],

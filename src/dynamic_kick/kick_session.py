@@ -24,6 +24,7 @@ from typing import Dict, List, Optional, Sequence
 
 from .controller import Command, KickController, Sensors
 from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams, KickPlan
+from .intercept import is_rolling, motion_of
 from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
 
 # result codes, numbered as in action/Kick.action
@@ -37,6 +38,8 @@ GRAVITY = 9.81
 # a goal within these of the running kick's is the same goal (a behaviour re-sending its decision): the
 # kick goes on for it unchanged instead of being re-planned at every re-send
 SAME_BALL, SAME_YAW, SAME_SPEED = 0.005, math.radians(1.0), 0.02
+SAME_VELOCITY = 0.03   # m/s: a rolling ball's velocity estimate within this is the same (its place: where
+                       # the two predict it at the running kick's contact, within SAME_BALL)
 
 
 @dataclass
@@ -266,7 +269,10 @@ class KickSession:
         -pi..pi first (345 deg is -15 deg). The same goal as the running kick's (within SAME_BALL,
         SAME_YAW, SAME_SPEED) is not re-planned: the kick goes on for it."""
         goal = replace(goal, kick_yaw=wrap_angle(goal.kick_yaw)) if math.isfinite(goal.kick_yaw) else goal
-        if snap.running is not None and snap.running_goal is not None and same_goal(goal, snap.running_goal):
+        if goal.stamp is None and is_rolling(goal):
+            goal = replace(goal, stamp=snap.t)      # a rolling ball is where the goal says now
+        if snap.running is not None and snap.running_goal is not None and same_goal(
+                goal, snap.running_goal, snap.running.t_contact, self.controller.engine.params):
             return Prepared(goal_id=goal_id, goal=goal, plan=None, replaces=snap.running,
                             held_time=snap.held_time, same_as=snap.running_id)
         if snap.running is not None:
@@ -433,9 +439,17 @@ class KickSession:
         return self.controller.feedback(t)
 
 
-def same_goal(a: KickGoal, b: KickGoal) -> bool:
-    return (math.hypot(a.ball_x - b.ball_x, a.ball_y - b.ball_y) <= SAME_BALL
-            and abs(wrap_angle(a.kick_yaw - b.kick_yaw)) <= SAME_YAW and abs(a.kick_speed - b.kick_speed) <= SAME_SPEED)
+def same_goal(a: KickGoal, b: KickGoal, at: Optional[float] = None, params: Optional[KickParams] = None) -> bool:
+    """The same kick asked again: direction, strength and ball alike; a rolling ball's where both
+    predict it at time `at` (the running kick's contact), and its velocity alike."""
+    if not (abs(wrap_angle(a.kick_yaw - b.kick_yaw)) <= SAME_YAW and abs(a.kick_speed - b.kick_speed) <= SAME_SPEED
+            and abs(a.kick_distance - b.kick_distance) <= SAME_BALL):
+        return False
+    if not (is_rolling(a) or is_rolling(b)) or at is None or params is None:
+        return (math.hypot(a.ball_x - b.ball_x, a.ball_y - b.ball_y) <= SAME_BALL
+                and not (is_rolling(a) or is_rolling(b)))
+    (pa, va), (pb, vb) = motion_of(a, params, at).state_at(at), motion_of(b, params, at).state_at(at)
+    return math.hypot(*(pa - pb)) <= SAME_BALL and math.hypot(*(va - vb)) <= SAME_VELOCITY
 
 
 def _names(names, most=4):

@@ -538,3 +538,56 @@ def test_a_goal_a_little_different_is_re_planned(kinematics):
     events = s.submit("b", replace(GOAL, ball_x=GOAL.ball_x + 0.01), 0.1)
     assert events[0].status == "accepted" and not events[0].same
     assert s.controller.next_plan is not None or s.controller.plan is not plan
+
+
+def _rolling_goal(t):
+    """A ball rolling across in front of the right foot, from the right (placed from the stance and sole),
+    as a behaviour estimates it at time t: where it is then, its velocity then, stamped t."""
+    a = KickParams.from_dict(ROBOT.kick_defaults).ball_deceleration
+    v0, y0 = 0.45, -ROBOT.foot_distance / 2 - 0.30
+    v = max(v0 - a * t, 0.0)
+    s = (v0 * v0 - v * v) / (2 * a)
+    return KickGoal(ROBOT.sole_length / 2 + 0.11, y0 + s, 0.0, 1.0, ball_vx=0.0, ball_vy=v, stamp=t)
+
+
+@pytest.mark.parametrize("jitter", [0.0, 0.01])
+def test_a_rolling_ball_re_sent_at_10_hz_is_kicked_without_a_jump(kinematics, jitter):
+    """A behaviour re-sending its estimate of a rolling ball every 100 ms: an estimate on the predicted path
+    is the same goal (the kick goes on), one 1 cm off is re-planned from the current state while the robot
+    waits and in the windup, without a jump; each replaced goal ends ABORTED, the last one succeeds."""
+    s = fed(kinematics)
+    first = s.submit("g0", _rolling_goal(0.0), 0.0)
+    assert first[0].status == "accepted", first[0].reason
+    assert s.controller.plan.phases[0][0] == "wait"
+    t, n, events, finished, cmds = 0.0, 0, [], [], []
+    while not finished and t < 10.0:
+        t += DT
+        feed(s, t)
+        if round(t / DT) % 50 == 0:
+            n += 1
+            goal = _rolling_goal(t)
+            phase = s.controller.plan.phase_at(t) if s.controller.plan else "done"
+            if jitter and n % 3 == 0 and phase in ("wait", "trunk_to_support", "raise_foot", "windup"):
+                goal = replace(goal, ball_x=goal.ball_x + jitter)
+            events += s.submit("g%d" % n, goal, t)
+        out = s.step(t)
+        finished = out.events
+        if out.command is not None:
+            cmds.append(out.command)
+    accepted = [e.goal_id for e in events if e.status == "accepted"]
+    rejected = [e for e in events if e.status == "rejected"]
+    aborted = [e.goal_id for e in events if e.status == "aborted"]
+    assert all("windup" in e.reason or "took longer" in e.reason for e in rejected), [e.reason for e in rejected]
+    if not jitter:
+        assert not rejected and all(e.same for e in events if e.status == "accepted")
+    else:
+        assert any(not e.same for e in events if e.status == "accepted")     # some were re-planned
+    # only the goals replaced by an accepted one end ABORTED; the last accepted one succeeds
+    assert aborted == (["g0"] + accepted)[:-1]
+    assert [(e.status) for e in finished] == ["succeeded"] and finished[0].goal_id == (["g0"] + accepted)[-1]
+    # no jump where a new plan took over: per step at most the kick's foot speed, in the support's frame
+    same_support = [c for c in cmds if c.support == cmds[-1].support]
+    feet = np.array([c.flying_foot[:3, 3] for c in same_support])
+    trunks = np.array([c.planned_trunk[:3, 3] for c in same_support])
+    assert np.linalg.norm(np.diff(feet, axis=0), axis=1).max() < 2.5 * 1.0 * DT
+    assert np.linalg.norm(np.diff(trunks, axis=0), axis=1).max() < 2.5 * 0.2 * DT
