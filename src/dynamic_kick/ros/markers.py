@@ -1,5 +1,6 @@
 """rviz markers of what the kick plans (ball, direction, kick-ready point, foot and trunk splines,
-support polygon) and measures (centre of mass, centre of pressure, stabilizer target)."""
+support polygon, the contact point, a rolling ball's predicted path) and measures (centre of mass,
+centre of pressure, stabilizer target)."""
 import math
 
 import numpy as np
@@ -25,8 +26,9 @@ def _marker(frame, stamp, mid, mtype, rgba, scale):
     return m
 
 
-def plan_markers(plan, frame, stamp, robot):
-    """Everything the plan decided, in the support sole frame."""
+def plan_markers(plan, frame, stamp, robot, contact_radius=0.07):
+    """Everything the plan decided, in the support sole frame. contact_radius: the ball's centre to the
+    foot's edge at contact (the engine's parameter)."""
     out = MarkerArray()
     r = plan.goal
     ball = _marker(frame, stamp, 0, Marker.SPHERE, (1.0, 0.5, 0.0, 0.8), (0.14, 0.14, 0.14))
@@ -51,8 +53,30 @@ def plan_markers(plan, frame, stamp, robot):
     text = _marker(frame, stamp, 6, Marker.TEXT_VIEW_FACING, (1, 1, 1, 1), (0, 0, 0.03))
     text.pose.position = point_msg([plan.ball[0], plan.ball[1], 0.2])
     text.text = "%s foot, %.1f m/s, %.0f deg" % (plan.kicking_foot, r.kick_speed, math.degrees(r.kick_yaw))
+    if r.kick_distance > 0:
+        text.text = "%s foot, %.1f m, %.0f deg" % (plan.kicking_foot, r.kick_distance, math.degrees(r.kick_yaw))
     out.markers.append(text)
+    # where the foot meets the ball (the ball's surface, at its equator)
+    contact = plan.ball - contact_radius * plan.direction
+    point = _marker(frame, stamp, 7, Marker.SPHERE, (1.0, 1.0, 0.2, 1.0), (0.025, 0.025, 0.025))
+    point.pose.position = point_msg([contact[0], contact[1], 0.07])
+    out.markers.append(point)
+    # a rolling ball: its predicted path from the goal until the contact (orange line, the ball's place
+    # now as a small sphere), in the support sole's frame like the rest
+    path = _marker(frame, stamp, 8, Marker.LINE_STRIP, (1.0, 0.6, 0.1, 1.0), (0.008, 0, 0))
+    now = _marker(frame, stamp, 9, Marker.SPHERE, (1.0, 0.5, 0.0, 0.4), (0.14, 0.14, 0.14))
+    motion = plan.ball_motion
+    if motion is None or plan.footprint is None:
+        path.action = now.action = Marker.DELETE
+    else:
+        def in_support(xy):
+            p = plan.footprint @ np.array([xy[0], xy[1], 0.0, 1.0])
+            return point_msg([p[0], p[1], 0.07])
+        path.points = [in_support(xy) for xy in motion.path(plan.t_contact, 40)]
+        now.pose.position = in_support(motion.position_at(motion.t0))
+    out.markers += [path, now]
     return out
+
 
 
 def live_markers(cmd, frame, stamp):
