@@ -27,7 +27,8 @@ from .kick_plan import GoalRejected, GoalUnreachable, KickGoal, KickPlan, dedupe
 from .spline import PoseSpline
 
 MIN_FOOT_SPEED = 0.1      # m/s: a slower foot does not kick (a ball arriving faster would bounce off)
-START_LEAD = 0.1          # s: a kick from standing waits at least this long (the transport's latency)
+START_LEAD = 0.1          # s: a kick from standing waits at least this long (a first control step that
+                          # comes later, the transport's latency, shortens the wait, not the contact)
 TIME_STEP = 0.1           # s between the contact times tried when one cannot be kicked
 MAX_PLANS = 12            # lying-ball plans per rolling goal
 MAX_JUMP = 0.4           # s: a plan whose contact comes later than this after the one tried is not followed
@@ -215,11 +216,13 @@ def intercept(goal: KickGoal, params, robot, t0: float, plan_lying: Callable[[Ki
             tc = next_inside(tc + TIME_STEP)
             continue
         tn = plan.t_contact
-        if (can_wait and tn > tc + TOLERANCE) or (not can_wait and abs(tn - tc) > TOLERANCE):
-            # the foot cannot be there then: aim where the ball is when it can (a plan much slower
-            # than the one tried, its servos slowing it, is not followed that far)
-            late.append(tn)
-            tc = next_inside(tn + (0.5 * TOLERANCE if can_wait else 0.0) if tn - tc <= MAX_JUMP
+        lead = START_LEAD if can_wait else 0.0
+        if (can_wait and tn + lead > tc + TOLERANCE) or (not can_wait and abs(tn - tc) > TOLERANCE):
+            # the foot cannot be there then (from standing: with START_LEAD of waiting to spare): aim
+            # where the ball is when it can (a plan much slower than the one tried, its servos
+            # slowing it, is not followed that far)
+            late.append(tn + lead)
+            tc = next_inside(tn + lead + (0.5 * TOLERANCE if can_wait else 0.0) if tn + lead - tc <= MAX_JUMP
                              else tc + 2 * TIME_STEP)
             continue
         if can_wait:
