@@ -77,14 +77,17 @@ class RollingBallTest(unittest.TestCase):
         """Reset with the ball rolling as the case says, send the goal (re-send it at 10 Hz with fresh
         ball states while the kick can still be re-aimed), wait for the result; returns the final
         state, result and the results of the replaced goals."""
-        self.reset_srv(robot=Pose2D(0, 0, 0), ball_position=Point(case.start[0], case.start[1], 0),
-                       ball_velocity=Vector3(case.velocity[0], case.velocity[1], 0.0))
-        type(self).balls = []
+        answer = self.reset_srv(robot=Pose2D(0, 0, 0), ball_position=Point(case.start[0], case.start[1], 0),
+                                ball_velocity=Vector3(case.velocity[0], case.velocity[1], 0.0))
+        self.assertTrue(answer.success, answer.message)
+        self.t_reset = float(answer.message.split()[-1])     # "reset at sim time T"
         type(self).max_tilt = 0.0
         deadline = time.monotonic() + 30
-        while len(self.balls) < 5 and time.monotonic() < deadline:
+        while len(self.since_reset()) < 5 and time.monotonic() < deadline:
             rospy.sleep(0.01)
-        t, p, v = self.balls[-1]
+        type(self).max_tilt = 0.0
+        t, p, v = self.since_reset()[-1]
+        self.t_goal = t
         phases = []
         self.client.send_goal(self.goal(case, t, p, v), feedback_cb=lambda f: phases.append(f.phase))
         replaced = []
@@ -92,7 +95,7 @@ class RollingBallTest(unittest.TestCase):
         deadline = time.monotonic() + timeout
         while not self.client.wait_for_result(rospy.Duration(0.02)):
             self.assertLess(time.monotonic(), deadline, "no result within %.0f s" % timeout)
-            t, p, v = self.balls[-1]
+            t, p, v = self.since_reset()[-1]
             if resend and t - last_send >= RESEND and (not phases or phases[-1] in ("wait", "trunk_to_support",
                                                                                    "raise_foot", "windup")):
                 replaced.append(self.client.gh)    # its result comes through its handle
@@ -100,19 +103,23 @@ class RollingBallTest(unittest.TestCase):
                 last_send = t
         return self.client.get_state(), self.client.get_result(), replaced, phases
 
+    def since_reset(self):
+        """The ball's states stamped after the last reset (messages of before may still come in)."""
+        return [b for b in list(self.balls) if b[0] > self.t_reset]
+
     def after_contact(self, seconds=1.5):
         """(contact position, position `seconds` later) of the ball: the contact is the first jump of its
         velocity (a rolling ball loses 0.3 m/s^2 x 2 ms a tick)."""
         end = time.monotonic() + 60
         contact = None
         while time.monotonic() < end:
-            balls = list(self.balls)
-            if contact is None:
+            balls = [b for b in self.since_reset() if b[0] > self.t_goal]
+            if contact is None and len(balls) > 1:
                 for (t0, _p0, v0), (t1, p1, v1) in zip(balls, balls[1:]):
                     if np.linalg.norm(v1 - v0) > 0.02 + 1.0 * self.deceleration * (t1 - t0):
                         contact = (t1, p1)
                         break
-            if contact is not None and balls[-1][0] >= contact[0] + seconds:
+            if contact is not None and balls and balls[-1][0] >= contact[0] + seconds:
                 later = next(p for t, p, _v in balls if t >= contact[0] + seconds)
                 return contact[1], later
             rospy.sleep(0.05)
@@ -130,6 +137,8 @@ class RollingBallTest(unittest.TestCase):
         self.assertGreater(np.hypot(*moved), 0.2, "the ball rolled only %.2f m after the contact" % np.hypot(*moved))
         err = math.degrees(math.atan2(moved[1], moved[0]) - case.kick_yaw)
         err = (err + 180.0) % 360.0 - 180.0
+        rospy.loginfo("rolling ball %s: direction error %.1f deg, %.2f m in %.1f s after the contact, %d re-sends, "
+                      "tilt %.1f deg", case.kind, err, np.hypot(*moved), 1.5, len(replaced), math.degrees(self.max_tilt))
         self.assertLess(abs(err), DIRECTION_TOLERANCE, "the ball went %.1f deg off" % err)
         self.assertLess(math.degrees(self.max_tilt), UPRIGHT, "the robot fell")
         self.assertEqual(self.leg_contacts, 0, "the legs touched each other")
