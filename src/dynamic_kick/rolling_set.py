@@ -60,11 +60,11 @@ def rolling_cases(places: GoalPlaces, deceleration: float, quick: bool = False,
     for a, s in THROUGH:
         p = (places.x(a), places.y(s))
         # toward the robot: straight and 20 deg off, from the middle outward
-        for v in ((0.3, 0.6, 1.0) if quick else (0.3, 0.5, 0.7, 0.85, 1.0)):
+        for v in ((0.3, 0.6, 1.0) if quick else (0.3, 0.6, 0.8, 1.0)):
             for off in ((0,) if quick else (0, 20 if s <= 0 else -20)):
                 spec.append(("toward", p, 180 + off, v))
         # across in front of the feet, from either side
-        for v in ((0.3, 0.6) if quick else (0.3, 0.5, 0.7, 0.9)):
+        for v in ((0.3, 0.6) if quick else (0.3, 0.6, 0.9)):
             for heading in (90, -90):
                 spec.append(("across", p, heading, v))
         # diagonally in from the front
