@@ -1,6 +1,13 @@
 #!/usr/bin/env python3
 """The kick as a behaviour node uses it: goals through actionlib, the simulated ball and robot watched
-through sim/ball and sim/robot (ground truth)."""
+through sim/ball and sim/robot (ground truth).
+
+Goals are placed in the robot's own units (dynamic_kick.goal_places, from /robot_config): AHEAD x `reach`
+(half the sole + the ball radius), ASIDE x half the stance, speeds as fractions of max_kick_speed. On the
+kid humanoid a ball at (AHEAD, +-ASIDE) is (0.20, +-0.09) m and KICK_SPEED 1.4 m/s; kick_teen.test runs
+the same cases on the teen humanoid. The parameter /kick_test/leave_out (space-separated case labels,
+"outward_45", "far_ahead_fast") leaves cases out that a robot cannot kick; its .test file says why.
+"""
 import contextlib
 import math
 import subprocess
@@ -22,13 +29,17 @@ from std_msgs.msg import Header, UInt32
 
 from dynamic_kick.foot_selection import select_kicking_foot
 from dynamic_kick.geometry import yaw_of_quaternion
+from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.msg import KickAction, KickGoal, KickResult
 from dynamic_kick.robot_config import load_robot_config
 from dynamic_kick.srv import ResetSim
 
-BALL_Y = 0.09
-KICK_SPEED = 1.4   # m/s: the simulated ball then rolls 1.1 to 1.4 m
-ROLL = 1.0
+AHEAD = 1.25        # the ball a quarter of `reach` past the toes (goal_places units)
+ASIDE = 1.125       # in front of a foot, a little outside its centre line
+KICK_FRACTION = 14 / 15   # of max_kick_speed: 1.4 m/s on the kid humanoid
+ROLL_FRACTION = 0.3       # the ball rolls at least this fraction of v^2 / (2 x SIM_BALL_DECELERATION) (self.roll),
+                          # 0.3 x self.roll within 2 s of a kick's end
+SIM_BALL_DECELERATION = 0.3   # m/s^2: the simulated field (dynamic_kick.sim); 1.0 m at 1.4 m/s
 SPEED_TOLERANCE = 0.2   # the ball's peak speed within 20 % of the goal's kick_speed
 FLOOD = 50              # goals at 100 Hz during a kick
 ROTATED_FRAME = "kick_test_frame"   # a static frame turned -160.4 deg from base_footprint (setUpClass)
@@ -67,6 +78,13 @@ class KickActionTest(unittest.TestCase):
                          queue_size=10)
         cls.max_tilt = 0.0
         cls.robot_config = load_robot_config(rospy.get_param("/robot_config"))
+        cls.places = GoalPlaces.of(cls.robot_config)
+        cls.bx, cls.by = cls.places.x(AHEAD), cls.places.y(ASIDE)   # in front of the left foot
+        cls.kick_speed = cls.places.speed(KICK_FRACTION)
+        cls.roll = ROLL_FRACTION * cls.kick_speed ** 2 / (2 * SIM_BALL_DECELERATION)
+        cls.leave_out = set(rospy.get_param("/kick_test/leave_out", "").split())
+        if cls.leave_out:
+            rospy.logwarn("test_kick_action: left out for this robot: %s", " ".join(sorted(cls.leave_out)))
         cls.tf_buffer = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf_buffer)
         # a frame turned -160.4 deg from base_footprint, as a behaviour's odom or map may be
@@ -126,36 +144,40 @@ class KickActionTest(unittest.TestCase):
 
     def test_kicks_go_where_they_were_sent(self):
         # straight, diagonal inward with each foot, 45 deg outward (Eq. 1 picks the other foot)
-        cases = [(-BALL_Y, 0), (BALL_Y, 0), (-BALL_Y, 15), (BALL_Y, -15), (-BALL_Y, -45), (BALL_Y, 45)]
+        bx, BY, speed = self.bx, self.by, self.kick_speed
+        cases = [(-BY, 0), (BY, 0), (-BY, 15), (BY, -15)]
+        if "outward_45" not in self.leave_out:
+            cases += [(-BY, -45), (BY, 45)]
         errors = []
         for by, deg in cases:
-            with collect(errors, "ball y %.2f, %d deg" % (by, deg)):
-                self.reset(0.2, by)
+            with collect(errors, "ball y %.3f, %d deg" % (by, deg)):
+                self.reset(bx, by)
                 start = self.ball_xy()
-                state, res, feedback = self.send(self.goal(0.2, by, deg, KICK_SPEED))
+                state, res, feedback = self.send(self.goal(bx, by, deg, speed))
                 self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
                 self.assertEqual(res.code, KickResult.SUCCESS)
                 # feedback at 10 Hz or more while the kick ran
                 span = feedback[-1][0] - feedback[0][0]
                 self.assertGreaterEqual(len(feedback), 10 * span, "feedback too rare")
                 # the foot Eq. (1) picks, all along (these balls are within reach of it)
-                foot = self.eq1_foot(0.2, by, deg)
+                foot = self.eq1_foot(bx, by, deg)
                 self.assertEqual({f.kicking_foot for _, f in feedback}, {foot})
                 self.assertIn(foot, res.reason)
-                # the robot stays up until 2 s after the kick ends, and the ball rolls ROLL metres
+                # the robot stays up until 2 s after the kick ends, and the ball rolls self.roll metres
                 end = rospy.get_time() + 2.0
                 while rospy.get_time() < end + 6.0:
                     moved = self.ball_xy() - start
-                    if rospy.get_time() > end and np.hypot(*moved) >= ROLL:
+                    if rospy.get_time() > end and np.hypot(*moved) >= self.roll:
                         break
                     rospy.sleep(0.05)
                 self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
                 moved = self.ball_xy() - start
-                self.assertGreaterEqual(np.hypot(*moved), ROLL, "the ball rolled only %.2f m" % np.hypot(*moved))
+                self.assertGreaterEqual(np.hypot(*moved), self.roll, "the ball rolled only %.2f m (%.2f asked)"
+                                        % (np.hypot(*moved), self.roll))
                 err = math.degrees(math.atan2(moved[1], moved[0])) - deg
                 self.assertLess(abs(err), 15.0, "ball went %.1f deg off" % err)
-                self.assertLess(abs(self.peak_speed / KICK_SPEED - 1.0), SPEED_TOLERANCE,
-                                "ball speed %.2f m/s for %.2f asked" % (self.peak_speed, KICK_SPEED))
+                self.assertLess(abs(self.peak_speed / speed - 1.0), SPEED_TOLERANCE,
+                                "ball speed %.2f m/s for %.2f asked" % (self.peak_speed, speed))
                 self.assertEqual(self.leg_contacts, 0, "the legs touched each other")
         self.assertFalse(errors, "\n".join(errors))
 
@@ -174,20 +196,21 @@ class KickActionTest(unittest.TestCase):
         return g
 
     def test_goals_in_other_frames_kick_where_they_mean(self):
-        """The same kind of goal given in l_sole, base_link and a frame turned -160 deg (where the goal's
+        """The same kind of goal given in the left sole's frame, base_link and a frame turned -160 deg (where the goal's
         yaw plus the frame's passes -180 deg), and as 345 deg in base_footprint: the ball goes the way
         meant in base_footprint, kicked by the foot Eq. (1) picks there."""
-        cases = [("base_footprint", -BALL_Y, 345.0), ("l_sole", BALL_Y, 0.0), ("base_link", -BALL_Y, 10.0),
-                 (ROTATED_FRAME, BALL_Y, 20.0)]
+        bx, BY, speed, r = self.bx, self.by, self.kick_speed, self.robot_config
+        cases = [("base_footprint", -BY, 345.0), (r.legs["left"].sole, BY, 0.0), (r.base_link, -BY, 10.0),
+                 (ROTATED_FRAME, BY, 20.0)]
         errors = []
         for frame, by, deg in cases:
             with collect(errors, "%s, %g deg" % (frame, deg)):
-                self.reset(0.2, by)
+                self.reset(bx, by)
                 start = self.ball_xy()
                 if frame == "base_footprint":
-                    goal = self.goal(0.2, by, deg, KICK_SPEED)
+                    goal = self.goal(bx, by, deg, speed)
                 else:
-                    goal = self.goal_in_frame(frame, 0.2, by, deg, KICK_SPEED)
+                    goal = self.goal_in_frame(frame, bx, by, deg, speed)
                     # in the turned frame the goal's own yaw and the frame's add up beyond -180 deg
                     if frame == ROTATED_FRAME:
                         q = goal.kick_direction
@@ -195,12 +218,12 @@ class KickActionTest(unittest.TestCase):
                 meant = (deg + 180.0) % 360.0 - 180.0
                 state, res, feedback = self.send(goal)
                 self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
-                self.assertEqual({f.kicking_foot for _, f in feedback}, {self.eq1_foot(0.2, by, meant)})
+                self.assertEqual({f.kicking_foot for _, f in feedback}, {self.eq1_foot(bx, by, meant)})
                 end = rospy.get_time() + 2.0
                 while rospy.get_time() < end:
                     rospy.sleep(0.05)
                 moved = self.ball_xy() - start
-                self.assertGreater(np.hypot(*moved), 0.3, "the ball rolled only %.2f m" % np.hypot(*moved))
+                self.assertGreater(np.hypot(*moved), 0.3 * self.roll, "the ball rolled only %.2f m" % np.hypot(*moved))
                 err = math.degrees(math.atan2(moved[1], moved[0])) - meant
                 self.assertLess(abs(err), 15.0, "the ball went %.1f deg off" % err)
                 self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
@@ -214,11 +237,13 @@ class KickActionTest(unittest.TestCase):
         L, W, D = r.sole_length, r.sole_width, r.foot_distance
         ahead = L / 2 + 0.9 * L          # 0.16 m past the toes of the kid robot
         aside = D / 2 + 0.5 * W          # the ball's centre half a foot outside the foot's centre line
-        cases = [(ahead, -(D / 2 - 0.3 * W), -7, 1.3), (ahead, 0.0, 3, 1.1),
-                 (L / 2 + 0.5 * L, aside, 0, 1.0), (L / 2 + 0.5 * L, -aside, 0, 1.0)]
+        v = self.places.speed     # fractions of max_kick_speed: 1.3, 1.1, 1.0 m/s on the kid humanoid
+        fast = "far_ahead_fast" not in self.leave_out
+        cases = ([(ahead, -(D / 2 - 0.3 * W), -7, v(13 / 15))] if fast else []) + [
+            (ahead, 0.0, 3, v(11 / 15)), (L / 2 + 0.5 * L, aside, 0, v(10 / 15)), (L / 2 + 0.5 * L, -aside, 0, v(10 / 15))]
         errors = []
         for bx, by, deg, speed in cases:
-            with collect(errors, "ball (%.3f, %.3f), %d deg, %.1f m/s" % (bx, by, deg, speed)):
+            with collect(errors, "ball (%.3f, %.3f), %d deg, %.2f m/s" % (bx, by, deg, speed)):
                 self.reset(bx, by)
                 start = self.ball_xy()
                 state, res, _ = self.send(self.goal(bx, by, deg, speed))
@@ -229,7 +254,7 @@ class KickActionTest(unittest.TestCase):
                 self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot tilted %.0f deg"
                                 % math.degrees(self.max_tilt))
                 moved = self.ball_xy() - start
-                self.assertGreater(np.hypot(*moved), 0.3, "the ball rolled only %.2f m" % np.hypot(*moved))
+                self.assertGreater(np.hypot(*moved), 0.3 * self.roll, "the ball rolled only %.2f m" % np.hypot(*moved))
                 err = math.degrees(math.atan2(moved[1], moved[0])) - deg
                 self.assertLess(abs(err), 15.0, "the ball went %.1f deg off" % err)
                 self.assertLess(abs(self.peak_speed / speed - 1.0), 0.2, "ball speed %.2f m/s for %.2f asked"
@@ -239,17 +264,18 @@ class KickActionTest(unittest.TestCase):
 
     def test_new_goal_during_the_windup_replans(self):
         # the behaviour changes its mind while the foot is lifted: the same ball, now 15 deg left
-        self.reset(0.2, -BALL_Y)
+        bx, by, speed = self.bx, -self.by, self.kick_speed
+        self.reset(bx, by)
         start = self.ball_xy()
         first = actionlib.SimpleActionClient("dynamic_kick", KickAction)
         self.assertTrue(first.wait_for_server(rospy.Duration(10)))
         phases = []
-        first.send_goal(self.goal(0.2, -BALL_Y, 0, KICK_SPEED), feedback_cb=lambda f: phases.append(f.phase))
+        first.send_goal(self.goal(bx, by, 0, speed), feedback_cb=lambda f: phases.append(f.phase))
         deadline = time.monotonic() + 60
         while "raise_foot" not in phases and time.monotonic() < deadline:
             rospy.sleep(0.01)
         self.assertIn("raise_foot", phases, "the first kick never lifted its foot")
-        state, res, _ = self.send(self.goal(0.2, -BALL_Y, 15, KICK_SPEED))
+        state, res, _ = self.send(self.goal(bx, by, 15, speed))
         self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
         first.wait_for_result(rospy.Duration(5))
         self.assertEqual(first.get_result().code, KickResult.ABORTED)
@@ -258,7 +284,7 @@ class KickActionTest(unittest.TestCase):
         while rospy.get_time() < end:
             rospy.sleep(0.05)
         moved = self.ball_xy() - start
-        self.assertGreater(np.hypot(*moved), 0.3)
+        self.assertGreater(np.hypot(*moved), 0.3 * self.roll)
         err = math.degrees(math.atan2(moved[1], moved[0])) - 15
         self.assertLess(abs(err), 15.0, "the ball went %.1f deg off the new goal" % err)
         self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
@@ -267,12 +293,13 @@ class KickActionTest(unittest.TestCase):
         """A behaviour re-sending its decision at 100 Hz during a kick (this froze the node for good: a
         lock-order inversion between the node and actionlib): every one of FLOOD goals gets an answer,
         the simulation's clock goes on, and a real goal sent after them kicks the ball where it says."""
-        self.reset(0.2, -BALL_Y)
+        bx, by, speed = self.bx, -self.by, self.kick_speed
+        self.reset(bx, by)
         client = actionlib.ActionClient("dynamic_kick", KickAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(10)))
         handles = []
         for _ in range(FLOOD):
-            handles.append(client.send_goal(self.goal(0.2, -BALL_Y, 0, KICK_SPEED)))
+            handles.append(client.send_goal(self.goal(bx, by, 0, speed)))
             time.sleep(0.01)
         deadline = time.monotonic() + 90
         while not all(h.get_comm_state() == actionlib.CommState.DONE for h in handles) and \
@@ -289,24 +316,25 @@ class KickActionTest(unittest.TestCase):
         after = rospy.wait_for_message("joint_states", JointState, 10).header.stamp
         self.assertGreater(after, before, "the simulation's clock stopped")
         # the real one, after the flood: it kicks
-        self.reset(0.2, -BALL_Y)
+        self.reset(bx, by)
         start = self.ball_xy()
-        state, res, _ = self.send(self.goal(0.2, -BALL_Y, 5, KICK_SPEED))
+        state, res, _ = self.send(self.goal(bx, by, 5, speed))
         self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
         end = rospy.get_time() + 2.0
         while rospy.get_time() < end:
             rospy.sleep(0.05)
         moved = self.ball_xy() - start
-        self.assertGreater(np.hypot(*moved), 0.3, "the ball rolled only %.2f m" % np.hypot(*moved))
+        self.assertGreater(np.hypot(*moved), 0.3 * self.roll, "the ball rolled only %.2f m" % np.hypot(*moved))
         err = math.degrees(math.atan2(moved[1], moved[0])) - 5
         self.assertLess(abs(err), 15.0, "the ball went %.1f deg off" % err)
         self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
 
     def test_cancel_brings_the_foot_down(self):
-        self.reset(0.2, -BALL_Y)
+        self.reset(self.bx, -self.by)
         before = rospy.wait_for_message("joint_states", JointState, 10)
         phases = []
-        self.client.send_goal(self.goal(0.2, -BALL_Y, 0, KICK_SPEED), feedback_cb=lambda f: phases.append(f.phase))
+        self.client.send_goal(self.goal(self.bx, -self.by, 0, self.kick_speed),
+                              feedback_cb=lambda f: phases.append(f.phase))
         deadline = time.monotonic() + 60
         while "raise_foot" not in phases and time.monotonic() < deadline:
             rospy.sleep(0.01)
@@ -322,17 +350,22 @@ class KickActionTest(unittest.TestCase):
         rospy.sleep(1.0)
         after = rospy.wait_for_message("joint_states", JointState, 10)
         # standing on both feet in the default pose again, upright
-        legs = [i for i, n in enumerate(after.name) if "Hip" in n or "Knee" in n or "Ankle" in n]
+        legs = [i for i, n in enumerate(after.name) if n in self.robot_config.leg_joints]
+        self.assertEqual(len(legs), 12)
         diff = np.abs(np.array(after.position)[legs] - np.array(before.position)[legs]).max()
         self.assertLess(diff, 0.05, "the legs ended %.3f rad from where they started" % diff)
         self.assertLess(math.degrees(self.max_tilt), 20.0, "the robot fell")
 
     def test_unreachable_goal_moves_nothing(self):
-        # inside the kickable area, but 29 cm past the toes: neither leg reaches the contact
-        self.reset(0.38, -0.05)
+        # inside the kickable area near its far edge (the kid humanoid: 0.38 m, 29 cm past the toes):
+        # neither leg reaches the contact
+        area = self.places.reach
+        bx = rospy.get_param("/dynamic_kick/kickable_x_max") - 0.125 * area
+        by = self.places.y(-0.625)
+        self.reset(bx, by)
         before = rospy.wait_for_message("joint_states", JointState, 10)
         ball_before = self.ball_xy()
-        state, res, _ = self.send(self.goal(0.38, -0.05, 0, 1.0))
+        state, res, _ = self.send(self.goal(bx, by, 0, self.places.speed(2 / 3)))
         self.assertEqual(res.code, KickResult.UNREACHABLE, res.reason)
         self.assertEqual(state, GoalStatus.REJECTED)
         self.assertIn("reach", res.reason)
@@ -345,20 +378,22 @@ class KickActionTest(unittest.TestCase):
 
     def test_bad_goals_are_rejected_with_a_reason(self):
         nan = float("nan")
-        zero_q = self.goal(0.2, 0.09, 0, 1.0)
+        bx, by, v = self.bx, self.by, self.places.speed(2 / 3)
+        zero_q = self.goal(bx, by, 0, v)
         zero_q.kick_direction.z = zero_q.kick_direction.w = 0.0
-        long_q = self.goal(0.2, 0.09, 0, 1.0)
+        long_q = self.goal(bx, by, 0, v)
         long_q.kick_direction.w = 2.0
+        far = rospy.get_param("/dynamic_kick/kickable_x_max") + 10 * self.places.reach
         cases = {
-            "nan": (self.goal(nan, 0.09, 0, 1.0), "NaN"),
-            "inf speed": (self.goal(0.2, 0.09, 0, float("inf")), "NaN or infinite"),
+            "nan": (self.goal(nan, by, 0, v), "NaN"),
+            "inf speed": (self.goal(bx, by, 0, float("inf")), "NaN or infinite"),
             "zero quaternion": (zero_q, "unit quaternion"),
             "non-unit quaternion": (long_q, "unit quaternion"),
-            "negative speed": (self.goal(0.2, 0.09, 0, -1.0), "positive"),
-            "too fast": (self.goal(0.2, 0.09, 0, 30.0), "max_kick_speed"),
-            "unknown frame": (self.goal(0.2, 0.09, 0, 1.0, frame="no_such_frame"), "no_such_frame"),
-            "out of area": (self.goal(2.0, 0.0, 0, 1.0), "kickable area"),
-            "backwards": (self.goal(0.2, 0.09, 180, 1.0), "backwards"),
+            "negative speed": (self.goal(bx, by, 0, -v), "positive"),
+            "too fast": (self.goal(bx, by, 0, self.places.speed(20.0)), "max_kick_speed"),
+            "unknown frame": (self.goal(bx, by, 0, v, frame="no_such_frame"), "no_such_frame"),
+            "out of area": (self.goal(far, 0.0, 0, v), "kickable area"),
+            "backwards": (self.goal(bx, by, 180, v), "backwards"),
         }
         errors = []
         for name, (goal, words) in cases.items():
@@ -370,19 +405,20 @@ class KickActionTest(unittest.TestCase):
         self.assertFalse(errors, "\n".join(errors))
 
     def test_reconfigure_changes_the_next_kick(self):
-        # `dynparam set` of a slower foot_speed makes the next kick last longer
+        # `dynparam set` of a slower foot_speed (half the YAML's) makes the next kick last longer
         durations = []
-        for foot_speed in (0.6, 0.3):
+        own = float(rospy.get_param("/dynamic_kick/foot_speed"))
+        for foot_speed in (own, own / 2):
             subprocess.run(["rosrun", "dynamic_reconfigure", "dynparam", "set", "/dynamic_kick", "foot_speed",
                             str(foot_speed)], check=True, timeout=60)
             self.assertAlmostEqual(rospy.get_param("/dynamic_kick/foot_speed"), foot_speed)
-            self.reset(0.2, -BALL_Y)
+            self.reset(self.bx, -self.by)
             t0 = rospy.get_time()
-            state, res, _ = self.send(self.goal(0.2, -BALL_Y, 0, 1.0))
+            state, res, _ = self.send(self.goal(self.bx, -self.by, 0, self.places.speed(2 / 3)))
             self.assertEqual(state, GoalStatus.SUCCEEDED, res.reason)
             durations.append(rospy.get_time() - t0)
             rospy.sleep(1.0)
-        ReconfigureClient("dynamic_kick", timeout=10).update_configuration({"foot_speed": 0.6})
+        ReconfigureClient("dynamic_kick", timeout=10).update_configuration({"foot_speed": own})
         self.assertGreater(durations[1], durations[0] + 0.2)
 
 
