@@ -121,7 +121,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_self_collision dynamic_kick_ik ${catkin_LIBRARIES})
   target_compile_definitions(test_self_collision PRIVATE
     DYNAMIC_KICK_URDF="${PROJECT_SOURCE_DIR}/urdf/kid_humanoid.urdf")
-  file(GLOB ROSTESTS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
+  # CONFIGURE_DEPENDS: a new .test file is picked up by the next build, not only by a fresh cmake
+  file(GLOB ROSTESTS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/test/rostest/*.test)
   foreach(t ${ROSTESTS})
     add_rostest(${t})
   endforeach()
