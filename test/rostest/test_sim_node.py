@@ -5,6 +5,7 @@ import math
 import threading
 import time
 import unittest
+import xml.etree.ElementTree as ET
 
 import rospy
 import rostest
@@ -17,6 +18,7 @@ from trajectory_msgs.msg import JointTrajectory, JointTrajectoryPoint
 from geometry_msgs.msg import Point, Pose2D, Vector3
 
 from dynamic_kick.msg import FootPressure
+from dynamic_kick.robot_config import load_robot_config
 from dynamic_kick.srv import ResetSim, ResetSimRequest
 
 
@@ -58,6 +60,14 @@ class TestSimNode(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_sim_node", anonymous=True)
+        # two joints besides the legs (the kid humanoid's HeadPan and HeadTilt): the first whose range
+        # holds 0.5 rad and not 9 rad, and another whose range holds 0.1 rad
+        legs = set(load_robot_config(rospy.get_param("/robot_config")).leg_joints)
+        others = [(j.get("name"), float(j.find("limit").get("lower")), float(j.find("limit").get("upper")))
+                  for j in ET.fromstring(rospy.get_param("/robot_description")).iter("joint")
+                  if j.get("type") == "revolute" and j.get("name") not in legs]
+        cls.j1 = next(n for n, lo, hi in others if lo < 0.5 < hi and not lo < 9.0 < hi)
+        cls.j2 = next(n for n, lo, hi in others if lo < 0.1 < hi and n != cls.j1)
         cls.joints = Recorder("joint_states", JointState)
         cls.pressure = Recorder("foot_pressure", FootPressure)
         cls.imu = Recorder("imu/data", Imu)
@@ -119,33 +129,33 @@ class TestSimNode(unittest.TestCase):
         self.assertAlmostEqual(p.z, 0.07, delta=0.005)
 
     def test_3_bad_goals_refused(self):
-        self.send(["HeadPan"], [0.5])
+        self.send([self.j1], [0.5])
         self.release()                  # goals persist; let the sim run freely
-        self.assertTrue(wait_until(lambda: abs(self.joint("HeadPan") - 0.5) < 0.01, 10.0))
-        bad = [(["HeadPan"], [float("nan")]), (["NoSuchJoint"], [0.0]), (["HeadPan"], [9.0]),
-               (["HeadPan", "HeadTilt"], [0.1])]
+        self.assertTrue(wait_until(lambda: abs(self.joint(self.j1) - 0.5) < 0.01, 10.0))
+        bad = [([self.j1], [float("nan")]), (["NoSuchJoint"], [0.0]), ([self.j1], [9.0]),
+               ([self.j1, self.j2], [0.1])]
         for names, pos in bad:
             self.send(names, pos)
             time.sleep(0.05)
         msg = JointTrajectory()         # names but no points
         msg.header.stamp = self.joints.last().header.stamp
-        msg.joint_names = ["HeadPan"]
+        msg.joint_names = [self.j1]
         self.goals.publish(msg)
         self.release()
         self.assertTrue(self.alive(), "sim_node stopped publishing after bad goals")
         time.sleep(0.3)
-        self.assertAlmostEqual(self.joint("HeadPan"), 0.5, delta=0.01)  # servos hold the last good goal
-        self.send(["HeadPan"], [0.0])
+        self.assertAlmostEqual(self.joint(self.j1), 0.5, delta=0.01)  # servos hold the last good goal
+        self.send([self.j1], [0.0])
         self.release()
 
     def test_4_lockstep(self):
-        self.send(["HeadTilt"], [0.1])             # engages the lockstep
+        self.send([self.j2], [0.1])             # engages the lockstep
         time.sleep(0.5)
         s = self.joints.last().header.stamp
         time.sleep(0.5)
         self.assertEqual(self.joints.last().header.stamp, s, "sim time advanced without an answer")
         for _ in range(3):                         # each answer lets exactly one tick through
-            self.send(["HeadTilt"], [0.1], stamp=s)
+            self.send([self.j2], [0.1], stamp=s)
             self.assertTrue(wait_until(lambda: self.joints.last().header.stamp > s, 3.0))
             time.sleep(0.2)
             s2 = self.joints.last().header.stamp
