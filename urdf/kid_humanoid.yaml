@@ -55,6 +55,9 @@ kick:
   foot_rise: 0.05
   max_foot_rise: 0.08     # the lifted foot may rise this high to pass over the support foot's toe
   max_foot_tilt: 0.2      # rad the kicking foot may tilt about its contact face's normal (more reach)
+  max_run_up_turn: 0.6    # rad the run-up to the ball may turn from the kick direction
+  max_trunk_drop: 0.03    # m the trunk may go below trunk_height for a kick out of reach otherwise
+  max_trunk_turn: 0.3     # rad the support hip's yaw may turn the pelvis for such a kick
   foot_distance: 0.16
   windup_distance: 0.13
   follow_through: 0.03

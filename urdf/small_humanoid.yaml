@@ -52,6 +52,9 @@ kick:
   max_foot_rise: 0.0526       # 0.21 x leg length: the highest the lifted foot may go
   max_foot_tilt: 0.2          # rad the kicking foot may tilt about its contact face's normal
   max_foot_turn: 1.05         # rad the foot may turn to kick with the other face than the 45 degree rule's
+  max_run_up_turn: 0.6        # rad the run-up to the ball may turn from the kick direction
+  max_trunk_drop: 0.02        # 0.08 x leg length: the trunk may go this far below trunk_height for a kick out of reach otherwise
+  max_trunk_turn: 0.3         # rad the support hip's yaw may turn the pelvis for such a kick
   foot_distance: 0.107        # the standing stance (below)
   windup_distance: 0.11       # contact radius 0.070 + a third of the sole length 0.120 m
   follow_through: 0.02        # a sixth of the sole length

@@ -29,6 +29,9 @@ class Candidate:
                                  # (roll for the toe, pitch for the side): the face stays upright
     face: str = "front"          # the face that pushes the ball: "front" (the toe) or "side"
     back: str = ""               # the path of move_back (WINDUP_PATHS); "" the windup's backwards
+    approach: float = 0.0        # rad the run-up (kick-ready point to the constant-speed stretch) is
+                                 # turned from the kick direction: 0 is Eq. (2), else the foot comes in
+                                 # on a curve and meets the ball moving along the kick direction
 
     @property
     def support(self):
@@ -78,14 +81,29 @@ def tilts(params, count=3) -> List[float]:
     return [0.0] + [float(s * sign) for s in steps for sign in (1.0, -1.0)]
 
 
-def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3) -> List[Candidate]:
-    """One foot's kicks (face, windup distance, contact point, tilt; the lowest rise and the straight
-    path), in the configured order: the 45 degree rule's face, the configured windup first, the edge's
-    middle, flat; then the other face where the foot need not turn beyond max_foot_turn."""
+def approaches(params, count=3) -> List[float]:
+    """Turns of the run-up from the kick direction, straight (Eq. (2)) first: 0, then
+    +-max_run_up_turn (and steps between when count > 3). A turned run-up puts the kick-ready point
+    off the line through the ball, away from the support leg or nearer the hip, where Eq. (2)'s point
+    lies inside the other leg or beyond the leg's reach; the foot still meets the ball along the kick
+    direction (the stretch of contact_margin before the contact stays straight)."""
+    t = abs(params.max_run_up_turn)
+    if t < 1e-6 or count < 2:
+        return [0.0]
+    steps = np.linspace(0.0, t, (count + 1) // 2)[1:]
+    return [0.0] + [float(s * sign) for s in steps for sign in (1.0, -1.0)]
+
+
+def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approach_count=1) -> List[Candidate]:
+    """One foot's kicks (face, windup distance, contact point, tilt, run-up turn; the lowest rise and
+    the straight path), in the configured order: the 45 degree rule's face, the configured windup
+    first, the edge's middle, flat, straight run-up; then the other face where the foot need not turn
+    beyond max_foot_turn."""
     out = []
     for face in faces(goal.kick_yaw, params.max_foot_turn):
         along = contact_offsets(face, kicking, robot.sole_length, robot.sole_width, offsets)
-        out += [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face) for w in windups
+        out += [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face, approach=u)
+                for u in approaches(params, approach_count) for w in windups
                 for a in along for t in tilts(params, tilt_count)]
     return out
 

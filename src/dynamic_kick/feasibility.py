@@ -49,7 +49,8 @@ class Feasibility:
     def check(self, plan: KickPlan, samples, contact_checked=False) -> Verdict:
         """Every check but the final word of `reachability` when there is an in-process model;
         contact_checked: the servos' speed through the contact is known to suffice (contact_speed)."""
-        v = self.ball_clearance(plan.ball, samples)
+        v = self.ball_clearance(plan.ball, samples, until=plan.t_contact - self.params.contact_margin
+                                / max(plan.foot_velocity, 1e-6))
         if not v.ok:
             return v
         if self.servos is None:
@@ -119,14 +120,16 @@ class Feasibility:
         return Verdict(ok, reason, "" if ok else "final")
 
     # ---------------------------------------------------------------- the ball
-    def ball_clearance(self, ball, samples, feet=None) -> Verdict:
+    def ball_clearance(self, ball, samples, feet=None, until=None) -> Verdict:
         """The lifted flying foot keeps ball_clearance from the ball (a sphere on the ground) until the
-        kick phase; a foot that stands nearer than that when it lifts must not come nearer still.
-        feet: the samples' flying soles (N, 4, 4) when samples are not KickSamples."""
+        kick phase (with `until`: through the kick's run-up up to that time, where the constant-speed
+        stretch to the contact begins); a foot that stands nearer than that when it lifts must not come
+        nearer still. feet: the samples' flying soles (N, 4, 4) when samples are not KickSamples."""
         if feet is None:
             before = []
             for s in samples:
-                if s.phase == "kick":
+                if s.phase == "kick" and (until is None or s.t >= until - 1e-9) or s.phase in (
+                        "move_back", "lower_foot", "trunk_back", "done"):
                     break
                 before.append(s)
             feet = np.array([s.flying_foot for s in before])

@@ -95,9 +95,25 @@ class KickGeometry:
                                   candidate.face)
         roll, pitch = (candidate.tilt, 0.0) if candidate.face == "front" else (0.0, candidate.tilt)
         offset = rpy_matrix(roll, pitch, sole_yaw) @ np.array([k[0], k[1], 0.0])
-        return cls(ball=ball, direction=d, sole_yaw=sole_yaw, roll=roll, pitch=pitch, contact_offset=offset,
-                   ready_point=ball - candidate.windup * d, contact_point=ball - params.contact_radius * d,
-                   foot_velocity=goal.kick_speed / params.kick_speed_gain)
+        geometry = cls(ball=ball, direction=d, sole_yaw=sole_yaw, roll=roll, pitch=pitch, contact_offset=offset,
+                       ready_point=ball - candidate.windup * d, contact_point=ball - params.contact_radius * d,
+                       foot_velocity=goal.kick_speed / params.kick_speed_gain)
+        geometry.ready_point = geometry.ready_surface_point(candidate.windup, params, candidate.approach)
+        return geometry
+
+    def run_up(self, approach):
+        """The unit direction the foot runs up in: the kick direction turned by `approach` (rad)."""
+        c, s = math.cos(approach), math.sin(approach)
+        d = self.direction
+        return np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
+
+    def ready_surface_point(self, windup, params, approach=0.0):
+        """Where the contact point is at the kick-ready pose: Eq. (2), windup behind the ball against
+        the kick direction, when approach is 0; else the run-up from there to the constant-speed
+        stretch (windup less contact_radius and contact_margin long) turned by approach."""
+        p = params
+        entry = self.contact_point - p.contact_margin * self.direction
+        return entry - (windup - p.contact_radius - p.contact_margin) * self.run_up(approach)
 
     def foot_at(self, surface_point, z):
         """The sole's pose that puts the contact point at surface_point, at height z (where an untilted
@@ -105,11 +121,12 @@ class KickGeometry:
         o = surface_point - self.contact_offset[:2]
         return np.array([o[0], o[1], z - self.contact_offset[2], self.roll, self.pitch, self.sole_yaw])
 
-    def kick_poses(self, windup, params):
-        """The flying sole's poses of the kick, at kick_height: kick-ready (Eq. (2)), entering and
-        leaving the constant-speed stretch around the contact, the end of the follow-through."""
+    def kick_poses(self, windup, params, approach=0.0):
+        """The flying sole's poses of the kick, at kick_height: kick-ready (Eq. (2), its run-up turned
+        by approach), entering and leaving the constant-speed stretch around the contact, the end of
+        the follow-through."""
         p, d = params, self.direction
-        return {"ready": self.foot_at(self.ball - windup * d, p.kick_height),
+        return {"ready": self.foot_at(self.ready_surface_point(windup, p, approach), p.kick_height),
                 "contact_in": self.foot_at(self.contact_point - p.contact_margin * d, p.kick_height),
                 "contact_out": self.foot_at(self.contact_point + p.contact_margin * d, p.kick_height),
                 "end": self.foot_at(self.contact_point + (p.contact_margin + p.follow_through) * d,
@@ -153,7 +170,7 @@ class KickKeyframes:
         self.robot, self.params = robot, params
         self.balance, self.servo_time, self.slow = balance, servo_time, slow or {}
         side_sign = 1.0 if candidate.kicking == "left" else -1.0
-        self.kick = geometry.kick_poses(candidate.windup, params)
+        self.kick = geometry.kick_poses(candidate.windup, params, candidate.approach)
         self.home = np.array([0.0, side_sign * params.foot_distance, 0.0, 0.0, 0.0, 0.0])
         self.raised_home = self.home + [0, 0, params.foot_rise, 0, 0, 0]
         self.phases, self.foot, self.trunk, self.bias = [], [], [], []

@@ -1,4 +1,4 @@
-"""The order in which a foot's search tries its kicks (face, windup, contact point, tilt): a mixin of
+"""The order in which a foot's search tries its kicks (face, windup, contact point, tilt, run-up turn): a mixin of
 search.FootSearch, which provides the goal, the robot, the parameters, the robot model's checks, the
 balanced trunk and the misses so far.
 
@@ -11,7 +11,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from .candidates import Candidate
+from .candidates import Candidate, approaches
 from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
@@ -27,7 +27,7 @@ COMFORTABLE_STRETCH = 0.9  # of the leg's span: kicks that stretch it less are t
 
 def kick_key(c: Candidate):
     """What makes a kick a kick (its path and rise aside)."""
-    return (c.face, c.windup, c.along, c.tilt)
+    return (c.face, c.windup, c.along, c.tilt, c.approach)
 
 
 class KickOrder:
@@ -42,7 +42,7 @@ class KickOrder:
         EXPLORE kicks it tries those nearest the closest miss so far."""
         p, reach = self.params, self.engine.reach
         kicks = candidate_kicks(self.goal, self.kicking, self.robot, p, self.engine.windup_candidates(),
-                                self.mode["offsets"], self.mode["tilts"])
+                                self.mode["offsets"], self.mode["tilts"], self.mode["approaches"])
         if not self.mode["reach_prune"] or reach is None:
             yield from kicks
             return
@@ -91,7 +91,7 @@ class KickOrder:
         steps = self.grid_steps([c for c, _ in kept])
         bounds = {face: {axis: (min(getattr(c, axis) for c, _ in kept if c.face == face),
                                 max(getattr(c, axis) for c, _ in kept if c.face == face))
-                         for axis in ("windup", "along", "tilt")}
+                         for axis in ("windup", "along", "tilt", "approach")}
                   for face in {c.face for c, _ in kept}}
         between = True
         while True:
@@ -117,7 +117,7 @@ class KickOrder:
             v = np.unique(np.round(values, 9))
             return float(np.min(np.diff(v))) if len(v) > 1 else 0.0
         return {"windup": step([c.windup for c in kicks]), "along": step([c.along for c in kicks]),
-                "tilt": step([c.tilt for c in kicks])}
+                "tilt": step([c.tilt for c in kicks]), "approach": step([c.approach for c in kicks])}
 
     def refinement(self, tried, steps, bounds):
         """The next untried kick between the grid's points next to the kick that nearly passed (a half,
@@ -127,7 +127,7 @@ class KickOrder:
         b = self.near[1]
         bounds = bounds[b.face]
         for fraction in (0.5, 0.25):
-            for axis in ("along", "tilt", "windup"):
+            for axis in ("along", "tilt", "windup", "approach"):
                 for sign in (1.0, -1.0):
                     value = getattr(b, axis) + sign * fraction * steps[axis]
                     lo, hi = bounds[axis]
@@ -143,7 +143,7 @@ class KickOrder:
         with the trunk the trunk model expects (no balancing: a few mm off, so only for the order)."""
         p = self.params
         base, gain, raised = self.trunk_model()
-        ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(c.windup, p)["ready"]
+        ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(c.windup, p, c.approach)["ready"]
         trunk = np.array(base, float)
         trunk[:2] += gain @ (ready[:2] - raised[:2])
         return self.check.servos.validate(
@@ -159,7 +159,8 @@ class KickOrder:
             np.array([c.face != kicks[0].face for c in kicks], float),
             (w - w.min()) / max(w.max() - w.min(), 1e-9),
             0.5 * np.array([c.along for c in kicks]) / half,
-            0.5 * np.array([c.tilt for c in kicks]) / max(p.max_foot_tilt, 1e-9)])
+            0.5 * np.array([c.tilt for c in kicks]) / max(p.max_foot_tilt, 1e-9),
+            0.5 * np.array([c.approach for c in kicks]) / max(p.max_run_up_turn, 1e-9)])
 
     def kick_spans(self, kicks):
         """Hip-to-ankle distances (candidates, 4) of the kick's poses (KickGeometry.kick_poses: ready,
@@ -177,13 +178,25 @@ class KickOrder:
                                 g.direction)
             rows.append(contact[key][0])
         poses = np.array(rows)                                          # (n, 4, 6)
-        # the kick-ready pose lies `windup` behind the ball: Eq. (2)
+        # the kick-ready pose lies `windup` behind the ball: Eq. (2), its run-up turned by approach;
+        # with the default search's turned run-ups (search.turned_run_ups) the nearest of them counts
         direction = next(iter(contact.values()))[1]
-        poses[:, 0, :2] -= windups[:, None] * direction[None, :]
-        feet = pose_matrices(poses.reshape(-1, 6)).reshape(len(kicks), 4, 4, 4)
-        ankles = np.einsum("nkij,j->nki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3]
+        entry = p.contact_radius + p.contact_margin
         base, gain, raised = self.trunk_model()
         trunk = pose_matrix(base)
-        hips = (trunk[:3, :3] @ reach.hip[self.kicking] + trunk[:3, 3])[None, :].repeat(len(kicks), 0)
-        hips[:, :2] += (poses[:, 0, :2] - raised[None, :2]) @ gain.T
-        return np.linalg.norm(ankles - hips[:, None, :], axis=2)
+        hip = trunk[:3, :3] @ reach.hip[self.kicking] + trunk[:3, 3]
+        extra = [u for u in approaches(p, self.mode.get("run_up_turns", 1))]
+        spans = None
+        for turn in [None] + extra:
+            turns = np.array([c.approach if turn is None else turn for c in kicks])
+            run_up = np.column_stack([np.cos(turns) * direction[0] - np.sin(turns) * direction[1],
+                                      np.sin(turns) * direction[0] + np.cos(turns) * direction[1]])
+            moved = poses.copy()
+            moved[:, 0, :2] -= entry * direction[None, :] + (windups - entry)[:, None] * run_up
+            feet = pose_matrices(moved.reshape(-1, 6)).reshape(len(kicks), 4, 4, 4)
+            ankles = np.einsum("nkij,j->nki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3]
+            hips = hip[None, :].repeat(len(kicks), 0)
+            hips[:, :2] += (moved[:, 0, :2] - raised[None, :2]) @ gain.T
+            d = np.linalg.norm(ankles - hips[:, None, :], axis=2)
+            spans = d if spans is None else np.concatenate([np.minimum(spans[:, :1], d[:, :1]), spans[:, 1:]], axis=1)
+        return spans

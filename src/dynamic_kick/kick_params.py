@@ -11,6 +11,13 @@ class KickParams:
     max_foot_tilt: float = 0.2           # rad the kicking foot may tilt about its contact face's normal
     max_foot_turn: float = 1.05          # rad the foot may turn to kick with its other face (the 45
                                          # degree rule's face first; near 45 deg both are as easy)
+    max_run_up_turn: float = 0.6         # rad the run-up to the ball may turn from the kick direction
+                                         # (a kick-ready point off Eq. (2)'s line: clear of the support
+                                         # leg, nearer the hip); the contact stays along the direction
+    max_trunk_drop: float = 0.03         # m the trunk may go below trunk_height for a kick the legs
+                                         # cannot reach otherwise (the search's last pass)
+    max_trunk_turn: float = 0.3          # rad the support leg's hip yaw may turn the pelvis in that pass
+                                         # (the flying leg's hip forward: the thighs pass each other)
     foot_distance: float = 0.16
     windup_distance: float = 0.13
     follow_through: float = 0.03

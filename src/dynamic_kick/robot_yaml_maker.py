@@ -523,6 +523,10 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("max_foot_rise", _num(0.21 * L), "0.21 x leg length: the highest the lifted foot may go")
     add("max_foot_tilt", 0.2, "rad the kicking foot may tilt about its contact face's normal")
     add("max_foot_turn", 1.05, "rad the foot may turn to kick with the other face than the 45 degree rule's")
+    add("max_run_up_turn", 0.6, "rad the run-up to the ball may turn from the kick direction")
+    add("max_trunk_drop", _num(0.08 * L), "0.08 x leg length: the trunk may go this far below trunk_height "
+        "for a kick out of reach otherwise")
+    add("max_trunk_turn", 0.3, "rad the support hip's yaw may turn the pelvis for such a kick")
     add("foot_distance", _num(stance), "the standing stance (below)")
     add("windup_distance", _num(ball_radius + S / 3), "contact radius %.3f + a third of the sole length %.3f m"
         % (ball_radius, S))

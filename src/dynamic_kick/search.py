@@ -24,7 +24,7 @@ from typing import Optional
 
 import numpy as np
 
-from .candidates import Candidate, back_paths, paths, windup_waypoints
+from .candidates import Candidate, approaches, back_paths, paths, windup_waypoints
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
 from .ball import raised_pose
@@ -32,11 +32,20 @@ from .keyframes import KickGeometry, foot_distance, rest_time
 from .kick_order import KickOrder
 from .kick_plan import KickSample
 
+# The default search's passes, each run for both feet only when the ones before found no kick:
+# Eq. (2)'s kicks at trunk_height; then, with a smaller budget, the trunk max_trunk_drop lower (the hip
+# nearer the ground: the leg reaches further out, its knee bends more) and the run-up turned where the
+# kick-ready pose fails (inside the other leg, beyond the reach). Kicks the first pass finds stay as
+# they were.
+PASSES = ({}, {"run_up_turns": 5, "crouch": True, "pelvis_turn": 1, "kick_checks": 24, "full_checks": 4},
+          {"run_up_turns": 5, "crouch": True, "pelvis_turn": -1, "kick_checks": 16, "full_checks": 3})
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
-    "default": dict(windups=dict(count=9, longest=3.0), offsets=3, tilts=3, heights=3, reach_prune=True,
+    "default": dict(windups=dict(count=9, longest=3.0), offsets=3, tilts=3, heights=3, approaches=1,
+                    run_up_turns=1, reach_prune=True, passes=PASSES,
                     kick_checks=48, full_checks=6, turn=12),
-    "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, reach_prune=False,
+    "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, approaches=5,
+                       run_up_turns=1, reach_prune=False, passes=({}, {"crouch": True}),
                        kick_checks=None, full_checks=None, turn=None),
 }
 PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks for the ball
@@ -63,7 +72,8 @@ def describe(c: Candidate):
     path = {"direct": "straight", "sideways_first": "sideways first",
             "forward_first": "forward/back first"}[c.via]
     tilt = ", tilted %.2f rad" % c.tilt if c.tilt else ""
-    return "windup %.2f m, contact %s%s, foot up to %.2f m, %s" % (c.windup, where, tilt, c.rise, path)
+    turn = ", run-up turned %.2f rad" % c.approach if c.approach else ""
+    return "windup %.2f m%s, contact %s%s, foot up to %.2f m, %s" % (c.windup, turn, where, tilt, c.rise, path)
 
 
 def quintic_profile(u):
@@ -73,10 +83,22 @@ def quintic_profile(u):
 
 
 class FootSearch(KickOrder):
-    def __init__(self, engine, goal, kicking, start: Start, search="default"):
+    def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None):
+        """variant: one of a search's passes (PASSES): run_up_turns overrides the mode's, crouch plans
+        the kick with the trunk max_trunk_drop below trunk_height."""
         self.engine, self.goal, self.kicking, self.start = engine, goal, kicking, start
         self.robot, self.params = engine.robot, engine.params
-        self.mode = SEARCHES[search]
+        self.variant = dict(variant or {})
+        self.mode = dict(SEARCHES[search], **{k: v for k, v in self.variant.items() if k in SEARCHES[search]})
+        if self.variant.get("crouch"):
+            self.params = replace(engine.params, trunk_height=engine.params.trunk_height
+                                  - max(engine.params.max_trunk_drop, 0.0))
+        # the pelvis turned over the support foot (its hip yaw) by max_trunk_turn, towards the kick
+        # direction (pelvis_turn +1) or away from it (-1); for a straight kick "towards" brings the
+        # flying leg's hip forward. The thighs then pass each other instead of crossing, and the
+        # flying leg twists less
+        towards = np.sign(goal.kick_yaw) if abs(goal.kick_yaw) > 1e-3 else (-1.0 if kicking == "left" else 1.0)
+        self.trunk_yaw = max(engine.params.max_trunk_turn, 0.0) * towards * float(self.variant.get("pelvis_turn", 0))
         self.check = engine.feasibility()
         self.support = "right" if kicking == "left" else "left"
         self._balanced = {}
@@ -94,7 +116,7 @@ class FootSearch(KickOrder):
         key = tuple(np.round(np.asarray(foot, float), 7))
         if key not in self._balanced:
             p = self.params
-            over_support = np.array([0.0, 0.0, p.trunk_height, 0.0, p.trunk_pitch, 0.0])
+            over_support = np.array([0.0, 0.0, p.trunk_height, 0.0, p.trunk_pitch, self.trunk_yaw])
             bias = self.start.com_bias
             if self._trunk_model is not None:
                 base, gain, raised = self._trunk_model
@@ -123,7 +145,9 @@ class FootSearch(KickOrder):
         if self.best is None:
             return "no candidate to try"
         _, c, v = self.best
-        return "%s (closest: %s)" % (v.reason, describe(c))
+        crouch = ", trunk lowered to %.3f m" % self.params.trunk_height if self.variant.get("crouch") else ""
+        crouch += ", pelvis turned %.2f rad" % self.trunk_yaw if self.trunk_yaw else ""
+        return "%s (closest: %s%s)" % (v.reason, describe(c), crouch)
 
     # ---------------------------------------------------------------- the search
     def run(self):
@@ -146,6 +170,15 @@ class FootSearch(KickOrder):
             self.kick_checks += 1
             geometry = KickGeometry.of(self.goal, base, s.footprint, self.robot, p)
             verdict = self.kick_poses(base, geometry)
+            if not verdict.ok and verdict.phase == "windup":
+                # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up
+                # turned, the turn that brings the kick-ready point nearest the hip first
+                for turned in self.turned_run_ups(base, geometry):
+                    again = self.kick_poses(turned, geometry)
+                    if again.ok:
+                        base, verdict = turned, again
+                        break
+                    self.miss(turned, again, 1)
             if not verdict.ok:
                 self.miss(base, verdict, 1)
                 yield
@@ -165,6 +198,19 @@ class FootSearch(KickOrder):
             yield
         return None
 
+
+    def turned_run_ups(self, c: Candidate, g: KickGeometry):
+        """The kick with its run-up turned by the default search's turns (candidates.approaches), the
+        one whose kick-ready point lies nearest the flying leg's hip first (default search only: the
+        exhaustive one has the turns in its grid)."""
+        turns = [u for u in approaches(self.params, self.mode["run_up_turns"]) if abs(u - c.approach) > 1e-9]
+        if not turns or self.engine.reach is None:
+            return []
+        base, _gain, _raised = self.trunk_model()
+        hip = pose_matrix(base)[:3, :3] @ self.engine.reach.hip[self.kicking] + np.asarray(base[:3])
+        ready = [g.ready_surface_point(c.windup, self.params, u) for u in turns]
+        order = np.argsort([np.linalg.norm(r - hip[:2]) for r in ready])
+        return [replace(c, approach=turns[i]) for i in order]
 
     def trunk_model(self):
         """(trunk pose at the raised foot, gain, raised foot pose): balancing puts the trunk at
@@ -186,7 +232,7 @@ class FootSearch(KickOrder):
         legs' collision), and the servos' speed along the straight stretch through the contact."""
         if self.check.servos is None:
             return Verdict(True)
-        poses = g.kick_poses(c.windup, self.params)
+        poses = g.kick_poses(c.windup, self.params, c.approach)
         trunk = pose_matrix(self.balance(poses["ready"])[0])
         samples = [KickSample(t=0.0, phase="windup" if name == "ready" else "kick", support=self.support,
                               trunk=trunk, flying_foot=pose_matrix(pose), done=False)
@@ -210,13 +256,15 @@ class FootSearch(KickOrder):
         s, p = self.start, self.params
         here = np.asarray(s.foot[-1][1], float)
         moving = len(s.foot[-1]) > 2 and np.any(np.abs(np.asarray(s.foot[-1][2], float)) > 1e-9)
-        poses = g.kick_poses(c.windup, p)
+        poses = g.kick_poses(c.windup, p, c.approach)
         points = [here]
         if s.first_phase <= 1:
             points.append(raised_pose(here, c.rise, g.ball, self.robot, p))
         windup = windup_waypoints(c.via, points[-1], poses["ready"], c.rise)
         points += windup
         first = 1 if moving else 0
+        if c.approach:
+            points.append(poses["contact_in"])    # a turned run-up comes in from the side: on its way too
         feet = [a + (b - a) * x for a, b in zip(points[first:], points[first + 1:]) for x in PATH_STEPS]
         if feet:
             v = self.check.ball_clearance(g.ball, feet, pose_matrices(feet))
@@ -296,6 +344,23 @@ class FootSearch(KickOrder):
                     return plan, verdict
             break
         return None, verdict
+
+
+def plan_feet(engine, goal, starts, search="default"):
+    """(plan, None) of the first pass (SEARCHES[search]["passes"]) that finds a kick for either foot
+    (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
+    pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
+    closest = {}
+    for variant in SEARCHES[search]["passes"]:
+        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+        plan = search_feet(searches, SEARCHES[search]["turn"])
+        if plan is not None:
+            return plan, None
+        for f in searches:
+            if f.kicking not in closest or (f.best is not None and (closest[f.kicking].best is None
+                                                                    or f.best[0] > closest[f.kicking].best[0])):
+                closest[f.kicking] = f
+    return None, [closest[foot] for foot in starts]
 
 
 def search_feet(searches, turn=None):
