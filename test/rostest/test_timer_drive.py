@@ -18,11 +18,16 @@ from geometry_msgs.msg import Point, Pose2D, Vector3
 from nav_msgs.msg import Odometry
 
 from dynamic_kick.foot_selection import select_kicking_foot
+from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.msg import KickAction, KickGoal, KickResult, LegPoses, SupportState
+from dynamic_kick.robot_config import load_robot_config
 from dynamic_kick.srv import ResetSim
 
-BALL = (0.2, 0.09)
-SPEED = 1.2
+# the ball in front of the left foot, in the robot's own units (goal_places; the kid humanoid: (0.20,
+# 0.09) m, 1.2 m/s)
+PLACES = None
+BALL = None
+SPEED = None
 
 
 def tilt_of(q):
@@ -33,6 +38,9 @@ class TimerDriveTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         rospy.init_node("test_timer_drive")
+        global PLACES, BALL, SPEED
+        PLACES = GoalPlaces.of(load_robot_config(rospy.get_param("/robot_config")))
+        BALL, SPEED = (PLACES.x(1.25), PLACES.y(1.125)), PLACES.speed(0.8)
         cls.client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
         assert cls.client.wait_for_server(rospy.Duration(120)), "no dynamic_kick action server"
         rospy.wait_for_service("sim/reset", 60)
@@ -97,9 +105,10 @@ class TimerDriveTest(unittest.TestCase):
         self.assertTrue(client.wait_for_result(rospy.Duration(timeout)), "no result within %.0f s" % timeout)
         return client.get_state(), client.get_result()
 
-    def kick_and_watch(self, bx, by, deg, speed=SPEED):
+    def kick_and_watch(self, bx, by, deg, speed=None):
         """One kick: its result, the foot its feedback named, the ball's travel after 2 s, the control
         periods (ms) of the kick/leg_poses stamps."""
+        speed = SPEED if speed is None else speed
         self.reset(bx, by)
         start = self.ball_xy()
         feet = set()
