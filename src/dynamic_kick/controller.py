@@ -15,6 +15,7 @@ from .geometry import inverse, tilt_of_quaternion
 from .pressure import centre_of_pressure
 from .robot_config import RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
+from .settle import Settle
 from .touchdown import Touchdown
 
 SINGLE_SUPPORT_PHASES = ("raise_foot", "windup", "kick", "move_back", "lower_foot")
@@ -80,6 +81,7 @@ class KickController:
         self.weight = mass * GRAVITY if mass else None
         self.touchdown = Touchdown(self.engine.params, self.weight) if self.weight else None
         self.last_step_t: Optional[float] = None
+        self.settle: Optional[Settle] = None         # after the plan's end: balancing on until quiet
 
     @property
     def active(self):
@@ -103,6 +105,7 @@ class KickController:
         self.last_command = None
         self.stabilizer.reset()
         self.last_step_t = None
+        self.settle = None
         if self.weight:
             self.touchdown = Touchdown(self.engine.params, self.weight)   # the kick's own parameters
 
@@ -129,6 +132,7 @@ class KickController:
         """Bring the flying foot down and the trunk back, smoothly, from wherever the kick is."""
         if self.plan is not None:
             self.plan, self.next_plan = stop_plan(self.engine, self.plan, t), None
+            self.settle = None
 
     def hold(self, t: float) -> Optional[Command]:
         """The kick waits where it is (no fresh joint readings to control with): the plans move later
@@ -157,7 +161,8 @@ class KickController:
             delay = plan.first_step_delay(s.t)
             if delay > 0:
                 plan.shift(delay)
-        touch = self._touchdown(plan, s)
+        # (once the plan has ended the foot stays as its touchdown left it)
+        touch = self._touchdown(plan, s) if self.settle is None or self.touchdown is None else self.touchdown.state
         self.last_step_t = s.t
         sample = plan.sample(s.t)
         support = plan.support
@@ -168,6 +173,8 @@ class KickController:
             if touch.dz:
                 flying = flying.copy()
                 flying[2, 3] += touch.dz
+        if sample.done and self.settle is None:
+            self.settle = Settle(self.stabilizer.params, s.t)
         com = self.kinematics.com_in_support(support, s.joints)
         cop = None
         if s.pressure is not None:
@@ -179,8 +186,12 @@ class KickController:
             rates = np.array([w[0], w[1]])
         measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
                                    cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates)
-        trunk = self.stabilizer.update(sample.trunk, measured, fade=self._fade(plan, s.t),
-                                       com_bias=plan.com_bias_at(s.t))
+        fade = 1.0
+        if self.settle is not None:
+            # the plan has ended: balancing on until the robot is quiet, then the corrections fade out
+            fade = self.settle.update(s.t, rates, self._both_feet_cop(s, plan, flying))
+            sample.phase, sample.done = "settle", self.settle.done(s.t)
+        trunk = self.stabilizer.update(sample.trunk, measured, fade=fade, com_bias=plan.com_bias_at(s.t))
         if not np.all(np.isfinite(trunk)):
             # a reading the sensor checks let through made the correction NaN: the plan's trunk, and
             # the stabilizer starts over (a NaN pose would freeze the leg at the IK)
@@ -193,11 +204,11 @@ class KickController:
         if s.imu_orientation is not None and tilt_of_quaternion(*s.imu_orientation) > self.engine.params.fall_tilt:
             # nothing the kick can still do: give it up and say so (the behaviour gets up)
             cmd.fell, cmd.done = True, True
-            self.plan = self.next_plan = self.last_command = None
+            self.plan = self.next_plan = self.last_command = self.settle = None
             return cmd
         self.last_command = cmd
         if sample.done:
-            self.plan = self.last_command = None
+            self.plan = self.last_command = self.settle = None
         return cmd
 
     def _touchdown(self, plan: KickPlan, s: Sensors):
@@ -211,13 +222,21 @@ class KickController:
         fresh = stamp is not None and s.t - stamp <= self.stabilizer.params.pressure_timeout
         return self.touchdown.update(plan, s.t, dt, load, stamp, fresh)
 
-    @staticmethod
-    def _fade(plan: KickPlan, t: float) -> float:
-        """1 until the trunk starts back, then down to 0: the robot ends in its default pose."""
-        name, t0, t1 = plan.phases[-1]
-        if name != "trunk_back" or t <= t0:
-            return 1.0
-        return max(0.0, 1.0 - (t - t0) / max(t1 - t0, 1e-6))
+    def _both_feet_cop(self, s: Sensors, plan: KickPlan, flying: np.ndarray):
+        """The centre of pressure of both feet (x, y) in the support sole's frame, or None."""
+        if s.pressure is None:
+            return None
+        total, moment = 0.0, np.zeros(2)
+        for side, pose in ((plan.support, None), (plan.kicking_foot, flying)):
+            cop = centre_of_pressure(s.pressure[side], self.cleats, min_load=0.0)
+            load = sum(max(float(v), 0.0) for v in s.pressure[side])
+            if cop is None or load <= 0.0:
+                continue
+            if pose is not None:
+                cop = (pose @ np.array([cop[0], cop[1], 0.0, 1.0]))[:2]
+            total += load
+            moment += load * cop
+        return moment / total if total > 0.0 else None
 
     def feedback(self, t: float):
         """(phase, percent done, kicking foot, time to contact) of the running kick."""
@@ -225,6 +244,6 @@ class KickController:
         if plan is None:
             return ("done", 100.0, "", 0.0)
         total = plan.end_time - plan.start_time
-        return (plan.phase_at(t), 100.0 * min(1.0, (t - plan.start_time) / total), plan.kicking_foot,
+        return ("settle" if self.settle is not None else plan.phase_at(t), 100.0 * min(1.0, (t - plan.start_time) / total), plan.kicking_foot,
                 max(0.0, plan.t_contact - t))
 

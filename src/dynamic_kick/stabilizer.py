@@ -39,6 +39,12 @@ class StabilizerParams:
     imu_ankle_gain: float = 0.6      # fraction of the measured lean turned back by the support ankle
     max_com_offset: float = 0.06     # largest open-loop trunk shift relative to the plan (m)
     feedback_ramp: float = 0.05      # s: a feedback source fades in or out over this long (bumpless)
+    # after the last phase the stabilizer balances on until the robot is quiet (settle.py)
+    settle_max: float = 1.0          # s at most
+    settle_rate: float = 0.15        # rad/s: torso roll and pitch rates below this are quiet
+    settle_cop: float = 0.015        # m: both feet's CoP (low-passed) moving less than this in 0.3 s is
+                                     # quiet (a standing simulated robot's: 6-10 mm)
+    settle_fade: float = 0.2         # s: then the corrections fade out over this long
 
     @classmethod
     def from_dict(cls, values):

@@ -76,3 +76,23 @@ def test_a_nan_reading_never_reaches_the_command():
         cmd = c.step(Sensors(t=k * 0.002, joints={}, imu_orientation=tilted(0.0)))
         assert np.all(np.isfinite(cmd.trunk)) and np.all(np.isfinite(cmd.flying_foot))
     assert np.allclose(cmd.trunk, cmd.planned_trunk)
+
+
+def test_the_stabilizer_balances_on_after_the_last_phase_then_hands_back():
+    """After trunk_back: 'settle' until the robot is quiet (here a lean that stays: never quiet, so
+    settle_max), the stabilizer's corrections in full, then faded out: the kick ends on the plan's pose."""
+    c = started()
+    p = c.stabilizer.params
+    lean = tilted(math.radians(4))
+    t, cmds, end = 0.0, [], None
+    while c.active and (end is None or t < end + 5.0):
+        t += 0.002
+        cmds.append(c.step(Sensors(t=t, joints={}, imu_orientation=lean, imu_angular_velocity=(0.3, 0.0, 0.0))))
+        end = end or c.plan.end_time       # the plan starts at its first step
+    settle = [cmd for cmd in cmds if cmd.phase == "settle"]
+    assert settle and settle[0].t == pytest.approx(end, abs=0.003)
+    assert cmds[-1].done and cmds[-1].t == pytest.approx(end + p.settle_max + p.settle_fade, abs=0.01)
+    # corrections in full through settle_max (the lean pushes the trunk), none at the end
+    early = [cmd for cmd in settle if cmd.t < end + p.settle_max - 0.01]
+    assert all(abs(cmd.trunk[1, 3] - cmd.planned_trunk[1, 3]) > 1e-3 for cmd in early)
+    assert np.allclose(cmds[-1].trunk, cmds[-1].planned_trunk)

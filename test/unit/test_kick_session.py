@@ -11,6 +11,7 @@ from dynamic_kick.engine import PHASES, GoalRejected, KickGoal, KickParams
 from dynamic_kick.kick_session import ABORTED, REJECTED, SUCCESS, UNREACHABLE, KickSession, direction_in_base
 from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+from dynamic_kick.settle import SETTLE_WINDOW
 
 ROBOT = load_robot_yaml()
 DT = 0.002
@@ -521,7 +522,9 @@ def test_the_same_goal_re_sent_at_20_hz_does_not_hold_the_kick_back(kinematics):
             n += 1
             events += s.submit("g%d" % n, GOAL, t)
         finished = s.step(t).events
-    assert finished and t < plan.end_time + 0.01       # on time: the re-sends never held it back
+    # on time: the re-sends never held it back (after the plan's end the robot, quiet, settles at once)
+    settle = SETTLE_WINDOW + s.controller.stabilizer.params.settle_fade
+    assert finished and t < plan.end_time + settle + 0.01
     assert s.controller.plan is None and n > 50
     accepted = [e for e in events if e.status == "accepted"]
     assert len(accepted) == n and all(e.same for e in accepted)
