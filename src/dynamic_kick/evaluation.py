@@ -15,7 +15,8 @@ A task is a plain dict, so it crosses process boundaries and lands in the JSON a
   randomized robot's faults are drawn from the seed);
   ball_velocity: (vx, vy) m/s in base_footprint, a rolling ball (set rolling from the goal's place when
   the robot has stood); kick_distance: m the ball should roll (0: the goal's speed); the run then
-  watches the ball until it stops (ball_distance: how far it rolled from the contact).
+  watches the ball until it stops (ball_distance: how far it rolled from the contact), as it does with
+  roll_to_stop.
 """
 import math
 import multiprocessing
@@ -80,7 +81,7 @@ class Worker:
         if t.get("kick_distance"):
             goal = replace(goal, kick_distance=float(t["kick_distance"]))
         rolling = dict(ball_velocity=tuple(t["ball_velocity"])) if t.get("ball_velocity") else {}
-        if t.get("kick_distance"):
+        if t.get("kick_distance") or t.get("roll_to_stop"):
             rolling["roll_until"] = 100.0      # until it stops
         if t["kick"] == "animation":
             if self.animation is None:

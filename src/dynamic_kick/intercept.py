@@ -222,8 +222,10 @@ def intercept(goal: KickGoal, params, robot, t0: float, plan_lying: Callable[[Ki
             # where the ball is when it can (a plan much slower than the one tried, its servos
             # slowing it, is not followed that far)
             late.append(tn + lead)
-            tc = next_inside(tn + lead + (0.5 * TOLERANCE if can_wait else 0.0) if tn + lead - tc <= MAX_JUMP
-                             else tc + 2 * TIME_STEP)
+            jump = next_inside(tn + lead + (0.5 * TOLERANCE if can_wait else 0.0)) if tn + lead - tc <= MAX_JUMP \
+                else None
+            # the ball gone by then (or too far): a step on, where it is nearer and its kick may be quicker
+            tc = jump if jump is not None else next_inside(tc + TIME_STEP)
             continue
         if can_wait:
             plan = with_wait(plan, t0, max(tc - tn, 0.0))

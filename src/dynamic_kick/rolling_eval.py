@@ -86,6 +86,34 @@ def rolling_table(results, kicks):
     return "\n".join(lines)
 
 
+ROLL_FIT_SPEEDS = (0.5, 0.8, 1.1, 1.4)   # of max_kick_speed 1.5 on the kid humanoid: fractions below
+
+
+def roll_fit_tasks(places, max_kick_speed):
+    """Lying balls in front of either foot kicked straight at speeds across the robot's range and
+    watched until they stop: how fast a kicked ball rolls on (ball_roll_gain, ball_roll_offset)."""
+    out = []
+    for i, f in enumerate(v / 1.5 for v in ROLL_FIT_SPEEDS):
+        for aside in (1.0, -1.0):
+            out.append(task("dynamic", (places.x(1.25), places.y(aside), 0.0, f * max_kick_speed), roll_to_stop=True,
+                            seed=100 + 2 * i + (aside < 0)))
+    return out
+
+
+def roll_fit(results, deceleration):
+    """(gain, offset, table lines): the least-squares line of the speed the ball rolls on (from how far it
+    rolled, sqrt(2 a d)) over the kick speed asked."""
+    rows = [(r["goal"]["kick_speed"], r["ball_speed"], r["ball_distance"]) for r in results
+            if r["status"] == "kicked" and r["ball_hit"]]
+    x = np.array([a for a, _, _ in rows])
+    y = np.sqrt(2 * deceleration * np.array([d for _, _, d in rows]))
+    gain, offset = np.polyfit(x, y, 1) if len(rows) >= 2 else (float("nan"), float("nan"))
+    lines = ["v asked  v peak  rolled  v rolling on  fit"]
+    for (a, peak, d), yy in zip(rows, y):
+        lines.append("%7.2f %7.2f %6.2fm %13.3f %5.3f" % (a, peak, d, yy, min(a, gain * a + offset)))
+    return float(gain), float(offset), lines
+
+
 def _num(x):
     return 0.0 if x != x else x
 
