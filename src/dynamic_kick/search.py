@@ -37,8 +37,8 @@ from .kick_plan import KickSample
 # nearer the ground: the leg reaches further out, its knee bends more) and the run-up turned where the
 # kick-ready pose fails (inside the other leg, beyond the reach). Kicks the first pass finds stay as
 # they were.
-PASSES = ({}, {"run_up_turns": 5, "crouch": True, "pelvis_turn": 1, "kick_checks": 24, "full_checks": 4},
-          {"run_up_turns": 5, "crouch": True, "pelvis_turn": -1, "kick_checks": 16, "full_checks": 3})
+PASSES = ({}, {"run_up_turns": 5, "crouch": True, "pelvis_turn": 1, "kick_checks": 16, "full_checks": 3},
+          {"run_up_turns": 5, "crouch": True, "pelvis_turn": -1, "kick_checks": 10, "full_checks": 2})
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
     "default": dict(windups=dict(count=9, longest=3.0), offsets=3, tilts=3, heights=3, approaches=1,
@@ -48,6 +48,7 @@ SEARCHES = {
                        run_up_turns=1, reach_prune=False, passes=({}, {"crouch": True}),
                        kick_checks=None, full_checks=None, turn=None),
 }
+TURNS_TRIED = 2                         # turned run-ups tried per kick whose kick-ready pose failed
 PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks for the ball
 PATH_SAMPLES = 8                        # poses per segment the path stage checks with the robot model
 
@@ -200,16 +201,16 @@ class FootSearch(KickOrder):
 
 
     def turned_run_ups(self, c: Candidate, g: KickGeometry):
-        """The kick with its run-up turned by the default search's turns (candidates.approaches), the
-        one whose kick-ready point lies nearest the flying leg's hip first (default search only: the
-        exhaustive one has the turns in its grid)."""
+        """The kick with its run-up turned by the default search's turns (candidates.approaches): the
+        TURNS_TRIED whose kick-ready points lie nearest the flying leg's hip, nearest first (default
+        search only: the exhaustive one has the turns in its grid)."""
         turns = [u for u in approaches(self.params, self.mode["run_up_turns"]) if abs(u - c.approach) > 1e-9]
         if not turns or self.engine.reach is None:
             return []
         base, _gain, _raised = self.trunk_model()
         hip = pose_matrix(base)[:3, :3] @ self.engine.reach.hip[self.kicking] + np.asarray(base[:3])
         ready = [g.ready_surface_point(c.windup, self.params, u) for u in turns]
-        order = np.argsort([np.linalg.norm(r - hip[:2]) for r in ready])
+        order = np.argsort([np.linalg.norm(r - hip[:2]) for r in ready])[:TURNS_TRIED]
         return [replace(c, approach=turns[i]) for i in order]
 
     def trunk_model(self):

@@ -3,8 +3,8 @@ import math
 
 import numpy as np
 
-from dynamic_kick.candidates import (WINDUP_PATHS, Candidate, contact_offsets, kicks, paths, rises, tilts,
-                                     windup_distances, windup_waypoints)
+from dynamic_kick.candidates import (WINDUP_PATHS, Candidate, approaches, contact_offsets, kicks, paths, rises,
+                                     tilts, windup_distances, windup_waypoints)
 from dynamic_kick.kick_params import KickParams
 from dynamic_kick.kick_plan import KickGoal
 from dynamic_kick.robot_config import load_robot_yaml
@@ -35,6 +35,15 @@ def test_rises_and_tilts_are_bounded_by_their_parameters():
     assert rises(PARAMS)[0] == PARAMS.foot_rise and max(rises(PARAMS)) == PARAMS.max_foot_rise
     t = tilts(PARAMS)
     assert t[0] == 0.0 and max(abs(x) for x in t) == PARAMS.max_foot_tilt and sorted(t) == sorted(-x for x in t)
+
+
+def test_run_up_turns_are_straight_first_and_bounded():
+    a = approaches(PARAMS, 5)
+    assert a[0] == 0.0 and max(abs(x) for x in a) == PARAMS.max_run_up_turn and sorted(a) == sorted(-x for x in a)
+    assert approaches(PARAMS, 1) == [0.0]
+    goal = KickGoal(0.2, 0.05, math.radians(20), 1.0)
+    ks = kicks(goal, "left", ROBOT, PARAMS, windup_distances(PARAMS), approach_count=3)
+    assert {k.approach for k in ks} == set(approaches(PARAMS, 3)) and ks[0].approach == 0.0
 
 
 def test_kicks_in_configured_order_and_every_path_per_kick():

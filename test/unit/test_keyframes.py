@@ -88,3 +88,19 @@ def test_ball_reach_is_a_sphere_cut():
     assert ball_reach(0.0, R, 0.0) == pytest.approx(0.0)
     assert ball_reach(R - 0.0, R, 0.0) == pytest.approx(R)       # at the equator: the radius
     assert ball_reach(0.02, R, 0.0) == pytest.approx(math.sqrt(R * R - (R - 0.02) ** 2))
+
+
+def test_a_turned_run_up_meets_the_ball_along_the_kick_direction():
+    goal = KickGoal(0.2, 0.0, math.radians(20), 1.0)
+    straight, g0, p = keyframes(goal, Candidate("left", 0.2, 0.0))
+    turned, g1, _ = keyframes(goal, Candidate("left", 0.2, 0.0, approach=0.5))
+    # the kick-ready point is off Eq. (2)'s line, the run-up as long, turned by the approach
+    entry = g1.contact_point - p.contact_margin * g1.direction
+    run_up = entry - g1.ready_point
+    assert np.linalg.norm(run_up) == pytest.approx(0.2 - p.contact_radius - p.contact_margin)
+    assert math.atan2(run_up[1], run_up[0]) == pytest.approx(math.radians(20) + 0.5)
+    assert np.allclose(g0.ready_point, g0.ball - 0.2 * g0.direction)
+    # through the contact the foot moves along the kick direction at the goal's speed either way
+    for plan in (straight, turned):
+        v = plan.foot.sample(plan.t_contact, 1)[:2]
+        assert v == pytest.approx(g1.foot_velocity * g1.direction, abs=1e-6)
