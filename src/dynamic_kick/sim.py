@@ -22,8 +22,6 @@ Plain Python + pybullet + numpy (no ROS imports); scripts/sim_node wraps it for 
 """
 import math
 import os
-import tempfile
-import xml.etree.ElementTree as ET
 
 import numpy as np
 import pybullet
@@ -31,6 +29,7 @@ import pybullet
 from dynamic_kick import realism as faults_model
 from dynamic_kick.pressure import centre_of_pressure
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+from dynamic_kick.sim_urdf import ROOT_MASS, heaviest_link, links_with_mass, massless_root, prepare_urdf
 
 GRAVITY = 9.81
 BALL_RADIUS = 0.07
@@ -53,8 +52,6 @@ VELOCITY_GAIN = 1.0
 GYRO_NOISE = 0.005        # rad/s
 ACCEL_NOISE = 0.05        # m/s^2
 ORIENTATION_NOISE = 0.002  # rad (small random rotation)
-
-ROOT_MASS = 1e-3          # kg: the massless URDF root gets this (pybullet would make it 1 kg)
 
 
 class _Client:
@@ -81,99 +78,6 @@ def quat_from_yaw(yaw):
 
 def quat_to_matrix(q):
     return np.array(pybullet.getMatrixFromQuaternion(q)).reshape(3, 3)
-
-
-def _inertial_xml(mass, ixx=1e-7, iyy=1e-7, izz=1e-7):
-    e = ET.Element("inertial")
-    ET.SubElement(e, "origin", xyz="0 0 0", rpy="0 0 0")
-    ET.SubElement(e, "mass", value="%.9g" % mass)
-    ET.SubElement(e, "inertia", ixx="%.9g" % ixx, ixy="0", ixz="0", iyy="%.9g" % iyy, iyz="0",
-                  izz="%.9g" % izz)
-    return e
-
-
-def _root_link(root):
-    children = {j.find("child").get("link") for j in root.iter("joint")}
-    return next(l for l in root.iter("link") if l.get("name") not in children)
-
-
-def heaviest_link(urdf_path):
-    """The URDF's heaviest link: the torso, where a robot's YAML does not name it."""
-    best, mass = None, -1.0
-    for link in ET.parse(urdf_path).getroot().iter("link"):
-        m = link.find("inertial/mass")
-        if m is not None and float(m.get("value", 0.0)) > mass:
-            best, mass = link.get("name"), float(m.get("value"))
-    return best
-
-
-def massless_root(urdf_path):
-    """Whether the URDF's root link has no <inertial> (REP 120's base_link; pybullet would give it 1 kg)."""
-    return _root_link(ET.parse(urdf_path).getroot()).find("inertial") is None
-
-
-def links_with_mass(urdf_path):
-    return [l.get("name") for l in ET.parse(urdf_path).getroot().iter("link") if l.find("inertial") is not None]
-
-
-def prepare_urdf(urdf_path, torso_link, torso_mass_offset=None, faults=None):
-    """Write the pybullet copy of a URDF to a temp file and return its path: the massless root gets a
-    tiny inertial (pybullet would give it 1 kg and warn), `torso_mass_offset` = (kg, (x, y, z)) adds
-    that mass to `torso_link` at that point of its frame (disturbance benchmarks), and the faults'
-    mass and centre-of-mass errors change the links (the robot differs from its model)."""
-    tree = ET.parse(urdf_path)
-    root = tree.getroot()
-    base = _root_link(root)
-    if base.find("inertial") is None:
-        base.insert(0, _inertial_xml(ROOT_MASS))
-    if faults is not None and (faults.link_mass or faults.link_com):
-        for link in root.iter("link"):
-            inert = link.find("inertial")
-            name = link.get("name")
-            if inert is None or (name not in faults.link_mass and name not in faults.link_com):
-                continue
-            scale = 1.0 + faults.link_mass.get(name, 0.0)
-            m = inert.find("mass")
-            m.set("value", "%.9g" % (float(m.get("value")) * scale))
-            i = inert.find("inertia")
-            for k in ("ixx", "ixy", "ixz", "iyy", "iyz", "izz"):
-                if i is not None and i.get(k) is not None:
-                    i.set(k, "%.9g" % (float(i.get(k)) * scale))
-            o = inert.find("origin")
-            if o is None:
-                o = ET.SubElement(inert, "origin", xyz="0 0 0", rpy="0 0 0")
-            xyz = [float(v) for v in (o.get("xyz") or "0 0 0").split()]
-            d = faults.link_com.get(name, (0.0, 0.0, 0.0))
-            o.set("xyz", "%.9g %.9g %.9g" % tuple(a + b for a, b in zip(xyz, d)))
-    if torso_mass_offset is not None:
-        mass, offset = float(torso_mass_offset[0]), torso_mass_offset[1]
-        link = next((l for l in root.iter("link") if l.get("name") == torso_link), None)
-        if link is None or link.find("inertial") is None:
-            raise ValueError("torso link %r (for torso_mass_offset) is not a link with an <inertial> in %s"
-                             % (torso_link, urdf_path))
-        inert = link.find("inertial")
-        m0 = float(inert.find("mass").get("value"))
-        c0 = np.array([float(v) for v in inert.find("origin").get("xyz").split()])
-        i = inert.find("inertia")
-        I0 = np.array([[float(i.get("ixx")), float(i.get("ixy")), float(i.get("ixz"))],
-                       [float(i.get("ixy")), float(i.get("iyy")), float(i.get("iyz"))],
-                       [float(i.get("ixz")), float(i.get("iyz")), float(i.get("izz"))]])
-        d = np.array(offset, dtype=float)
-        m = m0 + mass
-        c = (m0 * c0 + mass * d) / m
-
-        def shift(I, mm, r):  # parallel axis theorem: inertia about a point r away from the CoM
-            return I + mm * (np.dot(r, r) * np.eye(3) - np.outer(r, r))
-        I = shift(I0, m0, c0 - c) + shift(np.zeros((3, 3)), mass, d - c)
-        inert.find("mass").set("value", "%.9g" % m)
-        inert.find("origin").set("xyz", "%.9g %.9g %.9g" % tuple(c))
-        for k, (a, b) in {"ixx": (0, 0), "ixy": (0, 1), "ixz": (0, 2), "iyy": (1, 1), "iyz": (1, 2),
-                          "izz": (2, 2)}.items():
-            i.set(k, "%.9g" % I[a, b])
-    fd, path = tempfile.mkstemp(prefix="kidsim_", suffix=".urdf")
-    with os.fdopen(fd, "wb") as fh:
-        tree.write(fh)
-    return path
 
 
 class KidSim:

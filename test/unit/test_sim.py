@@ -336,7 +336,7 @@ def test_pressure_without_cleat_shapes(tmp_path):
 
 def test_torso_is_the_yaml_s_or_the_heaviest_link():
     from dynamic_kick.robot_config import DEFAULT_URDF
-    from dynamic_kick.sim import heaviest_link
+    from dynamic_kick.sim_urdf import heaviest_link
     assert heaviest_link(DEFAULT_URDF) == "torso"
     sim = KidSim(robot=ROBOT, imu_noise=False)
     assert sim.torso_link == (ROBOT.torso or "torso")
