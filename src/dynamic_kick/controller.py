@@ -82,6 +82,7 @@ class KickController:
         self.touchdown = Touchdown(self.engine.params, self.weight) if self.weight else None
         self.last_step_t: Optional[float] = None
         self.settle: Optional[Settle] = None         # after the plan's end: balancing on until quiet
+        self.log: Optional[list] = None              # a list: every command is appended (balance plots)
 
     @property
     def active(self):
@@ -201,6 +202,8 @@ class KickController:
                       flying_foot=flying, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,
                       done=sample.done, touchdown=touch.touched if touch is not None else None)
+        if self.log is not None:
+            self.log.append(cmd)
         if s.imu_orientation is not None and tilt_of_quaternion(*s.imu_orientation) > self.engine.params.fall_tilt:
             # nothing the kick can still do: give it up and say so (the behaviour gets up)
             cmd.fell, cmd.done = True, True
