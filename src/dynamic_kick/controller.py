@@ -231,9 +231,9 @@ class KickController:
             return None
         total, moment = 0.0, np.zeros(2)
         for side, pose in ((plan.support, None), (plan.kicking_foot, flying)):
-            cop = centre_of_pressure(s.pressure[side], self.cleats, min_load=0.0)
             load = sum(max(float(v), 0.0) for v in s.pressure[side])
-            if cop is None or load <= 0.0:
+            cop = centre_of_pressure(s.pressure[side], self.cleats, min_load=1e-6) if load > 1e-6 else None
+            if cop is None:
                 continue
             if pose is not None:
                 cop = (pose @ np.array([cop[0], cop[1], 0.0, 1.0]))[:2]

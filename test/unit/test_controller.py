@@ -96,3 +96,14 @@ def test_the_stabilizer_balances_on_after_the_last_phase_then_hands_back():
     early = [cmd for cmd in settle if cmd.t < end + p.settle_max - 0.01]
     assert all(abs(cmd.trunk[1, 3] - cmd.planned_trunk[1, 3]) > 1e-3 for cmd in early)
     assert np.allclose(cmds[-1].trunk, cmds[-1].planned_trunk)
+
+
+def test_feet_that_read_nothing_after_the_last_phase_are_no_problem():
+    # all cells at 0 N (dead, or the robot in the air) while the robot settles: the kick ends normally
+    c = started()
+    t = 0.0
+    while c.active and t < 20.0:
+        t += 0.002
+        cmd = c.step(Sensors(t=t, joints={}, pressure={"left": [0.0] * 4, "right": [0.0] * 4}, pressure_stamp=t,
+                             imu_orientation=tilted(0.0), imu_angular_velocity=(0.0, 0.0, 0.0)))
+    assert cmd.done and not cmd.fell and cmd.phase == "settle"
