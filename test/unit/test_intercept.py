@@ -139,11 +139,11 @@ def test_the_foot_meets_the_predicted_ball(kinematics, ahead, aside, heading, sp
 
 
 def test_a_far_ball_rolling_in_is_a_goal(kinematics):
-    # 0.9 m away, far outside the kickable area: valid, because where it will be at contact counts
+    # 0.9 m away (5.6 reach), far outside the kickable area: valid, because where it will be at contact counts
     e, left, right, bias = in_process(kinematics)
-    goal = KickGoal(0.9, -0.08, 0.0, 1.0, ball_vx=-0.66, ball_vy=0.0, stamp=0.0)
+    goal = KickGoal(PLACES.x(5.6), PLACES.y(-1.0), 0.0, 1.0, ball_vx=-0.66, ball_vy=0.0, stamp=0.0)
     with pytest.raises(GoalRejected):
-        e.plan(KickGoal(0.9, -0.08, 0.0, 1.0), left, right, com_bias=bias)
+        e.plan(KickGoal(goal.ball_x, goal.ball_y, 0.0, 1.0), left, right, com_bias=bias)
     plan = e.plan(goal, left, right, com_bias=bias)
     assert e.params.kickable_x[0] <= plan.ball_motion.position_at(plan.t_contact)[0] <= e.params.kickable_x[1]
 
@@ -152,15 +152,15 @@ def test_unreachable_with_the_reason(kinematics):
     e, left, right, bias = in_process(kinematics)
     with pytest.raises(GoalUnreachable, match="misses the kickable area"):
         # rolling past far ahead
-        e.plan(KickGoal(0.7, 0.6, 0.0, 1.0, ball_vx=0.0, ball_vy=-0.8), left, right, com_bias=bias)
+        e.plan(KickGoal(PLACES.x(4.4), PLACES.y(7.5), 0.0, 1.0, ball_vx=0.0, ball_vy=-0.8), left, right, com_bias=bias)
     with pytest.raises(GoalUnreachable, match="arrives too fast"):
         # at the toes in well under a second
-        e.plan(KickGoal(0.45, -0.08, 0.0, 1.0, ball_vx=-0.8, ball_vy=0.0), left, right, com_bias=bias)
+        e.plan(KickGoal(PLACES.x(2.8), PLACES.y(-1.0), 0.0, 1.0, ball_vx=-0.8, ball_vy=0.0), left, right, com_bias=bias)
 
 
 def test_lying_balls_are_planned_as_before(kinematics):
     e, left, right, bias = in_process(kinematics)
-    for args in ((0.2, -0.09, 0.0, 1.0), (0.2, 0.05, math.radians(60), 1.0)):
+    for args in (PLACES.goal(1.25, -1.125, 0, 2 / 3), PLACES.goal(1.25, 0.625, 60, 2 / 3)):
         a = e.plan(KickGoal(*args), left, right, com_bias=bias)
         b = e.plan(KickGoal(*args, ball_vx=0.0, ball_vy=0.0, kick_distance=0.0, stamp=None), left, right,
                    com_bias=bias)
@@ -171,14 +171,15 @@ def test_lying_balls_are_planned_as_before(kinematics):
 
 def test_kick_distance_sets_the_foot_speed(kinematics):
     e, left, right, bias = in_process(kinematics)
-    plan = e.plan(KickGoal(0.2, -0.09, 0.0, 0.0, kick_distance=1.2), left, right, com_bias=bias)
+    lying = (PLACES.x(1.25), PLACES.y(-1.125))
+    plan = e.plan(KickGoal(*lying, 0.0, 0.0, kick_distance=1.2), left, right, com_bias=bias)
     want = speed_for_distance(1.2, e.params.ball_deceleration, e.params.ball_roll_gain,
                               e.params.ball_roll_offset) / e.params.kick_speed_gain
     assert plan.foot_velocity == pytest.approx(want)
     with pytest.raises(GoalRejected, match="kick_distance"):
-        e.plan(KickGoal(0.2, -0.09, 0.0, 0.0, kick_distance=50.0), left, right, com_bias=bias)
+        e.plan(KickGoal(*lying, 0.0, 0.0, kick_distance=50.0), left, right, com_bias=bias)
     with pytest.raises(GoalRejected, match="kick_distance"):
-        e.plan(KickGoal(0.2, -0.09, 0.0, 1.0, kick_distance=-1.0), left, right, com_bias=bias)
+        e.plan(KickGoal(*lying, 0.0, 1.0, kick_distance=-1.0), left, right, com_bias=bias)
 
 
 def test_a_fresh_estimate_while_waiting_replans_without_a_jump(kinematics):
