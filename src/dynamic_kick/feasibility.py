@@ -107,8 +107,11 @@ class Feasibility:
     def contact_verdict(self, fraction, joint, speed) -> Verdict:
         if fraction >= self.params.min_contact_speed_fraction:
             return Verdict(True)
-        return Verdict(False, "the servos would move the foot at only %.0f%% of the %.2f m/s the kick needs "
-                       "through the contact (%s is at its speed limit)" % (100 * fraction, speed, joint),
+        # a fraction at or below zero: the servos would still be bringing the foot back to the run-up
+        moved = ("at only %.0f%% of" % (100 * fraction) if fraction > 0 else
+                 "not forward at all, against")
+        return Verdict(False, "the servos would move the foot %s the %.2f m/s the kick needs through the "
+                       "contact (%s is at its speed limit)" % (moved, speed, joint),
                        "contact_speed", badness=self.params.min_contact_speed_fraction - fraction)
 
     def final_word(self, samples) -> Verdict:

@@ -191,6 +191,20 @@ def test_ball_beyond_reach_is_unreachable_with_the_limit_named(kinematics):
         assert "closest:" in part
 
 
+def test_ball_past_the_legs_span_is_named_so_before_the_later_passes(kinematics):
+    """A ball far past the toes: each foot's reason starts with the plain kick's limit, the leg's span
+    (what a behaviour can act on: walk closer), not with what the trunk-lowered passes ran into."""
+    e, left, right, bias = in_process(kinematics)
+    with pytest.raises(GoalUnreachable) as info:
+        e.plan(KickGoal(0.38, -0.05, 0.0, 1.0), left, right, com_bias=bias)
+    reason = str(info.value)
+    for foot in ("left", "right"):
+        part = reason.split("%s foot: " % foot)[1]
+        assert part.startswith("the %s leg would have to reach" % foot), reason
+        assert "hip to ankle" in part.split(";")[0], reason
+    assert not re.search(r"-\d+%", reason), reason      # no negative share of a speed
+
+
 # ---- foot selection falls back when the preferred foot cannot reach
 def test_other_foot_when_preferred_cannot_reach():
     def only_right_support(samples):
