@@ -26,6 +26,7 @@ from .controller import Command, KickController, Sensors
 from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams, KickPlan
 from .intercept import is_rolling, motion_of
 from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
+from .pressure import MIN_LOAD
 
 # result codes, numbered as in action/Kick.action
 SUCCESS, UNREACHABLE, ABORTED, REJECTED = 0, 1, 2, 3
@@ -34,6 +35,8 @@ JOINT_RANGE_MARGIN = 0.2          # rad beyond a leg joint's URDF limits: no ser
 MAX_LOAD_FACTOR = 4.0             # a foot sensor's load beyond +-(this x the robot's weight) is no load
 QUATERNION_NORM_TOLERANCE = 0.1   # an IMU orientation whose norm is further from 1 is no orientation
 MAX_ANGULAR_RATE = 35.0           # rad/s (2000 deg/s, the usual gyro's full scale)
+STALE_NOTICE_AFTER = 0.1          # s: the pressure is said stale once it has been so this long (a reading
+                                  # missing for a tick or two would flood the log every 2 ms)
 GRAVITY = 9.81
 # a goal within these of the running kick's is the same goal (a behaviour re-sending its decision): the
 # kick goes on for it unchanged instead of being re-planned at every re-send
@@ -146,6 +149,7 @@ class KickSession:
         self.pending_params: Optional[KickParams] = None
         self.last_t: Optional[float] = None     # the time of the last control step
         self.said_stale = False
+        self.stale_since: Optional[float] = None
 
     # ------------------------------------------------------------------ sensors
     def _drop(self, source, kind, what=""):
@@ -404,11 +408,15 @@ class KickSession:
         if cmd is None:
             return out
         stale = self.controller.stabilizer.pressure_stale
-        if stale != self.said_stale:
-            out.notices.append("foot_pressure is older than pressure_timeout; the stabilizer runs without "
-                               "the CoP loop (%s)" % cmd.stabilizer_mode if stale else
-                               "foot_pressure is fresh again; closed loop")
-            self.said_stale = stale
+        self.stale_since = (self.stale_since if self.stale_since is not None else t) if stale else None
+        if stale and not self.said_stale and t - self.stale_since >= STALE_NOTICE_AFTER:
+            out.notices.append("foot_pressure of the support foot is missing, older than pressure_timeout "
+                               "or under %.0f N; the stabilizer runs without the CoP loop (%s)"
+                               % (MIN_LOAD, cmd.stabilizer_mode))
+            self.said_stale = True
+        elif not stale and self.said_stale:
+            out.notices.append("foot_pressure is fresh again; closed loop")
+            self.said_stale = False
         if cmd.fell:
             out.events.append(self._finish(ABORTED, "aborted", "the robot fell during the kick (torso tilted "
                                                                 "more than fall_tilt)"))
