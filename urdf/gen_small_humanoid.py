@@ -23,7 +23,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from gen_urdf import Urdf, box_inertia  # noqa: E402  (the shared XML writer)
+from gen_urdf import Urdf, box_inertia, write_or_check  # noqa: E402  (the shared XML writer)
 
 # ---- dimensions (m) ----
 HIP_Y = 0.037          # hip yaw axis either side of the centre line
@@ -108,20 +108,7 @@ def build():
 
 
 def main(argv):
-    out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "small_humanoid.urdf")
-    text = build().xml()
-    if "--check" in argv:
-        with open(out) as fh:
-            same = fh.read() == text
-        print("up to date" if same else "%s differs from the generator's output" % out)
-        return 0 if same else 1
-    if "--stdout" in argv:
-        sys.stdout.write(text)
-        return 0
-    with open(out, "w") as fh:
-        fh.write(text)
-    print("wrote %s" % out)
-    return 0
+    return write_or_check("small_humanoid.urdf", build(), argv)
 
 
 if __name__ == "__main__":

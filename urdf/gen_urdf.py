@@ -223,9 +223,11 @@ def build():
     return u
 
 
-def main(argv):
-    out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "kid_humanoid.urdf")
-    text = build().xml()
+def write_or_check(name, urdf, argv):
+    """A generator's command line: write urdf/NAME (default), `--check` whether it is up to date (exit
+    1 if not), or `--stdout`."""
+    out = os.path.join(os.path.dirname(os.path.abspath(__file__)), name)
+    text = urdf.xml()
     if "--check" in argv:
         with open(out) as fh:
             same = fh.read() == text
@@ -238,6 +240,10 @@ def main(argv):
         fh.write(text)
     print("wrote %s" % out)
     return 0
+
+
+def main(argv):
+    return write_or_check("kid_humanoid.urdf", build(), argv)
 
 
 if __name__ == "__main__":
