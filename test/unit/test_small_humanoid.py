@@ -8,12 +8,12 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
-import numpy as np
 import pytest
 
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import PACKAGE_ROOT
+from robot_checks import assert_stands_with_its_weight_on_the_feet
 
 URDF = os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.urdf")
 YAML = os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.yaml")
@@ -76,22 +76,7 @@ def test_masses_agree(sim):
 
 
 def test_stands_with_its_weight_on_the_feet(sim):
-    from dynamic_kick.sim import GRAVITY
-    sim.reset()
-    loads, tilt = [], 0.0
-    for k in range(int(round(3.0 / sim.time_step))):
-        sim.step()
-        if sim.time > 1.0 and k % 10 == 0:
-            left, right = sim.foot_pressure()
-            loads.append(sum(left) + sum(right))
-            tilt = max(tilt, sim.torso_tilt())
-            for side in ("left", "right"):
-                cop = sim.cop(side)
-                assert cop is not None, "the %s foot carries no load" % side
-                assert abs(cop[0]) <= ROBOT.config.sole_length / 2 and abs(cop[1]) <= ROBOT.config.sole_width / 2
-    mg = urdf_mass() * GRAVITY
-    assert np.all(np.abs(np.array(loads) - mg) < 0.02 * mg), (min(loads), max(loads), mg)
-    assert tilt < math.radians(3)
+    assert_stands_with_its_weight_on_the_feet(sim, ROBOT.config, urdf_mass())
     for side in ("left", "right"):
         assert sim.link_pose(ROBOT.config.legs[side].sole)[0][2] == pytest.approx(0.0, abs=2e-3)
 

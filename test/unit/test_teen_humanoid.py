@@ -4,7 +4,6 @@ unlike the kid one, its inertias are those of its links' boxes, every leg link h
 the simulation's, the URDF's and the IK library's masses agree, it stands with its weight on its feet,
 its YAML is make_robot_yaml's output but for the lines its header lists, and an in-process kick with
 each foot kicks the ball where it was sent with the robot up and the legs apart."""
-import math
 import os
 import subprocess
 import sys
@@ -17,6 +16,7 @@ import yaml
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import PACKAGE_ROOT
+from robot_checks import assert_stands_with_its_weight_on_the_feet
 
 URDF = os.path.join(PACKAGE_ROOT, "urdf", "teen_humanoid.urdf")
 YAML = os.path.join(PACKAGE_ROOT, "urdf", "teen_humanoid.yaml")
@@ -142,22 +142,7 @@ def test_masses_agree(sim):
 
 
 def test_stands_with_its_weight_on_the_feet(sim):
-    from dynamic_kick.sim import GRAVITY
-    sim.reset()
-    loads, tilt = [], 0.0
-    for k in range(int(round(3.0 / sim.time_step))):
-        sim.step()
-        if sim.time > 1.0 and k % 10 == 0:
-            left, right = sim.foot_pressure()
-            loads.append(sum(left) + sum(right))
-            tilt = max(tilt, sim.torso_tilt())
-            for side in ("left", "right"):
-                cop = sim.cop(side)
-                assert cop is not None, "the %s foot carries no load" % side
-                assert abs(cop[0]) <= ROBOT.config.sole_length / 2 and abs(cop[1]) <= ROBOT.config.sole_width / 2
-    mg = urdf_mass() * GRAVITY
-    assert np.all(np.abs(np.array(loads) - mg) < 0.02 * mg), (min(loads), max(loads), mg)
-    assert tilt < math.radians(3)
+    assert_stands_with_its_weight_on_the_feet(sim, ROBOT.config, urdf_mass())
 
 
 @pytest.mark.parametrize("aside,deg,foot", [(-1.125, 0.0, "right"), (1.125, -15.0, "left")])

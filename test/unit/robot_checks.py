@@ -1,0 +1,25 @@
+"""Checks every robot of the package passes in simulation (the robots' own test modules call them)."""
+import math
+
+import numpy as np
+
+
+def assert_stands_with_its_weight_on_the_feet(sim, config, mass):
+    """Standing 3 s after a reset: both feet carry the robot's weight (within 2 %), each foot's centre of
+    pressure inside its sole, the torso within 3 deg of upright."""
+    from dynamic_kick.sim import GRAVITY
+    sim.reset()
+    loads, tilt = [], 0.0
+    for k in range(int(round(3.0 / sim.time_step))):
+        sim.step()
+        if sim.time > 1.0 and k % 10 == 0:
+            left, right = sim.foot_pressure()
+            loads.append(sum(left) + sum(right))
+            tilt = max(tilt, sim.torso_tilt())
+            for side in ("left", "right"):
+                cop = sim.cop(side)
+                assert cop is not None, "the %s foot carries no load" % side
+                assert abs(cop[0]) <= config.sole_length / 2 and abs(cop[1]) <= config.sole_width / 2
+    mg = mass * GRAVITY
+    assert np.all(np.abs(np.array(loads) - mg) < 0.02 * mg), (min(loads), max(loads), mg)
+    assert tilt < math.radians(3)
