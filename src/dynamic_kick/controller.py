@@ -13,13 +13,12 @@ import numpy as np
 from .engine import GoalRejected, KickEngine, KickGoal, KickParams, KickPlan, stop_plan
 from .geometry import inverse, tilt_of_quaternion
 from .pressure import centre_of_pressure
-from .robot_config import RobotConfig
+from .robot_config import GRAVITY, RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
 from .settle import Settle
 from .touchdown import Touchdown
 
 SINGLE_SUPPORT_PHASES = ("raise_foot", "windup", "kick", "move_back", "lower_foot")
-GRAVITY = 9.81
 
 
 @dataclass
@@ -79,7 +78,7 @@ class KickController:
         # lower_foot ends on the flying foot's load; without a mass model (a stand-in), on the clock
         mass = kinematics.total_mass() if hasattr(kinematics, "total_mass") else None
         self.weight = mass * GRAVITY if mass else None
-        self.touchdown = Touchdown(self.engine.params, self.weight) if self.weight else None
+        self.touchdown: Optional[Touchdown] = None   # per kick (begin), with the kick's parameters
         self.last_step_t: Optional[float] = None
         self.settle: Optional[Settle] = None         # after the plan's end: balancing on until quiet
         self.log: Optional[list] = None              # a list: every command is appended (balance plots)
@@ -163,7 +162,10 @@ class KickController:
             if delay > 0:
                 plan.shift(delay)
         # (once the plan has ended the foot stays as its touchdown left it)
-        touch = self._touchdown(plan, s) if self.settle is None or self.touchdown is None else self.touchdown.state
+        if self.settle is None:
+            touch = self._touchdown(plan, s)
+        else:
+            touch = self.touchdown.state if self.touchdown is not None else None
         self.last_step_t = s.t
         sample = plan.sample(s.t)
         support = plan.support
@@ -231,10 +233,10 @@ class KickController:
             return None
         total, moment = 0.0, np.zeros(2)
         for side, pose in ((plan.support, None), (plan.kicking_foot, flying)):
-            load = sum(max(float(v), 0.0) for v in s.pressure[side])
-            cop = centre_of_pressure(s.pressure[side], self.cleats, min_load=1e-6) if load > 1e-6 else None
+            cop = centre_of_pressure(s.pressure[side], self.cleats, min_load=1e-6)
             if cop is None:
                 continue
+            load = sum(max(float(v), 0.0) for v in s.pressure[side])
             if pose is not None:
                 cop = (pose @ np.array([cop[0], cop[1], 0.0, 1.0]))[:2]
             total += load

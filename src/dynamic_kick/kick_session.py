@@ -27,6 +27,7 @@ from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams, KickPla
 from .intercept import is_rolling, motion_of
 from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
 from .pressure import MIN_LOAD
+from .robot_config import GRAVITY
 
 # result codes, numbered as in action/Kick.action
 SUCCESS, UNREACHABLE, ABORTED, REJECTED = 0, 1, 2, 3
@@ -37,7 +38,6 @@ QUATERNION_NORM_TOLERANCE = 0.1   # an IMU orientation whose norm is further fro
 MAX_ANGULAR_RATE = 35.0           # rad/s (2000 deg/s, the usual gyro's full scale)
 STALE_NOTICE_AFTER = 0.1          # s: the pressure is said stale once it has been so this long (a reading
                                   # missing for a tick or two would flood the log every 2 ms)
-GRAVITY = 9.81
 # a goal within these of the running kick's is the same goal (a behaviour re-sending its decision): the
 # kick goes on for it unchanged instead of being re-planned at every re-send
 SAME_BALL, SAME_YAW, SAME_SPEED = 0.005, math.radians(1.0), 0.02

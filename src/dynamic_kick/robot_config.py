@@ -9,6 +9,8 @@ from typing import Dict, List
 
 import yaml
 
+GRAVITY = 9.81   # m/s^2
+
 PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 DEFAULT_URDF = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.urdf")
 DEFAULT_YAML = os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.yaml")

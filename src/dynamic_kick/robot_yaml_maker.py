@@ -28,9 +28,7 @@ from typing import Dict, List, Optional, Tuple
 import numpy as np
 
 from .geometry import rpy_matrix
-from .robot_config import SIDES, Leg, RobotConfig
-
-GRAVITY = 9.81
+from .robot_config import GRAVITY, SIDES, Leg, RobotConfig
 MOVABLE = ("revolute", "continuous", "prismatic")
 # ---- the rules (ratios of the robot's own sizes) ----
 STANDING_CROUCH = 0.92     # standing: hip pitch axis this fraction of the leg length above the soles

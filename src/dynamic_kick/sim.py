@@ -28,10 +28,9 @@ import pybullet
 
 from dynamic_kick import realism as faults_model
 from dynamic_kick.pressure import centre_of_pressure
-from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+from dynamic_kick.robot_config import DEFAULT_URDF, GRAVITY, load_robot_yaml
 from dynamic_kick.sim_urdf import ROOT_MASS, heaviest_link, links_with_mass, massless_root, prepare_urdf
 
-GRAVITY = 9.81
 BALL_RADIUS = 0.07
 BALL_MASS = 0.205
 # Rolling resistance of the ball on the artificial grass: deceleration ~0.3 m/s^2 (B-Human's model).

@@ -23,3 +23,23 @@ def assert_stands_with_its_weight_on_the_feet(sim, config, mass):
     mg = mass * GRAVITY
     assert np.all(np.abs(np.array(loads) - mg) < 0.02 * mg), (min(loads), max(loads), mg)
     assert tilt < math.radians(3)
+
+
+def assert_masses_agree(sim, config, urdf_xml, mass):
+    """The URDF, pybullet and the IK library's CoM model count the same mass; returns the Kinematics."""
+    import pytest
+    from dynamic_kick.kinematics import Kinematics
+    kin = Kinematics(config, urdf_xml)
+    assert sim.total_mass() == pytest.approx(mass, rel=1e-6)
+    assert kin.total_mass() == pytest.approx(mass, rel=1e-9)
+    return kin
+
+
+def in_process(robot, kin):
+    """The engine as the controller builds it in-process, and the standing robot's soles and CoM bias."""
+    from dynamic_kick.engine import KickEngine
+    e = KickEngine(robot, reachability=kin.check, com_model=kin.com_for_poses, servos=kin)
+    joints = dict(robot.standing_joints)
+    left, right = kin.soles_in_base(joints)
+    bias = kin.com_in_support("left", joints)[:2] - np.linalg.inv(left)[:2, 3]
+    return e, left, right, bias

@@ -14,6 +14,7 @@ from dynamic_kick.geometry import pose_matrix
 from dynamic_kick.ball import foot_ball_gap
 from dynamic_kick.robot_config import load_robot_yaml
 from dynamic_kick.spline import Keyframe, QuinticSpline
+import robot_checks
 
 ROBOT = load_robot_yaml()
 HALF = ROBOT.foot_distance / 2
@@ -131,12 +132,7 @@ def test_ends_standing_in_default_pose():
 
 # ---- reach: plans for goals the flat-rectangle check and the 2D paths refused, checked in 3D
 def in_process(kin):
-    """The engine as the controller builds it in-process, and the standing robot's soles and CoM bias."""
-    e = KickEngine(ROBOT, reachability=kin.check, com_model=kin.com_for_poses, servos=kin)
-    joints = dict(ROBOT.standing_joints)
-    left, right = kin.soles_in_base(joints)
-    bias = kin.com_in_support("left", joints)[:2] - np.linalg.inv(left)[:2, 3]
-    return e, left, right, bias
+    return robot_checks.in_process(ROBOT, kin)
 
 
 def assert_kickable(e, kin, plan, goal):

@@ -12,17 +12,14 @@ from dynamic_kick.geometry import matrix_pose, pose_matrix
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.intercept import impact
 from dynamic_kick.robot_config import load_robot_yaml
+import robot_checks
 
 ROBOT = load_robot_yaml()
 PLACES = GoalPlaces.of(ROBOT)
 
 
 def in_process(kin):
-    e = KickEngine(ROBOT, reachability=kin.check, com_model=kin.com_for_poses, servos=kin)
-    joints = dict(ROBOT.standing_joints)
-    left, right = kin.soles_in_base(joints)
-    bias = kin.com_in_support("left", joints)[:2] - np.linalg.inv(left)[:2, 3]
-    return e, left, right, bias
+    return robot_checks.in_process(ROBOT, kin)
 
 
 def rolling_goal(e, through_ahead, through_aside, heading_deg, speed_there, after, kick_deg=0.0, kick_speed=1.0,

@@ -13,7 +13,7 @@ import pytest
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import PACKAGE_ROOT
-from robot_checks import assert_stands_with_its_weight_on_the_feet
+from robot_checks import assert_masses_agree, assert_stands_with_its_weight_on_the_feet
 
 URDF = os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.urdf")
 YAML = os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.yaml")
@@ -64,10 +64,7 @@ def sim():
 
 def test_masses_agree(sim):
     """The URDF, pybullet and the IK library's CoM model count the same mass (base_link's included)."""
-    from dynamic_kick.kinematics import Kinematics
-    kin = Kinematics(ROBOT.config, ROBOT.urdf_xml)
-    assert sim.total_mass() == pytest.approx(urdf_mass(), rel=1e-6)
-    assert kin.total_mass() == pytest.approx(urdf_mass(), rel=1e-9)
+    kin = assert_masses_agree(sim, ROBOT.config, ROBOT.urdf_xml, urdf_mass())
     # the CoM in the standing pose lies over the support polygon, as the IK's model says
     com, _ = kin.ik.centre_of_mass(ROBOT.config.standing_joints)
     left, right = kin.soles_in_base(ROBOT.config.standing_joints)

@@ -16,7 +16,7 @@ import yaml
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import PACKAGE_ROOT
-from robot_checks import assert_stands_with_its_weight_on_the_feet
+from robot_checks import assert_masses_agree, assert_stands_with_its_weight_on_the_feet
 
 URDF = os.path.join(PACKAGE_ROOT, "urdf", "teen_humanoid.urdf")
 YAML = os.path.join(PACKAGE_ROOT, "urdf", "teen_humanoid.yaml")
@@ -135,10 +135,7 @@ def sim():
 
 
 def test_masses_agree(sim):
-    from dynamic_kick.kinematics import Kinematics
-    kin = Kinematics(ROBOT.config, ROBOT.urdf_xml)
-    assert sim.total_mass() == pytest.approx(urdf_mass(), rel=1e-6)
-    assert kin.total_mass() == pytest.approx(urdf_mass(), rel=1e-9)
+    assert_masses_agree(sim, ROBOT.config, ROBOT.urdf_xml, urdf_mass())
 
 
 def test_stands_with_its_weight_on_the_feet(sim):
