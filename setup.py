@@ -2,4 +2,5 @@
 from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
-setup(**generate_distutils_setup(packages=["dynamic_kick", "dynamic_kick.ros"], package_dir={"": "src"}))
+setup(**generate_distutils_setup(packages=["dynamic_kick", "dynamic_kick.robot_yaml", "dynamic_kick.ros"],
+                                 package_dir={"": "src"}))

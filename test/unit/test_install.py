@@ -130,6 +130,18 @@ def test_every_script_launch_file_and_the_binding_are_installed(install_env):
     assert all(line.startswith(INSTALL) for line in mod.stdout.split()), mod.stdout
 
 
+def test_make_robot_yaml_from_the_install_space(install_env):
+    """The maker's subpackage (dynamic_kick.robot_yaml, setup.py's packages) is installed: the installed
+    script gives the installed small humanoid's YAML back."""
+    share = os.path.join(INSTALL, "share", "dynamic_kick")
+    urdf = os.path.join(share, "urdf", "small_humanoid.urdf")
+    r = subprocess.run(["rosrun", "dynamic_kick", "make_robot_yaml", urdf],
+                       env=install_env, capture_output=True, text=True, timeout=120, cwd=tempfile.gettempdir())
+    assert r.returncode == 0, r.stderr
+    with open(os.path.join(share, "urdf", "small_humanoid.yaml")) as f:
+        assert r.stdout == f.read()
+
+
 class Graph:
     """roslaunch from the install space on a free port, stopped by its own process group."""
 

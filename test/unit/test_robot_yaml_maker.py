@@ -1,4 +1,4 @@
-"""make_robot_yaml (dynamic_kick.robot_yaml_maker) on both URDFs: the kid humanoid's generated YAML is close
+"""make_robot_yaml (dynamic_kick.robot_yaml) on both URDFs: the kid humanoid's generated YAML is close
 to its hand-tuned one, the small humanoid's YAML is the generator's output, the standing pose stands,
 and URDFs without what a YAML needs give errors naming it."""
 import math
@@ -14,7 +14,7 @@ import yaml
 
 from dynamic_kick.kick_params import KickParams
 from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_config, load_robot_yaml
-from dynamic_kick.robot_yaml_maker import RobotYamlError, known_kick_keys, make_robot_yaml, robot_facts
+from dynamic_kick.robot_yaml import RobotYamlError, known_kick_keys, make_robot_yaml, robot_facts
 from dynamic_kick.stabilizer import StabilizerParams
 
 URDF_DIR = os.path.join(PACKAGE_ROOT, "urdf")

@@ -54,7 +54,7 @@ def test_check_urdf_passes():
 
 def height(robot):
     """m from the soles to the highest corner of any link's collision box, standing."""
-    from dynamic_kick.robot_yaml_maker import UrdfTree
+    from dynamic_kick.robot_yaml import UrdfTree
     tree = UrdfTree(robot.urdf_xml)
     sole = tree.pose(robot.config.legs["left"].sole, robot.config.standing_joints)[2, 3]
     top = -np.inf
@@ -108,7 +108,7 @@ def test_every_leg_link_has_collision_geometry_and_box_inertia():
 
 def test_yaml_is_make_robot_yaml_but_for_the_tuned_lines():
     """The YAML's header names the kick keys tuned by hand; every other line is make_robot_yaml's."""
-    from dynamic_kick.robot_yaml_maker import make_robot_yaml
+    from dynamic_kick.robot_yaml import make_robot_yaml
     with open(URDF) as f:
         made = yaml.safe_load(make_robot_yaml(f.read(), urdf_name="teen_humanoid.urdf"))
     with open(YAML) as f:
