@@ -9,6 +9,7 @@
   <arg name="base_footprint" default="true" doc="publish base_link -> base_footprint from the joint angles"/>
   <arg name="stabilizer" default="" doc="none, open_loop or closed_loop; empty: the YAML's default"/>
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz (robot, tf, kick/markers)"/>
+  <arg name="planner" default="process" doc="process (goals planned in a child process, beside the control loop) or thread"/>
 
   <group if="$(arg load_robot)">
     <param name="robot_description" textfile="$(arg urdf)"/>
@@ -18,6 +19,7 @@
   <node pkg="dynamic_kick" type="ik_node" name="ik_node" output="screen" required="true"/>
   <node pkg="dynamic_kick" type="kick_node" name="dynamic_kick" output="screen" required="true">
     <param name="drive" value="$(arg drive)"/>
+    <param name="planner" value="$(arg planner)"/>
     <param if="$(eval stabilizer != '')" name="stabilizer" value="$(arg stabilizer)"/>
   </node>
   <node if="$(arg base_footprint)" pkg="dynamic_kick" type="base_footprint_publisher"

@@ -19,14 +19,15 @@ without its CoP loop.
 """
 import math
 from collections import Counter
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, fields
 from typing import Dict, List, Optional, Sequence
 
 from .controller import Command, KickController, Sensors
-from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams, KickPlan
-from .intercept import is_rolling, motion_of
+from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams
 from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
 from .pressure import MIN_LOAD
+from .planner import (SAME_BALL, SAME_SPEED, SAME_VELOCITY, SAME_YAW, PlannerDied, Prepared,  # noqa: F401
+                      Snapshot, prepare, same_goal)
 from .robot_config import GRAVITY
 
 # result codes, numbered as in action/Kick.action
@@ -38,11 +39,6 @@ QUATERNION_NORM_TOLERANCE = 0.1   # an IMU orientation whose norm is further fro
 MAX_ANGULAR_RATE = 35.0           # rad/s (2000 deg/s, the usual gyro's full scale)
 STALE_NOTICE_AFTER = 0.1          # s: the pressure is said stale once it has been so this long (a reading
                                   # missing for a tick or two would flood the log every 2 ms)
-# a goal within these of the running kick's is the same goal (a behaviour re-sending its decision): the
-# kick goes on for it unchanged instead of being re-planned at every re-send
-SAME_BALL, SAME_YAW, SAME_SPEED = 0.005, math.radians(1.0), 0.02
-SAME_VELOCITY = 0.03   # m/s: a rolling ball's velocity estimate within this is the same (its place: where
-                       # the two predict it at the running kick's contact, within SAME_BALL)
 
 
 @dataclass
@@ -90,27 +86,6 @@ class GoalEvent:
 
 
 @dataclass
-class Snapshot:
-    """What planning a goal reads, taken at one instant (so planning may run beside the loop)."""
-    t: float
-    sensors: Sensors
-    running: Optional[KickPlan]        # the kick a new goal would re-aim, or None
-    held_time: float = 0.0             # the controller's held time then (a hold moves the plans later)
-    running_goal: Optional[KickGoal] = None   # the goal the running kick kicks, and its id
-    running_id: Optional[str] = None
-
-
-@dataclass
-class Prepared:
-    goal_id: str
-    goal: KickGoal
-    plan: Optional[KickPlan]           # None: the same goal as the running kick's, which goes on for it
-    replaces: Optional[KickPlan]       # the running plan it re-aims, or None (a kick from standing)
-    held_time: float = 0.0
-    same_as: Optional[str] = None      # the running goal's id when plan is None
-
-
-@dataclass
 class StepResult:
     command: Optional[Command] = None
     events: List[GoalEvent] = field(default_factory=list)
@@ -118,8 +93,11 @@ class StepResult:
 
 
 class KickSession:
-    def __init__(self, controller: KickController, params: SensorParams = None):
+    def __init__(self, controller: KickController, params: SensorParams = None, planner=None):
+        """planner: where goals are planned (a planner.PlannerProcess), or None: in the caller's thread."""
         self.controller = controller
+        self.planner = planner
+        self.notices: List[str] = []    # for the next step's StepResult (said outside a step)
         self.robot = controller.robot
         self.params = params or SensorParams.from_dict(self.robot.kick_defaults)
         self.leg_joints = [n for leg in self.robot.legs.values() for n in leg.joints]
@@ -264,26 +242,22 @@ class KickSession:
                         running=self.controller.plan if self.controller.active else None,
                         held_time=self.controller.held_time,
                         running_goal=self.goal if self.controller.active else None,
-                        running_id=self.goal_id if self.controller.active else None)
+                        running_id=self.goal_id if self.controller.active else None,
+                        params=self.controller.engine.params)
 
     def prepare(self, goal_id: str, goal: KickGoal, snap: Snapshot, lead: float = 0.0) -> Prepared:
-        """Plan the goal from the snapshot (raises GoalRejected / GoalUnreachable). Changes nothing, so
-        it may run beside the control loop; a re-aimed kick then takes over `lead` s after the
-        snapshot, and the control loop runs the old plan until then. The kick direction is wrapped to
-        -pi..pi first (345 deg is -15 deg). The same goal as the running kick's (within SAME_BALL,
-        SAME_YAW, SAME_SPEED) is not re-planned: the kick goes on for it."""
-        goal = replace(goal, kick_yaw=wrap_angle(goal.kick_yaw)) if math.isfinite(goal.kick_yaw) else goal
-        if goal.stamp is None and is_rolling(goal):
-            goal = replace(goal, stamp=snap.t)      # a rolling ball is where the goal says now
-        if snap.running is not None and snap.running_goal is not None and same_goal(
-                goal, snap.running_goal, snap.running.t_contact, self.controller.engine.params):
-            return Prepared(goal_id=goal_id, goal=goal, plan=None, replaces=snap.running,
-                            held_time=snap.held_time, same_as=snap.running_id)
-        if snap.running is not None:
-            plan = self.controller.engine.replan(goal, snap.running, snap.t + lead)
-        else:
-            plan = self.controller.plan_kick(goal, snap.sensors)
-        return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
+        """Plan the goal from the snapshot (planner.prepare: raises GoalRejected / GoalUnreachable).
+        Changes nothing, so it may run beside the control loop; a re-aimed kick then takes over `lead`
+        s after the snapshot, and the control loop runs the old plan until then. With a planner
+        process (planner.PlannerProcess) the plan is made there."""
+        if self.planner is not None:
+            try:
+                return self.planner.prepare(goal_id, goal, snap, lead)
+            except PlannerDied as e:
+                # the kick goes on without it: planned here from now on, and said so once
+                self.planner = None
+                self.notices.append("%s: goals are planned in the kick node's own process from now on" % e)
+        return prepare(self.controller, goal_id, goal, snap, lead)
 
     def commit(self, prepared: Prepared, now: Optional[float] = None) -> List[GoalEvent]:
         """Start the prepared plan (the first control step starts a kick from standing; a re-aimed
@@ -379,7 +353,8 @@ class KickSession:
     def step(self, t: float) -> StepResult:
         """One control step at time t (the sensors' time in lockstep, the clock's on a timer)."""
         self.last_t = t
-        out = StepResult()
+        out = StepResult(notices=self.notices)
+        self.notices = []
         if not self.controller.active:
             self.holding = False
             return out
@@ -445,19 +420,6 @@ class KickSession:
     def feedback(self, t: float):
         """(phase, percent done, kicking foot, time to contact) of the running kick."""
         return self.controller.feedback(t)
-
-
-def same_goal(a: KickGoal, b: KickGoal, at: Optional[float] = None, params: Optional[KickParams] = None) -> bool:
-    """The same kick asked again: direction, strength and ball alike; a rolling ball's where both
-    predict it at time `at` (the running kick's contact), and its velocity alike."""
-    if not (abs(wrap_angle(a.kick_yaw - b.kick_yaw)) <= SAME_YAW and abs(a.kick_speed - b.kick_speed) <= SAME_SPEED
-            and abs(a.kick_distance - b.kick_distance) <= SAME_BALL):
-        return False
-    if not (is_rolling(a) or is_rolling(b)) or at is None or params is None:
-        return (math.hypot(a.ball_x - b.ball_x, a.ball_y - b.ball_y) <= SAME_BALL
-                and not (is_rolling(a) or is_rolling(b)))
-    (pa, va), (pb, vb) = motion_of(a, params, at).state_at(at), motion_of(b, params, at).state_at(at)
-    return math.hypot(*(pa - pb)) <= SAME_BALL and math.hypot(*(va - vb)) <= SAME_VELOCITY
 
 
 def _names(names, most=4):

@@ -41,6 +41,16 @@ class QuinticSpline:
         self.coeffs = [quintic_coefficients(a.pos, a.vel, a.acc, b.pos, b.vel, b.acc, b.t - a.t)
                        for a, b in zip(self.keyframes, self.keyframes[1:])]
 
+    def __getstate__(self):
+        # compact for the planner process's pipe: arrays, not one Keyframe object per value
+        return {"frames": np.array([(k.t, k.pos, k.vel, k.acc) for k in self.keyframes], float),
+                "coeffs": np.array(self.coeffs, float).reshape(-1, 6)}
+
+    def __setstate__(self, state):
+        self.keyframes = [Keyframe(*map(float, row)) for row in state["frames"]]
+        self.times = [k.t for k in self.keyframes]
+        self.coeffs = [tuple(map(float, c)) for c in state["coeffs"]]
+
     def shift(self, dt: float):
         """Move the whole spline dt later in time (the segments' shapes do not change)."""
         self.keyframes = [Keyframe(k.t + dt, k.pos, k.vel, k.acc) for k in self.keyframes]
@@ -53,7 +63,7 @@ class QuinticSpline:
         first, last = self.keyframes[0], self.keyframes[-1]
         if len(self.keyframes) == 1:
             return np.full(ts.shape, first.pos)
-        if not hasattr(self, "_coeff_array"):
+        if not hasattr(self, "_time_array"):     # shift() drops the times
             self._coeff_array = np.array(self.coeffs)
             self._time_array = np.array(self.times)
         i = np.clip(np.searchsorted(self._time_array, ts, side="right") - 1, 0, len(self.coeffs) - 1)
