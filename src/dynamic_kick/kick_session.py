@@ -7,36 +7,28 @@ readings (`on_joints`, `on_pressure`, `on_imu`), goals (`submit`, or `snapshot` 
 `commit` when planning runs beside the control loop) and cancels, calls `step` once per control
 period, and tells its clients the `GoalEvent`s these return.
 
-Sensor readings are checked as they come: a value that is not finite, out of range (a leg joint
-beyond its URDF limits by JOINT_RANGE_MARGIN, a foot load beyond the robot's weight times
-MAX_LOAD_FACTOR, an IMU quaternion whose norm is off by more than QUATERNION_NORM_TOLERANCE or a rate
-above MAX_ANGULAR_RATE) or older than the last one of its source (out of order) is dropped and
-counted, never used. Each joint keeps its own stamp. During a kick, a control step whose leg joints
+Sensor readings are checked as they come (sensor_inputs.py: a bad reading is dropped and counted,
+never used; each joint keeps its own stamp). During a kick, a control step whose leg joints
 are older than `joint_timeout` holds (the command and the plan's clock stay where they are, said
 once); leg joints or an IMU without a good reading for `sensor_timeout` end the kick safely (foot
 down, trunk back), ABORTED with the reason. Foot pressure is optional: stale, the stabilizer runs
 without its CoP loop.
 """
 import math
-from collections import Counter
 from dataclasses import dataclass, field, fields
-from typing import Dict, List, Optional, Sequence
+from typing import List, Optional, Sequence
 
-from .controller import Command, KickController, Sensors
+from .controller import Command, KickController
 from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams
 from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
 from .pressure import MIN_LOAD
 from .planner import (SAME_BALL, SAME_SPEED, SAME_VELOCITY, SAME_YAW, PlannerDied, Prepared,  # noqa: F401
                       Snapshot, prepare, same_goal)
-from .robot_config import GRAVITY
+from .sensor_inputs import SensorInputs, names_of
 
 # result codes, numbered as in action/Kick.action
 SUCCESS, UNREACHABLE, ABORTED, REJECTED = 0, 1, 2, 3
 
-JOINT_RANGE_MARGIN = 0.2          # rad beyond a leg joint's URDF limits: no servo reads that
-MAX_LOAD_FACTOR = 4.0             # a foot sensor's load beyond +-(this x the robot's weight) is no load
-QUATERNION_NORM_TOLERANCE = 0.1   # an IMU orientation whose norm is further from 1 is no orientation
-MAX_ANGULAR_RATE = 35.0           # rad/s (2000 deg/s, the usual gyro's full scale)
 STALE_NOTICE_AFTER = 0.1          # s: the pressure is said stale once it has been so this long (a reading
                                   # missing for a tick or two would flood the log every 2 ms)
 
@@ -100,23 +92,7 @@ class KickSession:
         self.notices: List[str] = []    # for the next step's StepResult (said outside a step)
         self.robot = controller.robot
         self.params = params or SensorParams.from_dict(self.robot.kick_defaults)
-        self.leg_joints = [n for leg in self.robot.legs.values() for n in leg.joints]
-        kin = controller.kinematics
-        names, low, high = (getattr(kin, a, None) for a in ("joint_names", "lower_limits", "upper_limits"))
-        self.joint_range = ({n: (lo - JOINT_RANGE_MARGIN, hi + JOINT_RANGE_MARGIN)
-                             for n, lo, hi in zip(names, low, high)} if names is not None and low is not None
-                            else {})
-        mass = kin.total_mass() if hasattr(kin, "total_mass") else None
-        self.max_load = MAX_LOAD_FACTOR * mass * GRAVITY if mass else float("inf")
-        self.joints: Dict[str, float] = {}
-        self.joint_stamps: Dict[str, float] = {}
-        self.joints_stamp: Optional[float] = None   # the newest joint reading's
-        self.pressure = None            # {"left": [4], "right": [4]}
-        self.pressure_stamp: Optional[float] = None
-        self.imu_orientation = self.imu_rates = None
-        self.imu_stamp: Optional[float] = None
-        self.dropped = Counter()                # (source, kind) -> readings dropped since the start
-        self.kick_dropped = Counter()           # the same, during the running kick
+        self.inputs = SensorInputs(controller.robot, controller.kinematics, lambda: self.controller.active)
         self.goal_id: Optional[str] = None      # the goal the running kick belongs to
         self.goal: Optional[KickGoal] = None    # and that goal (as planned)
         self.foot = ""
@@ -130,92 +106,15 @@ class KickSession:
         self.stale_since: Optional[float] = None
 
     # ------------------------------------------------------------------ sensors
-    def _drop(self, source, kind, what=""):
-        self.dropped[(source, kind)] += 1
-        if self.controller.active:
-            self.kick_dropped[(source, kind)] += 1
-        return "%s: %s%s reading dropped (%d so far)" % (source, kind, what, self.dropped[(source, kind)])
-
     def on_joints(self, names: Sequence[str], positions: Sequence[float], stamp: float) -> Optional[str]:
-        """Merge one joint-state reading (a robot may publish its joints from several sources, each
-        joint keeps its own stamp). A joint whose value is not finite or out of range, or older than
-        that joint's last reading, keeps its last value; returns a warning then, else None."""
-        problems = []
-        for name, value in zip(names, positions):
-            value = float(value)
-            last = self.joint_stamps.get(name)
-            if not math.isfinite(value):
-                problems.append(self._drop("joint_states", "not finite", " %s" % name))
-            elif name in self.joint_range and not self.joint_range[name][0] <= value <= self.joint_range[name][1]:
-                problems.append(self._drop("joint_states", "out of range",
-                                           " %s %.2f rad" % (name, value)))
-            elif last is not None and stamp < last:
-                problems.append(self._drop("joint_states", "out of order", " %s" % name))
-            else:
-                self.joints[name] = value
-                self.joint_stamps[name] = stamp
-                if self.joints_stamp is None or stamp > self.joints_stamp:
-                    self.joints_stamp = stamp
-        return "; ".join(problems) if problems else None
+        return self.inputs.on_joints(names, positions, stamp)
 
     def on_pressure(self, left: Sequence[float], right: Sequence[float], stamp: float) -> Optional[str]:
-        """A foot-pressure reading (4 loads per foot, FootPressure order). One with a value that is not
-        finite or out of range, or older than the last, is dropped: the pressure then ages, and the
-        stabilizer drops the CoP loop."""
-        values = [float(v) for v in list(left) + list(right)]
-        if len(values) != 8:
-            return self._drop("foot_pressure", "malformed", " (%d loads, not 4 per foot)" % len(values))
-        if not all(math.isfinite(v) for v in values):
-            return self._drop("foot_pressure", "not finite")
-        if any(abs(v) > self.max_load for v in values):
-            return self._drop("foot_pressure", "out of range", " (a load beyond %.0f N)" % self.max_load)
-        if self.pressure_stamp is not None and stamp < self.pressure_stamp:
-            return self._drop("foot_pressure", "out of order")
-        self.pressure = {"left": values[:4], "right": values[4:]}
-        self.pressure_stamp = stamp
-        return None
+        return self.inputs.on_pressure(left, right, stamp)
 
     def on_imu(self, orientation: Sequence[float], angular_velocity: Sequence[float],
                stamp: float) -> Optional[str]:
-        """An IMU reading: orientation (x, y, z, w) in the world, angular velocity in the IMU frame."""
-        values = [float(v) for v in list(orientation) + list(angular_velocity)]
-        if len(values) != 7 or not all(math.isfinite(v) for v in values):
-            return self._drop("imu/data", "not finite")
-        norm = math.sqrt(sum(v * v for v in values[:4]))
-        if abs(norm - 1.0) > QUATERNION_NORM_TOLERANCE:
-            return self._drop("imu/data", "out of range", " (orientation norm %.2f)" % norm)
-        if any(abs(v) > MAX_ANGULAR_RATE for v in values[4:]):
-            return self._drop("imu/data", "out of range", " (angular velocity above %.0f rad/s)"
-                              % MAX_ANGULAR_RATE)
-        if self.imu_stamp is not None and stamp < self.imu_stamp:
-            return self._drop("imu/data", "out of order")
-        self.imu_orientation = tuple(v / norm for v in values[:4])
-        self.imu_rates = tuple(values[4:])
-        self.imu_stamp = stamp
-        return None
-
-    def missing_leg_joints(self) -> List[str]:
-        return [n for n in self.leg_joints if n not in self.joints]
-
-    def stale_leg_joints(self, t: float, age: float) -> List[str]:
-        """The leg joints whose last good reading is older than `age` at time t."""
-        return [n for n in self.leg_joints if n not in self.joint_stamps or t - self.joint_stamps[n] > age]
-
-    def sensors(self, t: float, imu: bool = True) -> Sensors:
-        return Sensors(t=t, joints=dict(self.joints), pressure=self.pressure,
-                       pressure_stamp=self.pressure_stamp,
-                       imu_orientation=self.imu_orientation if imu else None,
-                       imu_angular_velocity=self.imu_rates if imu else None)
-
-    def _sensor_problem(self, t: float) -> Optional[str]:
-        """Why the kick cannot go on (no good leg joints or IMU for sensor_timeout), or None."""
-        timeout = self.params.sensor_timeout
-        stale = self.stale_leg_joints(t, timeout)
-        if stale:
-            return "no good joint_states of %s for %.2f s" % (_names(stale), timeout)
-        if self.imu_stamp is None or t - self.imu_stamp > timeout:
-            return "no good imu/data for %.2f s" % timeout
-        return None
+        return self.inputs.on_imu(orientation, angular_velocity, stamp)
 
     # ------------------------------------------------------------------ goals
     @property
@@ -224,21 +123,21 @@ class KickSession:
 
     def snapshot(self, t: float) -> Snapshot:
         """Planning's inputs at time t (raises GoalRejected when no goal can be planned now)."""
-        missing = self.missing_leg_joints()
+        missing = self.inputs.missing_leg_joints()
         if missing:
             raise GoalRejected("no joint_states received yet for %s" % ", ".join(missing))
-        if self.imu_stamp is None:
+        if self.inputs.imu_stamp is None:
             raise GoalRejected("no imu/data received yet")
-        problem = self._sensor_problem(t)
+        problem = self.inputs.problem(t, self.params.sensor_timeout)
         if problem:
             raise GoalRejected("%s; the kick needs fresh sensors to start" % problem)
-        tilt = tilt_of_quaternion(*self.imu_orientation)
+        tilt = tilt_of_quaternion(*self.inputs.imu_orientation)
         if not self.controller.active and tilt > self.controller.engine.params.fall_tilt:
             raise GoalRejected("the robot is not upright (torso tilted %.0f deg, fall_tilt %.0f deg): get up "
                                "first" % (math.degrees(tilt), math.degrees(self.controller.engine.params.fall_tilt)))
         if self.controller.active and self.canceling:
             raise GoalRejected("the last kick is being canceled; send the goal again once it has ended")
-        return Snapshot(t=t, sensors=self.sensors(t),
+        return Snapshot(t=t, sensors=self.inputs.sensors(t),
                         running=self.controller.plan if self.controller.active else None,
                         held_time=self.controller.held_time,
                         running_goal=self.goal if self.controller.active else None,
@@ -288,7 +187,7 @@ class KickSession:
                 raise GoalRejected("another kick started while this goal was planned; send it again")
             else:
                 self.controller.begin(prepared.plan)
-                self.kick_dropped.clear()
+                self.inputs.kick_dropped.clear()
         except GoalRejected as e:
             return [GoalEvent(gid, "rejected", REJECTED, str(e))]
         events = [GoalEvent(gid, "accepted", reason="kicking with the %s foot" % prepared.plan.kicking_foot)]
@@ -331,7 +230,7 @@ class KickSession:
             return []
         if not self.canceling:
             self.canceling = True
-            t = self.last_t if self.last_t is not None else self.joints_stamp
+            t = self.last_t if self.last_t is not None else self.inputs.joints_stamp
             self.controller.cancel(t)
         return []
 
@@ -358,7 +257,7 @@ class KickSession:
         if not self.controller.active:
             self.holding = False
             return out
-        problem = self._sensor_problem(t)
+        problem = self.inputs.problem(t, self.params.sensor_timeout)
         if problem and self.ending_reason is None:
             # good data did not come back: bring the kick to its safe end (foot down, trunk back)
             self.ending_reason = problem
@@ -366,19 +265,19 @@ class KickSession:
             if not self.canceling:
                 self.canceling = True
                 self.controller.cancel(t)
-        stale = self.stale_leg_joints(t, self.params.joint_timeout)
+        stale = self.inputs.stale_leg_joints(t, self.params.joint_timeout)
         if stale and self.ending_reason is None:
             if not self.holding:
                 out.notices.append("joint_states of %s older than joint_timeout (%.3f s): the kick holds"
-                                   % (_names(stale), self.params.joint_timeout))
+                                   % (names_of(stale), self.params.joint_timeout))
                 self.holding = True
             out.command = self.controller.hold(t)
             return out
         if self.holding:
             self.holding = False
             out.notices.append("joint_states fresh again: the kick goes on")
-        imu_ok = self.imu_stamp is not None and t - self.imu_stamp <= self.params.sensor_timeout
-        cmd = self.controller.step(self.sensors(t, imu=imu_ok))
+        imu_ok = self.inputs.imu_stamp is not None and t - self.inputs.imu_stamp <= self.params.sensor_timeout
+        cmd = self.controller.step(self.inputs.sensors(t, imu=imu_ok))
         out.command = cmd
         if cmd is None:
             return out
@@ -407,12 +306,12 @@ class KickSession:
         return out
 
     def _finish(self, code, status, reason) -> GoalEvent:
-        if self.kick_dropped:
+        if self.inputs.kick_dropped:
             reason += " (sensor readings dropped during the kick: %s)" % ", ".join(
-                "%s %s %d" % (source, kind, n) for (source, kind), n in sorted(self.kick_dropped.items()))
+                "%s %s %d" % (source, kind, n) for (source, kind), n in sorted(self.inputs.kick_dropped.items()))
         event = GoalEvent(self.goal_id or "", status, code, reason)
         self.goal_id, self.goal, self.canceling, self.ending_reason, self.holding = None, None, False, None, False
-        self.kick_dropped.clear()
+        self.inputs.kick_dropped.clear()
         if self.pending_params is not None:
             self.controller.engine.params, self.pending_params = self.pending_params, None
         return event
@@ -420,7 +319,3 @@ class KickSession:
     def feedback(self, t: float):
         """(phase, percent done, kicking foot, time to contact) of the running kick."""
         return self.controller.feedback(t)
-
-
-def _names(names, most=4):
-    return ", ".join(names[:most]) + (" and %d more" % (len(names) - most) if len(names) > most else "")

@@ -121,23 +121,23 @@ def test_joint_states_from_several_sources_are_merged(kinematics):
     names = list(joints)
     s.on_joints(names[:6], [joints[n] for n in names[:6]], 0.0)
     s.on_joints(names[6:], [joints[n] for n in names[6:]], 0.001)
-    assert s.missing_leg_joints() == []
-    assert s.sensors(0.001).joints == joints
+    assert s.inputs.missing_leg_joints() == []
+    assert s.inputs.sensors(0.001).joints == joints
 
 
 def test_a_nan_joint_keeps_its_last_value(kinematics):
     s = fed(kinematics)
     knee = ROBOT.legs["left"].joints[3]
-    before = s.joints[knee]
+    before = s.inputs.joints[knee]
     warning = s.on_joints([knee], [float("nan")], 0.01)
     assert warning and knee in warning
-    assert s.joints[knee] == before
+    assert s.inputs.joints[knee] == before
 
 
 def test_bad_pressure_is_dropped_and_the_imu_still_balances(kinematics):
     s = fed(kinematics)
     assert s.on_pressure([float("nan"), 1, 1, 1], [1, 1, 1, 1], 0.0) is not None
-    assert s.pressure_stamp == 0.0                # the last good reading stays, and ages
+    assert s.inputs.pressure_stamp == 0.0                # the last good reading stays, and ages
     assert s.on_imu((0, 0, 0, float("nan")), (0, 0, 0), 0.0) is not None
     s.submit("a", GOAL, 0.0)
     t, modes, notices = 0.0, set(), []
@@ -258,7 +258,7 @@ def bad_joints(s, t):
 
 
 def joint_out_of_range(s, t):
-    return s.on_joints([KNEE], [s.joint_range[KNEE][1] + 0.5], t)
+    return s.on_joints([KNEE], [s.inputs.joint_range[KNEE][1] + 0.5], t)
 
 
 def joint_out_of_order(s, t):
@@ -314,14 +314,14 @@ def test_a_bad_reading_is_dropped_counted_and_never_used(kinematics, bad, source
     while not events and t < 10.0:
         t += DT
         feed(s, t)
-        before = (dict(s.joints), s.pressure, s.imu_orientation, s.imu_rates)
+        before = (dict(s.inputs.joints), s.inputs.pressure, s.inputs.imu_orientation, s.inputs.imu_rates)
         if n < 50:
             warning = bad(s, t)
             assert warning and source in warning and kind in warning
-            assert (dict(s.joints), s.pressure, s.imu_orientation, s.imu_rates) == before
+            assert (dict(s.inputs.joints), s.inputs.pressure, s.inputs.imu_orientation, s.inputs.imu_rates) == before
             n += 1
         events = s.step(t).events
-    assert s.dropped[(source, kind)] == 50
+    assert s.inputs.dropped[(source, kind)] == 50
     assert [(e.status, e.code) for e in events] == [("succeeded", SUCCESS)]
     assert "%s %s 50" % (source, kind) in events[0].reason
 
@@ -430,7 +430,7 @@ def test_a_cancel_in_any_phase_ends_standing(kinematics, sim, phase):
         return x
 
     start = feed_sim()
-    legs = [n for n in s.leg_joints]
+    legs = [n for n in s.inputs.leg_joints]
     ball0 = np.array(sim.ball_state()[0][:2])
     assert s.submit("a", GOAL, start.t)[0].status == "accepted"
     sim.step()
