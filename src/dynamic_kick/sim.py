@@ -51,6 +51,7 @@ VELOCITY_GAIN = 1.0
 GYRO_NOISE = 0.005        # rad/s
 ACCEL_NOISE = 0.05        # m/s^2
 ORIENTATION_NOISE = 0.002  # rad (small random rotation)
+_NOISE_SCALE = np.array([GYRO_NOISE] * 3 + [ACCEL_NOISE] * 3 + [ORIENTATION_NOISE] * 3 + [1.0] * 8)
 
 
 class _Client:
@@ -279,6 +280,7 @@ class KidSim:
         base = np.array([0, 0, 1.0]) + np.array([x - mid[0], y - mid[1], 0.0002 - zmin])
         p.resetBasePositionAndOrientation(self.body, base.tolist(), q)
         self._applied = {}
+        self._joint_cache_step = None
         self._apply_goals(self._goals)
         self._exclude_standing_contacts()
         # Ball.
@@ -292,7 +294,9 @@ class KidSim:
         p.resetBaseVelocity(self.ball, [wx, wy, 0.0], [-wy / BALL_RADIUS, wx / BALL_RADIUS, 0.0])
         self._push = None
         self._cache_step = -1
+        self._joint_cache_step = None
         st = p.getLinkState(self.body, self._imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
+        self._imu_link = st
         self._imu_vel = np.array(st[6])
         self._imu_acc = np.zeros(3)
 
@@ -333,9 +337,13 @@ class KidSim:
 
     def _apply_goals(self, goals):
         """Drive the servos to the goals (the robot's encoders read a joint's angle plus its zero
-        offset, so the motor aims at goal - offset; gear play stops it short)."""
+        offset, so the motor aims at goal - offset; gear play stops it short). The first time after a
+        reset every servo gets its velocity limit (pybullet keeps it); later only the changed targets
+        go to pybullet, in one call."""
         p, f = self._p, self.faults
         gain = self.position_gain / f.compliance
+        first = not self._applied
+        changed = []
         for n, i in zip(self.joint_names, self._joint_idx):
             g = goals[n] - f.joint_offset.get(n, 0.0)
             if f.backlash:
@@ -343,23 +351,34 @@ class KidSim:
                 self._targets[n] = g
             if self._applied.get(n) == g:
                 continue
-            p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=g,
-                                    targetVelocity=0.0, force=self.effort[n],
-                                    maxVelocity=self.velocity_limit[n],
-                                    positionGain=gain, velocityGain=self.velocity_gain)
             self._applied[n] = g
+            changed.append((i, g, self.effort[n]))
+            if first:
+                p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=g,
+                                        targetVelocity=0.0, force=self.effort[n],
+                                        maxVelocity=self.velocity_limit[n],
+                                        positionGain=gain, velocityGain=self.velocity_gain)
+        if changed and not first and not f.torque_speed:   # torque_speed sends every servo each tick
+            idx, targets, forces = zip(*changed)
+            k = len(idx)
+            p.setJointMotorControlArray(self.body, idx, pybullet.POSITION_CONTROL, targetPositions=targets,
+                                        targetVelocities=[0.0] * k, forces=forces,
+                                        positionGains=[gain] * k, velocityGains=[self.velocity_gain] * k)
 
     def _servo_torque_at_speed(self):
         """A DC motor's torque falls with its speed: stall torque at rest, none at the no-load speed
-        (the URDF's velocity limit)."""
+        (the URDF's velocity limit). Every servo in one call."""
         p, f = self._p, self.faults
         gain = self.position_gain / f.compliance
-        for (n, i), (_q, v, _r, _t) in zip(zip(self.joint_names, self._joint_idx),
-                                           p.getJointStates(self.body, self._joint_idx)):
-            force = self.effort[n] * max(0.05, 1.0 - abs(v) / max(self.velocity_limit[n], 1e-6))
-            p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=self._applied[n],
-                                    targetVelocity=0.0, force=force, maxVelocity=self.velocity_limit[n],
-                                    positionGain=gain, velocityGain=self.velocity_gain)
+        names = self.joint_names
+        _pos, vel = self._joint_state_now()[:2]
+        forces = [self.effort[n] * max(0.05, 1.0 - abs(v) / max(self.velocity_limit[n], 1e-6))
+                  for n, v in zip(names, vel)]
+        k = len(names)
+        p.setJointMotorControlArray(self.body, self._joint_idx, pybullet.POSITION_CONTROL,
+                                    targetPositions=[self._applied[n] for n in names],
+                                    targetVelocities=[0.0] * k, forces=forces,
+                                    positionGains=[gain] * k, velocityGains=[self.velocity_gain] * k)
 
     def push(self, force_xyz, duration):
         """Apply an external force (world frame, N) at the torso's centre of mass for `duration` s."""
@@ -398,18 +417,23 @@ class KidSim:
         self._imu_vel = v
         self._imu_link = st
         if self.faults.state_delay:
-            self._state_line.push(self._true_joint_states())
+            self._state_line.push(self._joint_state_now())
 
     # ------------------------------------------------------------------ sensors
-    def _true_joint_states(self):
-        states = self._p.getJointStates(self.body, self._joint_idx)
-        return [s[0] for s in states], [s[1] for s in states], [s[3] for s in states]
+    def _joint_state_now(self):
+        """(positions, velocities, efforts) of the joints at this tick: read from pybullet once a tick
+        (the servo model and the joint-state reading share it)."""
+        if self._joint_cache_step != self._steps:
+            states = self._p.getJointStates(self.body, self._joint_idx)
+            self._joint_cache = ([s[0] for s in states], [s[1] for s in states], [s[3] for s in states])
+            self._joint_cache_step = self._steps
+        return self._joint_cache
 
     def joint_states(self):
         """(names, positions, velocities, efforts) of the joints, in URDF order, as the robot reads them:
         state_delay old and with the encoders' zero offsets."""
         states = self._state_line.pop() if self.faults.state_delay else None
-        pos, vel, eff = states or self._true_joint_states()
+        pos, vel, eff = states or self._joint_state_now()
         offsets = self.faults.joint_offset
         if offsets:
             pos = [q + offsets.get(n, 0.0) for n, q in zip(self.joint_names, pos)]
@@ -417,19 +441,29 @@ class KidSim:
 
     def _pressure(self):
         if self._cache_step != self._steps:
-            f = np.zeros((2, 4))
+            f = [[0.0] * 4, [0.0] * 4]
             soles = {}
+            cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
             for c in self._p.getContactPoints(self.body, self.ground):
                 foot = self._foot_of_link.get(c[3])
-                if foot is None or c[9] <= 0.0:
+                load = c[9]
+                if foot is None or load <= 0.0:
                     continue
                 if foot not in soles:
                     st = self._p.getLinkState(self.body, self._sole_idx[("left", "right")[foot]],
                                               computeForwardKinematics=1)
-                    soles[foot] = (np.array(st[4]), quat_to_matrix(st[5]))
-                origin, R = soles[foot]
-                x, y = (R.T @ (np.array(c[5]) - origin))[:2]
-                f[foot] += c[9] * self._sensor_weights(x, y)
+                    soles[foot] = (np.array(st[4]), quat_to_matrix(st[5]).T)
+                origin, Rt = soles[foot]
+                x, y = (Rt @ (np.array(c[5]) - origin))[:2].tolist()     # the contact in the sole frame
+                # shared bilinearly among the four sensors (see _sensor_weights)
+                u = min(max((x + cx) / (2 * cx), 0.0), 1.0)
+                v = min(max((y + cy) / (2 * cy), 0.0), 1.0)
+                row = f[foot]
+                row[0] += load * (u * v)
+                row[1] += load * (u * (1 - v))
+                row[2] += load * ((1 - u) * v)
+                row[3] += load * ((1 - u) * (1 - v))
+            f = np.array(f)
             if not self.faults.ideal:    # the cells' gain, bias, noise and dead ones
                 f = faults_model.pressure_reading(f.ravel(), self.faults, self._noise_of_tick()[9:17]).reshape(2, 4)
             self._cache_f = f
@@ -439,7 +473,7 @@ class KidSim:
     def _sensor_weights(self, x, y):
         """A load at (x, y) of the sole shared among the four sensors (FL, FR, BL, BR at (+-cleat_x,
         +-cleat_y)) bilinearly, as a foot plate resting on four strain gauges shares it; a load outside
-        their rectangle goes to its nearest edge."""
+        their rectangle goes to its nearest edge. (_pressure inlines it.)"""
         cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
         u = min(max((x + cx) / (2 * cx), 0.0), 1.0)      # 1 at the front sensors
         v = min(max((y + cy) / (2 * cy), 0.0), 1.0)      # 1 at the left sensors
@@ -458,8 +492,7 @@ class KidSim:
     def imu(self):
         """(orientation xyzw of the imu link in the world, angular velocity in the imu frame (rad/s),
         linear acceleration including gravity in the imu frame (m/s^2))."""
-        st = self._p.getLinkState(self.body, self._imu_idx, computeLinkVelocity=1,
-                                  computeForwardKinematics=1)
+        st = self._imu_link      # read once a tick by step() (and by reset())
         q = st[5]
         R = quat_to_matrix(q)
         gyro = R.T @ np.array(st[7])
@@ -482,10 +515,9 @@ class KidSim:
         while it kicks): IMU gyro, accelerometer and orientation (9 numbers, scaled), then 8 standard
         normal numbers for the pressure cells."""
         if self._noise_step != self._steps:
-            self._noise = np.concatenate([self._rng.normal(0.0, GYRO_NOISE, 3),
-                                          self._rng.normal(0.0, ACCEL_NOISE, 3),
-                                          self._rng.normal(0.0, ORIENTATION_NOISE, 3),
-                                          self._rng.normal(0.0, 1.0, 8)])
+            # one draw of 17 standard normal numbers, scaled: the same numbers as four draws of 3, 3, 3
+            # and 8 (numpy's normal(0, s) is s times the stream's standard normal)
+            self._noise = self._rng.standard_normal(17) * _NOISE_SCALE
             self._noise_step = self._steps
         return self._noise
 
@@ -511,8 +543,9 @@ class KidSim:
 
     def torso_tilt(self):
         """Angle (rad) between base_link's z axis and the world's z axis."""
-        _, q = self._p.getBasePositionAndOrientation(self.body)
-        return math.acos(max(-1.0, min(1.0, quat_to_matrix(q)[2, 2])))
+        _, (x, y, z, w) = self._p.getBasePositionAndOrientation(self.body)
+        zz = 1.0 - 2.0 * (x * x + y * y) / (x * x + y * y + z * z + w * w)    # R[2, 2]
+        return math.acos(max(-1.0, min(1.0, zz)))
 
     def link_pose(self, name):
         """(position, quaternion xyzw) of a URDF link frame in the world."""
