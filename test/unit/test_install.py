@@ -6,12 +6,13 @@ workspaces CMake was configured with, the devel space among them.)"""
 import json
 import os
 import signal
-import socket
 import subprocess
 import tempfile
 import time
 
 import pytest
+
+from dynamic_kick.ros.graph import free_port
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
 BUILD = os.path.join(ROOT, "build")
@@ -71,12 +72,6 @@ for name in sorted({n for group in master.getSystemState() for _t, nodes in grou
         pass
 print("NODES " + json.dumps(out))
 """
-
-
-def free_port():
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
 
 
 @pytest.fixture(scope="module")
