@@ -17,6 +17,7 @@ import numpy as np
 from .geometry import pose_matrices, pose_matrix
 from .ball import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
+from .leg_dynamics import torque_pace
 
 # the phases in which the legs come closest to each other, to the ends of their reach and to the ball
 RISKY_PHASES = ("windup", "kick", "move_back")
@@ -213,12 +214,22 @@ class Feasibility:
                                                   flying_foot=f, done=False) for t, f in zip(ts, feet)], step)
 
     def run_up_verdict(self, plan: KickPlan, step=0.004) -> Verdict:
-        """The servos on the run-up to the ball: a joint at its speed limit falls behind the plan and
-        catches up through the contact, so the foot meets the ball faster than planned (a heavy leg on
-        slow servos: the teen humanoid's hip pitch made a 1.27 m/s kick a 1.91 m/s ball). Refused below
-        min_contact_speed_fraction of the planned speed and above 1 + half that slack (the servo's own lag
-        makes the real catch-up about twice what the clamped model below says)."""
-        fraction, joint = self.tracked_contact_fraction(plan, step)
+        """The servos on the run-up to the ball (kick phase start to the contact stretch's end).
+        Their speed: a joint at its speed limit falls behind the plan and catches up through the
+        contact, so the foot meets the ball faster than planned (a heavy leg on slow servos: the teen
+        humanoid's hip pitch made a 1.27 m/s kick a 1.91 m/s ball). Refused below
+        min_contact_speed_fraction of the planned speed and above 1 + half that slack (the servo's own
+        lag makes the real catch-up about twice what the clamped model says). Their torque: a run-up
+        that needs more acceleration than a joint's torque gives the leg (leg_dynamics: the URDF's
+        effort against the inertia and gravity below the joint) comes late and slow: the stretched
+        leg's far kicks met the ball at 0.73-0.82 of the speed planned; refused below min_torque_pace."""
+        window = self._run_up_window(plan, step)
+        if window is None:
+            return Verdict(True)
+        ts, samples, angles = window
+        if angles is None:
+            return self.contact_verdict(0.0, "the IK", plan.foot_velocity)
+        fraction, joint = self._tracked_fraction(plan, ts, angles, step)
         low = self.params.min_contact_speed_fraction
         high = 1.0 + (1.0 - low) / 2
         if fraction < low:
@@ -228,20 +239,47 @@ class Feasibility:
                            "would meet the ball at %.0f%% of the %.2f m/s planned" % (joint, 100 * fraction,
                                                                                    plan.foot_velocity),
                            "contact_speed", badness=fraction - high)
-        return Verdict(True)
+        return self.torque_verdict(plan, samples, angles, step)
+
+    def torque_verdict(self, plan: KickPlan, samples, angles, step) -> Verdict:
+        dynamics = getattr(self.servos, "dynamics", None)
+        if dynamics is None:
+            return Verdict(True)
+        side = plan.kicking_foot
+        first = 0 if self.servos.joint_names[:6] == self.robot.legs[side].joints else 6
+        pace, j = torque_pace(dynamics, side, angles[:, first:first + 6], [s.trunk for s in samples], step)
+        if pace >= self.params.min_torque_pace:
+            return Verdict(True)
+        name = self.robot.legs[side].joints[j]
+        return Verdict(False, "%s's torque (%.1f N m) cannot speed the leg up as the run-up needs (%.1fx the "
+                       "acceleration it gives): the foot would meet the ball late and slower than the %.2f m/s "
+                       "planned" % (name, dynamics.efforts[side][j], 1.0 / pace ** 2, plan.foot_velocity),
+                       "contact_speed", badness=self.params.min_torque_pace - pace)
+
+    def _run_up_window(self, plan: KickPlan, step):
+        """(times, samples, angles or None) from the kick phase's start to the contact stretch's end;
+        None without servos or a kick phase."""
+        kick = plan.phase_times("kick")
+        if self.servos is None or kick is None:
+            return None
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        ts = np.arange(kick[0], plan.t_contact + half + step / 2, step)
+        samples = plan.samples(ts=ts)
+        return ts, samples, self.servos.trajectory_angles(samples)
 
     def tracked_contact_fraction(self, plan: KickPlan, step=0.004):
         """The fraction of the planned foot speed through the contact that the foot gets when every leg
         joint follows the plan from the kick phase's start clamped to its speed limit, and the joint
         furthest behind through the contact: (1.0, "") without servos or a kick phase."""
-        kick = plan.phase_times("kick")
-        if self.servos is None or kick is None:
+        window = self._run_up_window(plan, step)
+        if window is None:
             return 1.0, ""
-        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
-        ts = np.arange(kick[0], plan.t_contact + half + step / 2, step)
-        angles = self.servos.trajectory_angles(plan.samples(ts=ts))
-        if angles is None:
+        if window[2] is None:
             return 0.0, "the IK"
+        return self._tracked_fraction(plan, window[0], window[2], step)
+
+    def _tracked_fraction(self, plan, ts, angles, step):
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
         limits = np.asarray(self.servos.speed_limits, float) * step
         tracked = np.empty_like(angles)
         tracked[0] = angles[0]

@@ -129,3 +129,39 @@ def test_servo_behind_on_the_run_up(run_up, contact, ok, words):
     else:
         assert v.kind == "contact_speed" and "slide" in v.reason and words in v.reason
         assert (fraction > 1.1) if words == "catch up" else (fraction < 0.8)
+
+
+class AcceleratingRunUp:
+    """A stand-in plan: the left foot (support right) starts from rest at x0 at kick height and speeds
+    up uniformly to `speed` m/s in `run_up` s, then runs on at that speed through the contact."""
+
+    def __init__(self, speed, run_up, margin, x0=-0.06):
+        self.foot_velocity, self.run_up, self.x0 = speed, run_up, x0
+        self.support, self.kicking_foot = "right", "left"
+        self.t_contact = run_up + margin / speed + 0.01
+        self.half = margin / speed
+
+    def phase_times(self, name):
+        return (0.0, self.t_contact + 2 * self.half) if name == "kick" else None
+
+    def samples(self, ts):
+        v, T = self.foot_velocity, self.run_up
+        x = np.where(ts < T, 0.5 * v / T * ts ** 2, 0.5 * v * T + v * (ts - T)) + self.x0
+        return [sample([float(p), 0.16, 0.058, 0, 0, 0], phase="kick") for p in x]
+
+
+def test_run_up_faster_than_the_torque_allows_is_refused(kinematics):
+    """The leg's torque (the URDF's effort against the inertia and gravity below each joint): a foot
+    that must reach the kick's speed from rest within a few centimetres needs more acceleration than
+    the hip's servo can give the leg and would meet the ball late and slow, so it is refused with the
+    joint named; the same kick with a longer run-up is planned."""
+    f = Feasibility(ROBOT, params(), servos=kinematics)
+    slow = f.run_up_verdict(AcceleratingRunUp(1.0, 0.15, f.params.contact_margin))
+    assert slow.ok, slow.reason
+    abrupt = f.run_up_verdict(AcceleratingRunUp(1.0, 0.008, f.params.contact_margin))
+    assert not abrupt.ok and abrupt.kind == "contact_speed"
+    assert "torque" in abrupt.reason and "LHip" in abrupt.reason and "1.00 m/s" in abrupt.reason
+    # a stronger servo (effort x 10) gives the same abrupt run-up what it needs
+    strong = Feasibility(ROBOT, params(min_torque_pace=f.params.min_torque_pace / math.sqrt(10.0)),
+                         servos=kinematics)
+    assert strong.run_up_verdict(AcceleratingRunUp(1.0, 0.008, f.params.contact_margin)).ok

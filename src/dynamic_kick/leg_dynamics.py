@@ -1,0 +1,155 @@
+"""How fast a leg's servos can speed its joints up, from the URDF: each leg joint's torque (`effort`),
+the inertia of everything below it about its axis and the torque gravity puts on it, at a pose. A joint
+that must accelerate the stretched leg from rest to its speed limit in a short run-up is held back by
+its torque long before its speed limit matters (the kid humanoid's hip pitch: 8.4 N m against about
+0.1 kg m^2, some 70 rad/s^2: 80 ms to 5.5 rad/s).
+
+`LegDynamics.from_urdf(xml, robot)`; `accelerations(side, q, gravity)` -> the largest |acceleration|
+(rad/s^2) of each of the leg's six joints, with the other joints held (the diagonal of the joint-space
+inertia, the coupling left out), for N poses at once. Plain numpy, no ROS."""
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from typing import Dict, List
+
+import numpy as np
+
+from .geometry import pose_matrix
+from .robot_config import GRAVITY
+
+
+def _origin(el):
+    o = el.find("origin") if el is not None else None
+    xyz = [float(v) for v in (o.get("xyz", "0 0 0") if o is not None else "0 0 0").split()]
+    rpy = [float(v) for v in (o.get("rpy", "0 0 0") if o is not None else "0 0 0").split()]
+    return pose_matrix(xyz + rpy)
+
+
+@dataclass
+class _Body:
+    """A link's mass, centre of mass and inertia (at the CoM) in the frame of the leg joint it moves
+    with, for the joint's angle at 0 (the fixed chain from that joint's child folded in)."""
+    joint: int            # index in the leg's six joints of the last moving joint above it
+    mass: float
+    com: np.ndarray       # (3,) in the joint's child frame
+    inertia: np.ndarray   # (3, 3) in the joint's child frame
+
+
+class LegDynamics:
+    def __init__(self, legs: Dict[str, dict], efforts: Dict[str, np.ndarray]):
+        self.legs, self.efforts = legs, efforts
+
+    @classmethod
+    def from_urdf(cls, urdf_xml: str, robot):
+        root = ET.fromstring(urdf_xml)
+        joints = {j.get("name"): j for j in root.iter("joint")}
+        child_of = {j.find("child").get("link"): j for j in root.iter("joint")}
+        children = {}
+        for j in root.iter("joint"):
+            children.setdefault(j.find("parent").get("link"), []).append(j)
+        links = {l.get("name"): l for l in root.iter("link")}
+        legs, efforts = {}, {}
+        for side in ("left", "right"):
+            names = robot.legs[side].joints
+            chain = [joints[n] for n in names]
+            # each joint's frame at angle 0 in the previous joint's child frame (base_link for the first)
+            offsets = [_origin(chain[0])]
+            for k in range(1, 6):
+                T = np.eye(4)
+                link, path = chain[k].find("parent").get("link"), [chain[k]]
+                while link != chain[k - 1].find("child").get("link"):
+                    j = child_of[link]
+                    path.append(j)
+                    link = j.find("parent").get("link")
+                for j in reversed(path):
+                    T = T @ _origin(j)
+                offsets.append(T)
+            axes = [np.array([float(v) for v in (j.find("axis").get("xyz") if j.find("axis") is not None
+                                                 else "1 0 0").split()]) for j in chain]
+            axes = [a / np.linalg.norm(a) for a in axes]
+            bodies: List[_Body] = []
+            moving = {n: k for k, n in enumerate(names)}
+
+            def walk(link_name, k, T):
+                inertial = links[link_name].find("inertial") if link_name in links else None
+                if inertial is not None and inertial.find("mass") is not None:
+                    m = float(inertial.find("mass").get("value"))
+                    To = T @ _origin(inertial)
+                    i = inertial.find("inertia")
+                    I = np.zeros((3, 3)) if i is None else np.array(
+                        [[float(i.get("ixx", 0)), float(i.get("ixy", 0)), float(i.get("ixz", 0))],
+                         [float(i.get("ixy", 0)), float(i.get("iyy", 0)), float(i.get("iyz", 0))],
+                         [float(i.get("ixz", 0)), float(i.get("iyz", 0)), float(i.get("izz", 0))]])
+                    if m > 0:
+                        bodies.append(_Body(k, m, To[:3, 3].copy(), To[:3, :3] @ I @ To[:3, :3].T))
+                for j in children.get(link_name, []):
+                    if j.get("name") in moving:
+                        if moving[j.get("name")] == k + 1:
+                            walk(j.find("child").get("link"), k + 1, np.eye(4))
+                        continue
+                    walk(j.find("child").get("link"), k, T @ _origin(j))
+            walk(chain[0].find("child").get("link"), 0, np.eye(4))
+            legs[side] = dict(offsets=offsets, axes=axes, bodies=bodies)
+            efforts[side] = np.array([float(j.find("limit").get("effort", "inf")) if j.find("limit") is not None
+                                      else np.inf for j in chain])
+        return cls(legs, efforts)
+
+    def accelerations(self, side: str, q, gravity=(0.0, 0.0, -GRAVITY)):
+        """(N, 6) the largest |acceleration| of each joint of the leg at each of the poses q (N, 6), from
+        rest, against gravity (a vector in base_link, or (N, 3)): (effort - |gravity torque|) / inertia
+        about the axis of everything below the joint; 0 where gravity alone takes the whole effort."""
+        leg = self.legs[side]
+        q = np.atleast_2d(np.asarray(q, float))
+        n = len(q)
+        g = np.broadcast_to(np.asarray(gravity, float), (n, 3))
+        # frames of the joints' child links in base_link: (N, 4, 4) each
+        frames, T = [], np.broadcast_to(np.eye(4), (n, 4, 4))
+        points, axes = [], []
+        for k in range(6):
+            T = T @ leg["offsets"][k]
+            points.append(T[:, :3, 3])
+            axes.append(T[:, :3, :3] @ leg["axes"][k])
+            T = T @ _rotations(leg["axes"][k], q[:, k])
+            frames.append(T)
+        inertia, torque = np.zeros((n, 6)), np.zeros((n, 6))
+        for b in self.legs[side]["bodies"]:
+            F = frames[b.joint]
+            com = np.einsum("nij,j->ni", F[:, :3, :3], b.com) + F[:, :3, 3]
+            I = np.einsum("nij,jk,nlk->nil", F[:, :3, :3], b.inertia, F[:, :3, :3])
+            for k in range(b.joint + 1):
+                a, r = axes[k], com - points[k]
+                along = np.einsum("ni,ni->n", r, a)
+                inertia[:, k] += b.mass * (np.einsum("ni,ni->n", r, r) - along ** 2) + np.einsum(
+                    "ni,nij,nj->n", a, I, a)
+                torque[:, k] += b.mass * np.einsum("ni,ni->n", np.cross(r, g), a)
+        room = np.maximum(self.efforts[side][None, :] - np.abs(torque), 0.0)
+        return room / np.maximum(inertia, 1e-9)
+
+
+def _rotations(axis, angles):
+    """(N, 4, 4) rotations about a unit axis (Rodrigues)."""
+    x, y, z = axis
+    K = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
+    s, c = np.sin(angles)[:, None, None], np.cos(angles)[:, None, None]
+    R = np.eye(3)[None] + s * K[None] + (1 - c) * (K @ K)[None]
+    out = np.broadcast_to(np.eye(4), (len(angles), 4, 4)).copy()
+    out[:, :3, :3] = R
+    return out
+
+
+def torque_pace(dynamics: LegDynamics, side: str, q, trunks, step: float):
+    """How much of the plan's pace the leg's torque allows over a stretch of planned joint angles
+    q (N, 6) sampled every `step` s with the trunk (N, 4, 4, base_link in the support sole's frame, its
+    sole flat on the ground: gravity along the frame's -z): the smallest sqrt(available / planned
+    acceleration) over the joints and samples (a plan run slower by that factor would need no more
+    than the torque gives), and the joint's index. (inf, -1) when the plan needs no acceleration."""
+    q = np.asarray(q, float)
+    if len(q) < 3:
+        return float("inf"), -1
+    qdd = np.abs(np.diff(q, 2, axis=0)) / step ** 2
+    g = np.einsum("nji,j->ni", np.asarray(trunks)[1:-1, :3, :3], np.array([0.0, 0.0, -GRAVITY]))
+    available = dynamics.accelerations(side, q[1:-1], g)
+    ratio = qdd / np.maximum(available, 1e-9)
+    worst = float(ratio.max())
+    if worst <= 0.0:
+        return float("inf"), -1
+    return 1.0 / np.sqrt(worst), int(np.argmax(ratio.max(axis=0)))
