@@ -14,7 +14,7 @@ from .engine import GoalRejected, KickEngine, KickGoal, KickParams, KickPlan, st
 from .geometry import inverse, tilt_of_quaternion
 from .pressure import centre_of_pressure
 from .robot_config import GRAVITY, RobotConfig
-from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams
+from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams, trunk_in_sole_roll_pitch
 from .settle import Settle
 from .touchdown import Touchdown
 
@@ -188,7 +188,9 @@ class KickController:
             w = s.imu_angular_velocity or (0.0, 0.0, 0.0)
             rates = np.array([w[0], w[1]])
         measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
-                                   cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates)
+                                   cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates,
+                                   trunk_model_rpy=None if rpy is None else
+                                   trunk_in_sole_roll_pitch(self.kinematics, support, s.joints))
         fade = 1.0
         if self.settle is not None:
             # the plan has ended: balancing on until the robot is quiet, then the corrections fade out

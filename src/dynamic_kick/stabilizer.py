@@ -37,6 +37,10 @@ class StabilizerParams:
     imu_angle_gain: float = 0.05
     imu_rate_gain: float = 0.005
     imu_ankle_gain: float = 0.6      # fraction of the measured lean turned back by the support ankle
+    # s: the lean (IMU against the plan) while both feet stand at the kick's start is the robot's own
+    # (joint zeros, the IMU's mounting): its mean over this long is the reference the IMU feedback
+    # measures the lean from; 0: from upright (the IMU's lean as it is)
+    imu_reference_time: float = 0.1
     max_com_offset: float = 0.06     # largest open-loop trunk shift relative to the plan (m)
     feedback_ramp: float = 0.05      # s: a feedback source fades in or out over this long (bumpless)
     # after the last phase the stabilizer balances on until the robot is quiet (settle.py)
@@ -114,6 +118,10 @@ class StabilizerInput:
     cop_stamp: float = None         # time of that pressure reading
     trunk_rpy: np.ndarray = None    # measured trunk roll, pitch (yaw ignored) relative to the support sole
     trunk_rates: np.ndarray = None  # measured trunk roll and pitch rates (rad/s)
+    # the trunk's roll and pitch relative to the support sole as the measured joint angles put it
+    # (forward kinematics: trunk_in_sole_roll_pitch); None: the ankle strategy takes the lean against
+    # the plan for the sole's tilt
+    trunk_model_rpy: np.ndarray = None
 
 
 class Stabilizer:
@@ -149,6 +157,31 @@ class Stabilizer:
         self.imu_weight = 0.0
         self.cop_output = np.zeros(2)
         self.cop_running = False     # the CoP PID ran at the last step (else its output is held)
+        # what the robot stands with at the kick's start (imu_reference_time): its lean against the plan
+        # (roll, pitch) and its sole's tilt against the model (roll, pitch)
+        self.lean_reference = np.zeros(2)
+        self.sole_reference = np.zeros(2)
+        self.sole_tilt = np.zeros(2)      # the support sole's estimated tilt (roll, pitch), rad
+        self._reference_sum, self._reference_n = np.zeros(4), 0
+        self._reference_until = None
+
+    def _update_reference(self, raw, m: StabilizerInput):
+        """The lean the robot stands with: the mean of the IMU's lean against the plan over the kick's
+        first imu_reference_time seconds while both feet are down (a robot whose joint zeros are off
+        stands flat-footed at a lean the model does not know: the ankle strategy would take it for a
+        tilted sole and tip the robot over the sole's edge); fixed from the first single support on."""
+        window = self.params.imu_reference_time
+        if window <= 0:
+            return
+        if self._reference_until is None:
+            self._reference_until = m.t + window
+        if m.single_support:
+            self._reference_until = -math.inf       # the foot is up: the reference stays as it is
+        if m.t <= self._reference_until:
+            self._reference_sum = self._reference_sum + raw
+            self._reference_n += 1
+            mean = self._reference_sum / self._reference_n
+            self.lean_reference, self.sole_reference = mean[:2], mean[2:]
 
     def _ramp(self, weight, active, dt):
         """The weight moved toward 1 (source active) or 0 at 1/feedback_ramp per second."""
@@ -207,11 +240,19 @@ class Stabilizer:
         # pressure, so a dead or stale foot sensor does not switch it off
         self.imu_weight = self._ramp(self.imu_weight, imu_active, dt)
         lean = np.zeros(2)
-        if self.imu_weight > 0.0 and m.trunk_rpy is not None:
+        if m.trunk_rpy is not None:
             planned_roll, planned_pitch = _roll_pitch(planned_trunk)
-            pitch_err = m.trunk_rpy[1] - planned_pitch
-            roll_err = m.trunk_rpy[0] - planned_roll
-            lean = self.imu_weight * np.array([roll_err, pitch_err])
+            raw = np.array([m.trunk_rpy[0] - planned_roll, m.trunk_rpy[1] - planned_pitch])
+            # the sole's tilt: the IMU's lean less the lean the measured joints give the trunk over a
+            # flat sole (servo sag, lag and gear play are in the joints' readings, not in the sole)
+            model = m.trunk_model_rpy
+            raw_sole = raw if model is None else np.array([m.trunk_rpy[0] - model[0], m.trunk_rpy[1] - model[1]])
+            if imu_active:
+                self._update_reference(np.concatenate([raw, raw_sole]), m)
+        if self.imu_weight > 0.0 and m.trunk_rpy is not None:
+            roll_err, pitch_err = (raw - self.lean_reference).tolist()
+            self.sole_tilt = raw_sole - self.sole_reference
+            lean = self.imu_weight * self.sole_tilt
             rates = m.trunk_rates if m.trunk_rates is not None else np.zeros(2)
             # leaning forward (pitch > 0) moves the trunk back; leaning right (roll > 0) moves it left
             imu_correction = self.imu_weight * np.array([-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
@@ -239,13 +280,23 @@ class Stabilizer:
         out = planned_trunk.copy()
         out[:2, 3] = planned_xy + fade * (self.com_offset + correction + imu_correction)
         if p.imu_ankle_gain and (lean[0] or lean[1]):
-            # ankle strategy: a robot tipping over an edge of its support foot has that foot tilted by
-            # its lean; turning the trunk (in the foot's frame) with the lean flattens the foot again,
-            # and the sole's lifted edge pushes the robot back
+            # ankle strategy: a robot tipping over an edge of its support foot has that foot tilted;
+            # turning the trunk (in the foot's frame) by the tilt flattens the foot again, and the
+            # sole's lifted edge pushes the robot back. The tilt is the IMU's lean less what the
+            # measured joints explain, from the standing start's: a lean of the body on a flat foot
+            # (a sagging servo) turned into the ankle would tilt the flat foot and lean the robot more
             k = fade * p.imu_ankle_gain
             roll, pitch = (k * min(max(float(a), -0.3), 0.3) for a in lean)
             out[:3, :3] = _rotation(roll, pitch) @ planned_trunk[:3, :3]
         return out
+
+
+def trunk_in_sole_roll_pitch(kinematics, support, joints):
+    """(roll, pitch) of the trunk relative to the support sole as the measured joint angles put it
+    (the leg's forward kinematics): StabilizerInput.trunk_model_rpy."""
+    sole = np.asarray(kinematics.ik.forward(support, kinematics.leg_angles(support, joints)))
+    R = sole[:3, :3].T       # the trunk in the sole frame
+    return np.array([math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0])))])
 
 
 def _rotation(roll, pitch):

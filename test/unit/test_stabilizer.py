@@ -43,14 +43,15 @@ def make(mode="closed_loop", **kw):
 
 
 def measure(t, com_xy=PLANNED_XY, cop=None, cop_age=0.0, single_support=True, rpy=None,
-            rates=None, cop_stamp="auto"):
+            rates=None, cop_stamp="auto", model_rpy=None):
     if cop_stamp == "auto":
         cop_stamp = None if cop is None else t - cop_age
     return StabilizerInput(
         t=t, com=np.array([com_xy[0], com_xy[1], 0.30]), single_support=single_support,
         cop=None if cop is None else np.asarray(cop, float), cop_stamp=cop_stamp,
         trunk_rpy=None if rpy is None else np.array([rpy[0], rpy[1], rpy[2] if len(rpy) > 2 else 0.0]),
-        trunk_rates=None if rates is None else np.asarray(rates, float))
+        trunk_rates=None if rates is None else np.asarray(rates, float),
+        trunk_model_rpy=None if model_rpy is None else np.asarray(model_rpy, float))
 
 
 def run(stab, duration, t0=0.0, trunk=None, fade=1.0, **signals):
@@ -577,10 +578,85 @@ def test_single_support_fades_the_cop_loop_in():
 
 def test_the_imu_balances_with_both_feet_down():
     """The trunk's shift over the support foot tips a robot whose soles are not flat: the IMU acts
-    before the foot lifts too."""
-    s, out = imu_run(rpy=(0.0, 0.1), single_support=False)
+    before the foot lifts too (on a lean that comes after the standing start's reference)."""
+    window = StabilizerParams().imu_reference_time
+    s, out = imu_run(rpy=lambda t: (0.0, 0.0 if t < window + 0.01 else 0.1), single_support=False,
+                     duration=window + 0.2)
     assert s.mode_in_use == "closed_loop (both feet down: IMU only)"
     assert out[0, 3] - PLANNED_XY[0] == pytest.approx(-StabilizerParams().imu_angle_gain * 0.1, rel=1e-6)
+
+
+def lean_run(lean_at_start, lean_later, **params):
+    """Both feet down for 0.2 s with the trunk at lean_at_start (roll, pitch) while the plan has it
+    upright, then single support at lean_later: (stabilizer, last output)."""
+    s = make(**params)
+    stand_rpy = (lean_at_start[0], lean_at_start[1], 0.0)
+    _, before = run(s, 0.2, cop=PLANNED_XY, single_support=False, rpy=stand_rpy)
+    _, outs = run(s, 0.2, t0=0.2, cop=PLANNED_XY, rpy=(lean_later[0], lean_later[1], 0.0))
+    return s, before[-1], outs[-1]
+
+
+def test_a_lean_the_robot_stands_with_is_not_corrected():
+    """A robot whose joint zeros are off stands flat-footed at a lean its model does not know: the
+    standing start's lean is the reference, the ankle strategy does not tilt the flat sole and the
+    trunk does not shift for it."""
+    lean = (0.03, -0.025)
+    s, standing, single = lean_run(lean, lean)
+    assert np.allclose(s.lean_reference, lean, atol=1e-12)
+    for out in (standing, single):
+        assert np.allclose(out[:3, :3], np.eye(3), atol=1e-9)
+        assert np.allclose(out[:2, 3], PLANNED_XY, atol=1e-9)
+
+
+def test_a_lean_beyond_the_standing_one_is_corrected_by_its_change():
+    """A lean that grows after the start (the robot tips over its sole's edge) is corrected by how much
+    it grew, with the same gains as from upright."""
+    p = StabilizerParams()
+    start, later = (0.03, -0.025), (0.03 + 0.05, -0.025 - 0.04)
+    _s, _standing, out = lean_run(start, later)
+    roll, pitch, _yaw = roll_pitch_yaw(out[:3, :3])
+    assert roll == pytest.approx(p.imu_ankle_gain * 0.05, abs=1e-9)
+    assert pitch == pytest.approx(p.imu_ankle_gain * -0.04, abs=1e-9)
+    off = out[:2, 3] - PLANNED_XY
+    assert off[0] == pytest.approx(-p.imu_angle_gain * -0.04, rel=1e-6)
+    assert off[1] == pytest.approx(p.imu_angle_gain * 0.05, rel=1e-6)
+
+
+def test_imu_reference_time_zero_measures_the_lean_from_upright():
+    p = StabilizerParams()
+    lean = (0.03, -0.025)
+    s, _standing, out = lean_run(lean, lean, imu_reference_time=0.0)
+    assert np.allclose(s.lean_reference, 0.0)
+    roll, pitch, _yaw = roll_pitch_yaw(out[:3, :3])
+    assert roll == pytest.approx(p.imu_ankle_gain * lean[0], abs=1e-9)
+    assert pitch == pytest.approx(p.imu_ankle_gain * lean[1], abs=1e-9)
+
+
+def test_the_lean_reference_is_the_mean_over_its_window_and_then_fixed():
+    """Noise in the standing lean averages out over imu_reference_time; the reference does not follow
+    the lean afterwards (nor in a second double support) and a new kick (reset) takes a new one."""
+    p = StabilizerParams()
+    rng = np.random.default_rng(3)
+    noise = {}
+
+    def rpy(t):
+        key = round(t / DT)
+        if key not in noise:
+            noise[key] = rng.normal(0.0, 0.005, 2)
+        return (0.02 + noise[key][0], 0.01 + noise[key][1], 0.0)
+    s = make()
+    run(s, 0.3, cop=PLANNED_XY, single_support=False, rpy=rpy)
+    n = int(round(p.imu_reference_time / DT)) + 1
+    window = np.array([noise[k] for k in sorted(noise)[:n]])
+    assert np.allclose(s.lean_reference, np.array([0.02, 0.01]) + window.mean(axis=0), atol=1e-12)
+    assert np.allclose(s.lean_reference, (0.02, 0.01), atol=0.0025)    # 0.005 / sqrt(50) x 3.5
+    ref = s.lean_reference.copy()
+    run(s, 0.2, t0=0.3, cop=PLANNED_XY, rpy=(0.2, 0.2, 0.0))
+    run(s, 0.2, t0=0.5, cop=PLANNED_XY, single_support=False, rpy=(0.2, 0.2, 0.0))
+    assert np.array_equal(s.lean_reference, ref)
+    s.reset()
+    run(s, 0.2, t0=1.0, cop=PLANNED_XY, single_support=False, rpy=(-0.01, 0.0, 0.0))
+    assert np.allclose(s.lean_reference, (-0.01, 0.0), atol=1e-12)
 
 
 # ============================================================================ open loop
@@ -727,3 +803,67 @@ def test_gains_are_per_second_not_per_step(rate_hz):
         return out[:2, 3]
     reference = after(0.002)
     assert np.allclose(after(1.0 / rate_hz), reference, atol=2e-4)
+
+
+# ============================================================================ the sole's tilt
+
+def test_a_lean_the_joints_explain_is_not_a_tilted_sole():
+    """The support leg's servos sag under the robot's weight: the trunk leans and the joints' readings
+    say so (the model's trunk leans as much). The sole is flat: the ankle strategy leaves it, the
+    trunk still shifts against the lean."""
+    p = StabilizerParams()
+    s = make()
+    run(s, 0.2, cop=PLANNED_XY, single_support=False, rpy=(0.0, 0.0, 0.0), model_rpy=(0.0, 0.0))
+    _, outs = run(s, 0.2, t0=0.2, cop=PLANNED_XY, rpy=(0.05, 0.03, 0.0), model_rpy=(0.05, 0.03))
+    out = outs[-1]
+    assert np.allclose(s.sole_tilt, 0.0, atol=1e-12)
+    assert np.allclose(out[:3, :3], np.eye(3), atol=1e-9)
+    off = out[:2, 3] - PLANNED_XY
+    assert off[0] == pytest.approx(-p.imu_angle_gain * 0.03, rel=1e-6)
+    assert off[1] == pytest.approx(p.imu_angle_gain * 0.05, rel=1e-6)
+
+
+def test_a_lean_the_joints_do_not_explain_tilts_the_sole_back():
+    """The robot rolls over its sole's edge: the IMU leans, the joints (and so the model) do not move;
+    the ankle turns the trunk by the tilt, times imu_ankle_gain."""
+    p = StabilizerParams()
+    s = make()
+    run(s, 0.2, cop=PLANNED_XY, single_support=False, rpy=(0.0, 0.0, 0.0), model_rpy=(0.0, 0.0))
+    _, outs = run(s, 0.2, t0=0.2, cop=PLANNED_XY, rpy=(0.06, -0.04, 0.0), model_rpy=(0.0, 0.0))
+    roll, pitch, _yaw = roll_pitch_yaw(outs[-1][:3, :3])
+    assert np.allclose(s.sole_tilt, (0.06, -0.04), atol=1e-12)
+    assert roll == pytest.approx(p.imu_ankle_gain * 0.06, abs=1e-9)
+    assert pitch == pytest.approx(p.imu_ankle_gain * -0.04, abs=1e-9)
+
+
+def test_the_sole_tilt_is_measured_from_the_standing_start():
+    """Joint zeros off: the model's trunk and the IMU's disagree by a constant while the robot stands
+    flat-footed. That difference is the reference; a tilt on top of it is corrected by itself."""
+    p = StabilizerParams()
+    s = make()
+    offset = np.array([0.02, -0.03])
+    run(s, 0.2, cop=PLANNED_XY, single_support=False, rpy=(offset[0], offset[1], 0.0), model_rpy=(0.0, 0.0))
+    assert np.allclose(s.sole_reference, offset, atol=1e-12)
+    _, outs = run(s, 0.2, t0=0.2, cop=PLANNED_XY, rpy=(offset[0] + 0.05, offset[1], 0.0), model_rpy=(0.0, 0.0))
+    roll, pitch, _yaw = roll_pitch_yaw(outs[-1][:3, :3])
+    assert roll == pytest.approx(p.imu_ankle_gain * 0.05, abs=1e-9)
+    assert pitch == pytest.approx(0.0, abs=1e-9)
+
+
+def test_trunk_in_sole_roll_pitch_of_the_standing_robot_and_a_rolled_ankle():
+    """The model's trunk over the support sole from the leg's forward kinematics: upright in the
+    standing pose (flat soles, upright trunk), and leaning by the ankle roll when only the ankle roll
+    turns (the sole stays, the leg above it turns)."""
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+    from dynamic_kick.stabilizer import trunk_in_sole_roll_pitch
+    robot = load_robot_yaml()
+    kin = Kinematics(robot, open(DEFAULT_URDF).read())
+    joints = dict(robot.standing_joints)
+    for side in ("left", "right"):      # (the YAML's standing angles are rounded to 1e-4 rad)
+        assert np.allclose(trunk_in_sole_roll_pitch(kin, side, joints), 0.0, atol=5e-4)
+    ankle_roll = robot.legs["left"].joints[-1]
+    joints[ankle_roll] += 0.05
+    rp = trunk_in_sole_roll_pitch(kin, "left", joints)
+    assert abs(rp[0]) == pytest.approx(0.05, abs=5e-4)
+    assert rp[1] == pytest.approx(0.0, abs=5e-4)
