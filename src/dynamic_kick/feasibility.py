@@ -15,6 +15,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from .geometry import pose_matrices, pose_matrix
+from .spline import quintic_coefficients
 from .ball import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
 from .leg_dynamics import torque_pace
@@ -242,10 +243,14 @@ class Feasibility:
         return self.torque_verdict(plan, samples, angles, step)
 
     def torque_verdict(self, plan: KickPlan, samples, angles, step) -> Verdict:
+        if getattr(self.servos, "dynamics", None) is None:
+            return Verdict(True)
+        return self._torque_verdict(plan.kicking_foot, plan.foot_velocity, samples, angles, step)
+
+    def _torque_verdict(self, side, speed, samples, angles, step) -> Verdict:
         dynamics = getattr(self.servos, "dynamics", None)
         if dynamics is None:
             return Verdict(True)
-        side = plan.kicking_foot
         first = 0 if self.servos.joint_names[:6] == self.robot.legs[side].joints else 6
         pace, j = torque_pace(dynamics, side, angles[:, first:first + 6], [s.trunk for s in samples], step)
         if pace >= self.params.min_torque_pace:
@@ -253,8 +258,26 @@ class Feasibility:
         name = self.robot.legs[side].joints[j]
         return Verdict(False, "%s's torque (%.1f N m) cannot speed the leg up as the run-up needs (%.1fx the "
                        "acceleration it gives): the foot would meet the ball late and slower than the %.2f m/s "
-                       "planned" % (name, dynamics.efforts[side][j], 1.0 / pace ** 2, plan.foot_velocity),
+                       "planned" % (name, dynamics.efforts[side][j], 1.0 / pace ** 2, speed),
                        "contact_speed", badness=self.params.min_torque_pace - pace)
+
+    def run_up_torque(self, support, kicking, trunk, ready, contact_in, velocity, duration, step=0.004) -> Verdict:
+        """torque_verdict for the kick phase's run-up given by its ends, without a plan: the foot leaves
+        the kick-ready pose (6-vector) at rest and meets contact_in at `velocity` (6-vector) after
+        `duration` s on one quintic, the trunk (4x4) held, as keyframes.py plans it."""
+        if getattr(self.servos, "dynamics", None) is None:
+            return Verdict(True)
+        ts = np.arange(0.0, duration + step / 2, step)
+        c = np.array([quintic_coefficients(a, 0.0, 0.0, b, v, 0.0, duration)
+                      for a, b, v in zip(ready, contact_in, velocity)])           # (6, 6)
+        feet = pose_matrices(np.stack([np.polyval(row[::-1], ts) for row in c], axis=1))
+        samples = [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
+                   for t, f in zip(ts, feet)]
+        angles = self.servos.trajectory_angles(samples)
+        if angles is None:
+            return Verdict(True)         # out of reach: the pose checks say so
+        speed = float(np.linalg.norm(np.asarray(velocity)[:3]))
+        return self._torque_verdict(kicking, speed, samples, angles, step)
 
     def _run_up_window(self, plan: KickPlan, step):
         """(times, samples, angles or None) from the kick phase's start to the contact stretch's end;

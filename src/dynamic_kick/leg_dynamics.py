@@ -97,32 +97,48 @@ class LegDynamics:
         """(N, 6) the largest |acceleration| of each joint of the leg at each of the poses q (N, 6), from
         rest, against gravity (a vector in base_link, or (N, 3)): (effort - |gravity torque|) / inertia
         about the axis of everything below the joint; 0 where gravity alone takes the whole effort."""
-        leg = self.legs[side]
+        leg = self._packed(side)
         q = np.atleast_2d(np.asarray(q, float))
         n = len(q)
         g = np.broadcast_to(np.asarray(gravity, float), (n, 3))
-        # frames of the joints' child links in base_link: (N, 4, 4) each
-        frames, T = [], np.broadcast_to(np.eye(4), (n, 4, 4))
-        points, axes = [], []
+        T = np.broadcast_to(np.eye(4), (n, 4, 4))
+        points, axes, coms, turned = [], [], [], []
         for k in range(6):
             T = T @ leg["offsets"][k]
             points.append(T[:, :3, 3])
             axes.append(T[:, :3, :3] @ leg["axes"][k])
             T = T @ _rotations(leg["axes"][k], q[:, k])
-            frames.append(T)
+            # the CoMs of the bodies that move with joint k, in base_link: (N, B_k, 3)
+            coms.append(np.einsum("nij,bj->nbi", T[:, :3, :3], leg["com"][k]) + T[:, None, :3, 3])
+            turned.append(T[:, :3, :3])
         inertia, torque = np.zeros((n, 6)), np.zeros((n, 6))
-        for b in self.legs[side]["bodies"]:
-            F = frames[b.joint]
-            com = np.einsum("nij,j->ni", F[:, :3, :3], b.com) + F[:, :3, 3]
-            I = np.einsum("nij,jk,nlk->nil", F[:, :3, :3], b.inertia, F[:, :3, :3])
-            for k in range(b.joint + 1):
-                a, r = axes[k], com - points[k]
-                along = np.einsum("ni,ni->n", r, a)
-                inertia[:, k] += b.mass * (np.einsum("ni,ni->n", r, r) - along ** 2) + np.einsum(
-                    "ni,nij,nj->n", a, I, a)
-                torque[:, k] += b.mass * np.einsum("ni,ni->n", np.cross(r, g), a)
+        for k in range(6):
+            a, w = axes[k], np.cross(g, axes[k])            # torque of m g at r about a: m r . (g x a)
+            for j in range(k, 6):
+                if not len(leg["mass"][j]):
+                    continue
+                r = coms[j] - points[k][:, None, :]
+                along = np.einsum("nbi,ni->nb", r, a)
+                u = np.einsum("nji,nj->ni", turned[j], a)     # the axis in body j's frame
+                own = np.einsum("ni,bij,nj->nb", u, leg["inertia"][j], u)
+                m = leg["mass"][j]
+                inertia[:, k] += (m * (np.einsum("nbi,nbi->nb", r, r) - along ** 2) + own).sum(axis=1)
+                torque[:, k] += np.einsum("nbi,ni->nb", r, w) @ m
         room = np.maximum(self.efforts[side][None, :] - np.abs(torque), 0.0)
         return room / np.maximum(inertia, 1e-9)
+
+    def _packed(self, side):
+        """The leg's bodies grouped by the joint they move with: arrays per joint (mass, com, inertia)."""
+        leg = self.legs[side]
+        if "mass" not in leg:
+            for key in ("mass", "com", "inertia"):
+                leg[key] = []
+            for k in range(6):
+                mine = [b for b in leg["bodies"] if b.joint == k]
+                leg["mass"].append(np.array([b.mass for b in mine]))
+                leg["com"].append(np.array([b.com for b in mine]).reshape(-1, 3))
+                leg["inertia"].append(np.array([b.inertia for b in mine]).reshape(-1, 3, 3))
+        return leg
 
 
 def _rotations(axis, angles):

@@ -28,7 +28,7 @@ from .candidates import Candidate, approaches, back_paths, paths, windup_waypoin
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
 from .ball import raised_pose
-from .keyframes import KickGeometry, foot_distance, rest_time
+from .keyframes import KickGeometry, foot_distance, kick_times, rest_time
 from .kick_order import KickOrder
 from .kick_plan import KickSample
 
@@ -244,7 +244,13 @@ class FootSearch(KickOrder):
             return verdict
         fraction, joint = self.check.contact_speed(self.support, trunk, poses["contact_in"], poses["contact_out"],
                                                    g.foot_velocity)
-        return self.check.contact_verdict(fraction, joint, g.foot_velocity)
+        verdict = self.check.contact_verdict(fraction, joint, g.foot_velocity)
+        if not verdict.ok:
+            return verdict
+        # the run-up from rest at the kick-ready pose to the contact stretch, as the plan's kick phase
+        velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
+        return self.check.run_up_torque(self.support, self.kicking, trunk, poses["ready"], poses["contact_in"],
+                                        velocity, kick_times(c.windup, g.foot_velocity, self.params)[0])
 
     def path(self, c: Candidate, g: KickGeometry):
         """Stage 3: (verdict, candidate with its move_back path) for the lifted foot's way to the
