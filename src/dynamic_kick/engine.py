@@ -23,7 +23,8 @@ from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachabl
                         KickSample, dedupe)
 from .reach import LegReach
 from .robot_config import RobotConfig, other_side
-from .search import SEARCHES, FootSearch, Start, plan_feet
+from .feet_search import plan_feet
+from .search import SEARCHES, FootSearch, Start
 from .spline import PoseSpline
 
 __all__ = ["KickEngine", "KickParams", "KickGoal", "KickPlan", "KickSample", "GoalRejected",

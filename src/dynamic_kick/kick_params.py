@@ -41,7 +41,7 @@ class KickParams:
     ball_clearance: float = 0.01         # the lifted foot keeps this far from the ball until the kick
     servo_speed_fraction: float = 0.9    # joints may move at most this fraction of their speed limit
     min_contact_speed_fraction: float = 0.8  # reject kicks whose foot the servos slow more at contact
-    min_torque_pace: float = 0.53        # reject kicks whose run-up needs more than 1/this^2 the acceleration
+    min_torque_pace: float = 0.6         # reject kicks whose run-up needs more than 1/this^2 the acceleration
                                          # the leg joints' torque gives (URDF effort, inertia, gravity)
     fall_tilt: float = 0.6               # torso tilt (rad) at which a running kick is given up as fallen
     joint_limit_margin: float = 0.05     # planned joints keep this far from their limits (rad): room

@@ -6,7 +6,8 @@ them cost a whole trajectory, tried in the order kick_order.py gives.
   2. the kick's poses with the trunk balanced for the kick-ready pose (as the plan holds it through
      the kick) in one call to the robot model: IK, joint limits, the legs' self-collision, room at the
      limits; then the servos' speed along the straight stretch through the contact (exact: the plan
-     runs it at constant speed with the trunk held);
+     runs it at constant speed with the trunk held) and the leg's torque on the run-up to it (exact
+     too: one quintic from rest at the kick-ready pose, the trunk held);
   3. the path: the lifted foot's way there against the ball, the raise, the windup and the way back
      through the robot model (exact for a phase of one straight segment; waypoint legs timed by their
      distances, which the servos rarely stretch);
@@ -17,7 +18,7 @@ The default search has budgets (kicks and whole plans per foot, the feet taking 
 search (`search="exhaustive"`) has none, no reach bound, and denser windups, contact points, tilts and
 heights: what it plans and the default does not is what the default misses (scripts/reach_benchmark).
 
-One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
+Both feet and the passes: feet_search.py. One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
 the engine holds only the robot model and the parameters."""
 from dataclasses import dataclass, replace
 from typing import Optional
@@ -351,56 +352,3 @@ class FootSearch(KickOrder):
                     return plan, verdict
             break
         return None, verdict
-
-
-def plan_feet(engine, goal, starts, search="default"):
-    """(plan, None) of the first pass (SEARCHES[search]["passes"]) that finds a kick for either foot
-    (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
-    pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
-    first, later = {}, {}
-    for variant in SEARCHES[search]["passes"]:
-        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
-        plan = search_feet(searches, SEARCHES[search]["turn"])
-        if plan is not None:
-            return plan, None
-        for f in searches:
-            if f.kicking not in first:
-                first[f.kicking] = f
-            elif f.best is not None and (f.kicking not in later or later[f.kicking].best is None
-                                         or f.best[0] > later[f.kicking].best[0]):
-                later[f.kicking] = f
-    return None, [FootMiss(foot, first[foot], later.get(foot)) for foot in starts]
-
-
-class FootMiss:
-    """What stopped one foot: the first pass's closest miss (the kick at the configured trunk: a ball
-    beyond the leg's span is named so), and, where the later passes (trunk lowered, pelvis turned)
-    came nearer, theirs."""
-
-    def __init__(self, kicking, first, later=None):
-        self.kicking, self.first, self.later = kicking, first, later
-
-    def reason(self):
-        r = self.first.reason()
-        f, l = self.first.best, None if self.later is None else self.later.best
-        if l is not None and (f is None or l[0] > f[0]):
-            r += "; nearest with the later passes: " + self.later.reason()
-        return r
-
-
-def search_feet(searches, turn=None):
-    """The first plan of several FootSearches (the preferred foot's first), or None. turn: kicks each
-    foot tries before the next one has its turn (so that a foot that cannot kick does not spend the
-    time the other needs); None: each foot to its end."""
-    running = [(f, f.steps()) for f in searches]
-    while running:
-        for f, steps in list(running):
-            for _ in range(turn or 10 ** 9):
-                try:
-                    next(steps)
-                except StopIteration as done:
-                    if done.value is not None:
-                        return done.value
-                    running.remove((f, steps))
-                    break
-    return None

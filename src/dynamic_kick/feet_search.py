@@ -1,0 +1,58 @@
+"""Both feet and the search's passes (search.SEARCHES[...]["passes"]): each pass's FootSearches, one per
+foot, take turns (so that a foot that cannot kick does not spend the time the other needs); the first
+plan found is the kick; when no pass finds one, each foot's closest miss (the first pass's, and the later
+passes' where they came nearer) names what stopped it."""
+from .search import SEARCHES, FootSearch
+
+
+def plan_feet(engine, goal, starts, search="default"):
+    """(plan, None) of the first pass (SEARCHES[search]["passes"]) that finds a kick for either foot
+    (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
+    pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
+    first, later = {}, {}
+    for variant in SEARCHES[search]["passes"]:
+        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+        plan = search_feet(searches, SEARCHES[search]["turn"])
+        if plan is not None:
+            return plan, None
+        for f in searches:
+            if f.kicking not in first:
+                first[f.kicking] = f
+            elif f.best is not None and (f.kicking not in later or later[f.kicking].best is None
+                                         or f.best[0] > later[f.kicking].best[0]):
+                later[f.kicking] = f
+    return None, [FootMiss(foot, first[foot], later.get(foot)) for foot in starts]
+
+
+class FootMiss:
+    """What stopped one foot: the first pass's closest miss (the kick at the configured trunk: a ball
+    beyond the leg's span is named so), and, where the later passes (trunk lowered, pelvis turned)
+    came nearer, theirs."""
+
+    def __init__(self, kicking, first, later=None):
+        self.kicking, self.first, self.later = kicking, first, later
+
+    def reason(self):
+        r = self.first.reason()
+        f, l = self.first.best, None if self.later is None else self.later.best
+        if l is not None and (f is None or l[0] > f[0]):
+            r += "; nearest with the later passes: " + self.later.reason()
+        return r
+
+
+def search_feet(searches, turn=None):
+    """The first plan of several FootSearches (the preferred foot's first), or None. turn: kicks each
+    foot tries before the next one has its turn (so that a foot that cannot kick does not spend the
+    time the other needs); None: each foot to its end."""
+    running = [(f, f.steps()) for f in searches]
+    while running:
+        for f, steps in list(running):
+            for _ in range(turn or 10 ** 9):
+                try:
+                    next(steps)
+                except StopIteration as done:
+                    if done.value is not None:
+                        return done.value
+                    running.remove((f, steps))
+                    break
+    return None

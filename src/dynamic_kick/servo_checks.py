@@ -1,0 +1,233 @@
+"""The servos' part of the feasibility checks (feasibility.Feasibility inherits it): the time a move
+needs at the servos' speed limits, overloaded phases, the foot's speed through the contact with the
+joints clamped to their speed limits, the run-up (a servo behind that catches up; the leg's torque
+against its inertia and gravity, leg_dynamics.py), and Verdict, what every check returns.
+
+Needs `self.params`, `self.robot` and `self.servos` (the in-process robot model, see feasibility.py;
+`servos.dynamics`, a LegDynamics, for the torque checks: without it they pass)."""
+from dataclasses import dataclass, field
+from typing import Dict, Optional, Tuple
+
+import numpy as np
+
+from .geometry import pose_matrices, pose_matrix
+from .kick_plan import KickPlan, KickSample
+from .leg_dynamics import torque_pace
+from .spline import quintic_coefficients
+
+# how far a candidate got, for naming the one that came closest: a later stage is closer
+STAGES = ("reach", "ball", "ik", "collision", "limits", "contact_speed", "servo_speed", "final", "")
+
+
+@dataclass
+class Verdict:
+    """The outcome of checking one candidate (or some of its poses)."""
+    ok: bool
+    reason: str = ""
+    kind: str = ""         # "" when ok, else one of STAGES
+    progress: float = 0.0  # how far along the trajectory it held (0..1), or how nearly it passed
+    phase: str = ""        # the phase of the failing sample, when known
+    badness: float = 0.0   # how far it missed within its stage (m of leg distance, rad of room, speed)
+    angles: Optional[np.ndarray] = None                       # (N, 12) when the IK reached all samples
+    overload: Dict[str, Tuple[float, str]] = field(default_factory=dict)   # phase -> (ratio, joint)
+
+    @property
+    def closeness(self):
+        return (STAGES.index(self.kind), self.progress, -self.badness)
+
+
+class ServoChecks:
+    def contact_verdict(self, fraction, joint, speed) -> Verdict:
+        if fraction >= self.params.min_contact_speed_fraction:
+            return Verdict(True)
+        # a fraction at or below zero: the servos would still be bringing the foot back to the run-up
+        moved = ("at only %.0f%% of" % (100 * fraction) if fraction > 0 else
+                 "not forward at all, against")
+        return Verdict(False, "the servos would move the foot %s the %.2f m/s the kick needs through the "
+                       "contact (%s is at its speed limit)" % (moved, speed, joint),
+                       "contact_speed", badness=self.params.min_contact_speed_fraction - fraction)
+
+    def servo_time(self, support, start, end):
+        """The shortest rest-to-rest quintic (peak speed 1.875 x mean) in which no leg joint moves
+        faster than servo_speed_fraction of its limit, from start to end: (trunk, flying foot)
+        6-vector poses in the support sole frame. 0 without servos or when a pose is out of reach
+        (the checks then say so)."""
+        if self.servos is None:
+            return 0.0
+        q = self.servos.trajectory_angles([
+            KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
+                       done=False) for tr, ft in (start, end)])
+        if q is None:
+            return 0.0
+        limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
+        return float(1.875 * np.max(np.abs(q[1] - q[0]) / limits))
+
+    def servo_overload(self, samples, angles):
+        """{phase: (ratio, joint)} for the phases besides the kick in which a joint would move faster
+        than servo_speed_fraction of its limit (ratio > 1: how much too fast), from the samples'
+        joint angles; {} when none does or there are no servos."""
+        if self.servos is None or angles is None:
+            return {}
+        limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
+        dt = np.maximum(np.diff([s.t for s in samples]), 1e-6)
+        ratios = np.abs(np.diff(angles, axis=0)) / dt[:, None] / limits
+        over = {}
+        for s, r in zip(samples[1:], ratios):
+            i = int(np.argmax(r))
+            if s.phase != "kick" and r[i] > 1.0 and r[i] > over.get(s.phase, (0.0,))[0]:
+                over[s.phase] = (float(r[i]), self.servos.joint_names[i])
+        return over
+
+    def contact_speed(self, support, trunk, contact_in, contact_out, speed, step=0.004):
+        """contact_speed_fraction for the stretch through the contact given by its two ends (6-vector
+        poses): the foot runs straight between them at constant speed while the trunk (4x4) holds, as
+        the plan has it, so no plan is needed to know it."""
+        if self.servos is None:
+            return 1.0, ""
+        half = self.params.contact_margin / max(speed, 1e-6)
+        ts = np.arange(-half, half + step / 2, step)
+        u = (ts + half) / (2 * half)
+        feet = pose_matrices(np.asarray(contact_in)[None, :] + u[:, None] * (np.asarray(contact_out)
+                                                                             - np.asarray(contact_in))[None, :])
+        return self._clamped_fraction([KickSample(t=float(t), phase="kick", support=support, trunk=trunk,
+                                                  flying_foot=f, done=False) for t, f in zip(ts, feet)], step)
+
+    def run_up_verdict(self, plan: KickPlan, step=0.004) -> Verdict:
+        """The servos on the run-up to the ball (kick phase start to the contact stretch's end).
+        Their speed: a joint at its speed limit falls behind the plan and catches up through the
+        contact, so the foot meets the ball faster than planned (a heavy leg on slow servos: the teen
+        humanoid's hip pitch made a 1.27 m/s kick a 1.91 m/s ball). Refused below
+        min_contact_speed_fraction of the planned speed and above 1 + half that slack (the servo's own
+        lag makes the real catch-up about twice what the clamped model says). Their torque: a run-up
+        that needs more acceleration than a joint's torque gives the leg (leg_dynamics: the URDF's
+        effort against the inertia and gravity below the joint) comes late and slow: the stretched
+        leg's far kicks met the ball at 0.73-0.82 of the speed planned; refused below min_torque_pace."""
+        window = self._run_up_window(plan, step)
+        if window is None:
+            return Verdict(True)
+        ts, samples, angles = window
+        if angles is None:
+            return self.contact_verdict(0.0, "the IK", plan.foot_velocity)
+        fraction, joint = self._tracked_fraction(plan, ts, angles, step)
+        low = self.params.min_contact_speed_fraction
+        high = 1.0 + (1.0 - low) / 2
+        if fraction < low:
+            return self.contact_verdict(fraction, joint, plan.foot_velocity)
+        if fraction > high:
+            return Verdict(False, "%s would fall behind on the run-up and catch up through the contact: the foot "
+                           "would meet the ball at %.0f%% of the %.2f m/s planned" % (joint, 100 * fraction,
+                                                                                   plan.foot_velocity),
+                           "contact_speed", badness=fraction - high)
+        return self.torque_verdict(plan, samples, angles, step)
+
+    def torque_verdict(self, plan: KickPlan, samples, angles, step) -> Verdict:
+        if getattr(self.servos, "dynamics", None) is None:
+            return Verdict(True)
+        return self._torque_verdict(plan.kicking_foot, plan.foot_velocity, samples, angles, step)
+
+    def _torque_verdict(self, side, speed, samples, angles, step) -> Verdict:
+        dynamics = getattr(self.servos, "dynamics", None)
+        if dynamics is None:
+            return Verdict(True)
+        first = 0 if self.servos.joint_names[:6] == self.robot.legs[side].joints else 6
+        pace, j = torque_pace(dynamics, side, angles[:, first:first + 6], [s.trunk for s in samples], step)
+        if pace >= self.params.min_torque_pace:
+            return Verdict(True)
+        name = self.robot.legs[side].joints[j]
+        return Verdict(False, "%s's torque (%.1f N m) cannot speed the leg up as the run-up needs (%.1fx the "
+                       "acceleration it gives): the foot would meet the ball late and slower than the %.2f m/s "
+                       "planned" % (name, dynamics.efforts[side][j], 1.0 / pace ** 2, speed),
+                       "contact_speed", badness=self.params.min_torque_pace - pace)
+
+    def run_up_torque(self, support, kicking, trunk, ready, contact_in, velocity, duration, step=0.004) -> Verdict:
+        """torque_verdict for the kick phase's run-up given by its ends, without a plan: the foot leaves
+        the kick-ready pose (6-vector) at rest and meets contact_in at `velocity` (6-vector) after
+        `duration` s on one quintic, the trunk (4x4) held, as keyframes.py plans it."""
+        if getattr(self.servos, "dynamics", None) is None:
+            return Verdict(True)
+        ts = np.arange(0.0, duration + step / 2, step)
+        c = np.array([quintic_coefficients(a, 0.0, 0.0, b, v, 0.0, duration)
+                      for a, b, v in zip(ready, contact_in, velocity)])           # (6, 6)
+        feet = pose_matrices(np.stack([np.polyval(row[::-1], ts) for row in c], axis=1))
+        samples = [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
+                   for t, f in zip(ts, feet)]
+        angles = self.servos.trajectory_angles(samples)
+        if angles is None:
+            return Verdict(True)         # out of reach: the pose checks say so
+        speed = float(np.linalg.norm(np.asarray(velocity)[:3]))
+        return self._torque_verdict(kicking, speed, samples, angles, step)
+
+    def _run_up_window(self, plan: KickPlan, step):
+        """(times, samples, angles or None) from the kick phase's start to the contact stretch's end;
+        None without servos or a kick phase."""
+        kick = plan.phase_times("kick")
+        if self.servos is None or kick is None:
+            return None
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        ts = np.arange(kick[0], plan.t_contact + half + step / 2, step)
+        samples = plan.samples(ts=ts)
+        return ts, samples, self.servos.trajectory_angles(samples)
+
+    def tracked_contact_fraction(self, plan: KickPlan, step=0.004):
+        """The fraction of the planned foot speed through the contact that the foot gets when every leg
+        joint follows the plan from the kick phase's start clamped to its speed limit, and the joint
+        furthest behind through the contact: (1.0, "") without servos or a kick phase."""
+        window = self._run_up_window(plan, step)
+        if window is None:
+            return 1.0, ""
+        if window[2] is None:
+            return 0.0, "the IK"
+        return self._tracked_fraction(plan, window[0], window[2], step)
+
+    def _tracked_fraction(self, plan, ts, angles, step):
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        limits = np.asarray(self.servos.speed_limits, float) * step
+        tracked = np.empty_like(angles)
+        tracked[0] = angles[0]
+        for k in range(1, len(angles)):
+            tracked[k] = tracked[k - 1] + np.clip(angles[k] - tracked[k - 1], -limits, limits)
+        i = min(int(np.searchsorted(ts, plan.t_contact - half)), len(ts) - 2)
+        planned = self.servos.flying_in_support(plan.support, angles[-1])[:3, 3] - \
+            self.servos.flying_in_support(plan.support, angles[i])[:3, 3]
+        got = self.servos.flying_in_support(plan.support, tracked[-1])[:3, 3] - \
+            self.servos.flying_in_support(plan.support, tracked[i])[:3, 3]
+        lag = np.abs(angles[i:] - tracked[i:]).max(axis=0)
+        joint = self.servos.joint_names[int(np.argmax(lag))] if lag.max() > 1e-9 else ""
+        return float(np.dot(got, planned) / max(np.dot(planned, planned), 1e-12)), joint
+
+    def contact_speed_fraction(self, plan: KickPlan, step=0.004):
+        """The smallest fraction of the planned foot speed that the servos can give the flying foot
+        while it runs through the contact (each joint clamped to its speed limit), and the joint
+        that limits it: (1.0, "") when they keep up."""
+        if self.servos is None:
+            return 1.0, ""
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        return self._clamped_fraction(
+            plan.samples(ts=np.arange(plan.t_contact - half, plan.t_contact + half + step / 2, step)), step)
+
+    def _clamped_fraction(self, samples, step, worst_steps=2):
+        """The fraction of the planned step of the foot that it makes with every joint clamped to its
+        speed limit, at the worst_steps steps where a joint exceeds its limit most (forward kinematics
+        for those only), and the joint."""
+        limits = np.asarray(self.servos.speed_limits, float) * step
+        angles = self.servos.trajectory_angles(samples)
+        if angles is None:
+            return 0.0, "the IK"
+        dq = np.diff(angles, axis=0)
+        ratio = np.abs(dq) / limits
+        over = ratio.max(axis=1)
+        worst, joint = 1.0, ""
+        for k in np.argsort(-over)[:worst_steps]:
+            if over[k] <= 1.0:
+                break
+            prev, q = angles[k], angles[k + 1]
+            support = samples[k + 1].support
+            # the foot's step with every joint clamped to its speed limit, against the planned step
+            clamped = prev + np.clip(dq[k], -limits, limits)
+            start = self.servos.flying_in_support(support, prev)[:3, 3]
+            want = self.servos.flying_in_support(support, q)[:3, 3] - start
+            got = self.servos.flying_in_support(support, clamped)[:3, 3] - start
+            fraction = float(np.dot(got, want) / max(np.dot(want, want), 1e-12))
+            if fraction < worst:
+                worst, joint = fraction, self.servos.joint_names[int(np.argmax(ratio[k]))]
+        return worst, joint
