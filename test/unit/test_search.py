@@ -101,3 +101,24 @@ def test_candidate_order_spreads_out(kinematics):
     # the first six kicks do not all share one windup or one contact point
     assert len({c.windup for c in order}) > 2 and len({(c.along, c.tilt, c.face) for c in order}) > 2
     assert KickParams.from_dict(ROBOT.kick_defaults).windup_distance in {c.windup for c in order}
+
+
+@pytest.mark.parametrize("x,y,deg", [(0.23, -0.10, 45), (0.26, -0.05, 60), (0.17, 0.10, -30), (0.20, 0.05, 0)])
+def test_no_planned_kick_asks_more_than_the_torque_gives(kinematics, x, y, deg):
+    """Far and diagonal 1.4 m/s kicks (some of which the legs' torque cannot run up to speed): whatever
+    the search returns passes the torque check on the plan's own samples (the stage-2 screen saw the
+    same run-up), and a goal it refuses names what stopped each foot."""
+    from dynamic_kick.leg_dynamics import torque_pace
+    e = engine(kinematics)
+    check = e.feasibility()
+    try:
+        left, right = kinematics.soles_in_base(dict(ROBOT.standing_joints))
+        plan = e.plan(KickGoal(x, y, math.radians(deg), 1.4), left, right)
+    except GoalUnreachable as err:
+        assert "left foot:" in str(err) and "right foot:" in str(err)
+        return
+    ts, samples, angles = check._run_up_window(plan, 0.004)
+    first = 0 if plan.kicking_foot == "left" else 6
+    pace, _joint = torque_pace(kinematics.dynamics, plan.kicking_foot, angles[:, first:first + 6],
+                               [s.trunk for s in samples], 0.004)
+    assert pace >= e.params.min_torque_pace
