@@ -294,8 +294,8 @@ class Stabilizer:
 def trunk_in_sole_roll_pitch(kinematics, support, joints):
     """(roll, pitch) of the trunk relative to the support sole as the measured joint angles put it
     (the leg's forward kinematics): StabilizerInput.trunk_model_rpy."""
-    sole = np.asarray(kinematics.ik.forward(support, kinematics.leg_angles(support, joints)))
-    R = sole[:3, :3].T       # the trunk in the sole frame
+    left, right = kinematics.soles_in_base(joints)
+    R = np.asarray(left if support == "left" else right)[:3, :3].T       # the trunk in the sole frame
     return np.array([math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0])))])
 
 
