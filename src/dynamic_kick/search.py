@@ -181,6 +181,15 @@ class FootSearch(KickOrder):
                         base, verdict = turned, again
                         break
                     self.miss(turned, again, 1)
+            if not verdict.ok and verdict.pace is not None and self.mode["reach_prune"]:
+                # the run-up too short for the legs' torque: at the same foot speed its acceleration
+                # falls as the run-up grows (v^2 / 2s), its pace as the square root of that
+                longer = self.longer_run_up(base, verdict.pace)
+                again = self.kick_poses(longer, geometry)
+                if again.ok:
+                    base, verdict = longer, again
+                else:
+                    self.miss(longer, again, 1)
             if not verdict.ok:
                 self.miss(base, verdict, 1)
                 yield
@@ -200,6 +209,15 @@ class FootSearch(KickOrder):
             yield
         return None
 
+
+    def longer_run_up(self, c: Candidate, pace):
+        """The kick with the run-up (kick-ready point to the constant-speed stretch) long enough for the
+        pace the legs' torque allows (default search only: the exhaustive one has the windups in its
+        grid)."""
+        p = self.params
+        stretch = p.contact_radius + p.contact_margin
+        run_up = max(c.windup - stretch, 0.005) * (p.min_torque_pace / max(pace, 1e-3)) ** 2 * 1.1
+        return replace(c, windup=stretch + run_up)
 
     def turned_run_ups(self, c: Candidate, g: KickGeometry):
         """The kick with its run-up turned by the default search's turns (candidates.approaches): the

@@ -30,6 +30,7 @@ class Verdict:
     badness: float = 0.0   # how far it missed within its stage (m of leg distance, rad of room, speed)
     angles: Optional[np.ndarray] = None                       # (N, 12) when the IK reached all samples
     overload: Dict[str, Tuple[float, str]] = field(default_factory=dict)   # phase -> (ratio, joint)
+    pace: Optional[float] = None   # a run-up the legs' torque cannot drive: the fraction of its pace it can
 
     @property
     def closeness(self):
@@ -137,7 +138,7 @@ class ServoChecks:
         return Verdict(False, "%s's torque (%.1f N m) cannot speed the leg up as the run-up needs (%.1fx the "
                        "acceleration it gives): the foot would meet the ball late and slower than the %.2f m/s "
                        "planned" % (name, dynamics.efforts[side][j], 1.0 / pace ** 2, speed),
-                       "contact_speed", badness=self.params.min_torque_pace - pace)
+                       "contact_speed", badness=self.params.min_torque_pace - pace, pace=pace)
 
     def run_up_torque(self, support, kicking, trunk, ready, contact_in, velocity, duration, step=0.004) -> Verdict:
         """torque_verdict for the kick phase's run-up given by its ends, without a plan: the foot leaves
