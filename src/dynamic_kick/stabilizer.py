@@ -5,7 +5,10 @@
 - closed loop: plus a PID per axis (x and y separately) on the support foot's centre of pressure from
   its four strain gauges, low-pass filtered, derivative on the measurement, anti-windup, limited output;
 - IMU (beyond the paper): trunk pitch and roll error and their rates push the trunk against the lean,
-  and the ankle strategy turns the support foot flat again; in every phase, both feet down too.
+  and the ankle strategy turns the support foot flat again; in every phase, both feet down too. Both
+  measure from the standing start (imu_reference_time): a robot whose joint zeros are off stands
+  flat-footed at a lean its model does not know. The ankle acts on the sole's estimated tilt: the IMU's
+  lean less the lean the measured joint angles give the trunk over a flat sole (trunk_model_rpy).
 
 Every feedback source fades in and out over `feedback_ramp` seconds (bumpless switching): a change of
 mode -- single support beginning or ending, the pressure going stale or fresh again -- never makes a
