@@ -14,6 +14,7 @@ and writes pickled answers on stdout.
 import math
 import os
 import pickle
+import signal
 import subprocess
 import sys
 import threading
@@ -170,6 +171,9 @@ def serve(inp, out):
 
 
 if __name__ == "__main__":
+    # the node's Ctrl-C (roslaunch signals the whole process group) is the parent's to handle: the
+    # child ends when the parent closes the pipe, or ends
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     # the pipe on stdout is the protocol: anything else printed (Python or C++) goes to stderr
     protocol_out = os.fdopen(os.dup(1), "wb")
     os.dup2(2, 1)
