@@ -178,7 +178,8 @@ class KickController:
                 flying[2, 3] += touch.dz
         if sample.done and self.settle is None:
             self.settle = Settle(self.stabilizer.params, s.t)
-        com = self.kinematics.com_in_support(support, s.joints)
+        sole = self.kinematics.sole_in_base(support, s.joints)     # once a step: the CoM and the IMU use it
+        com = self.kinematics.com_in_support(support, s.joints, sole)
         cop = None
         if s.pressure is not None:
             cop = centre_of_pressure(s.pressure[support], self.cleats)
@@ -189,8 +190,7 @@ class KickController:
             rates = np.array([w[0], w[1]])
         measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
                                    cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates,
-                                   trunk_model_rpy=None if rpy is None else
-                                   trunk_in_sole_roll_pitch(self.kinematics, support, s.joints))
+                                   trunk_model_rpy=None if rpy is None else trunk_in_sole_roll_pitch(sole))
         fade = 1.0
         if self.settle is not None:
             # the plan has ended: balancing on until the robot is quiet, then the corrections fade out

@@ -22,8 +22,7 @@ from .controller import Command, KickController
 from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams
 from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
 from .pressure import MIN_LOAD
-from .planner import (SAME_BALL, SAME_SPEED, SAME_VELOCITY, SAME_YAW, PlannerDied, Prepared,  # noqa: F401
-                      Snapshot, prepare, same_goal)
+from .planner import PlannerDied, Prepared, Snapshot, prepare
 from .sensor_inputs import SensorInputs, names_of
 
 # result codes, numbered as in action/Kick.action

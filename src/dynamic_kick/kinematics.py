@@ -55,14 +55,17 @@ class Kinematics:
     def leg_angles(self, side: str, joints: Dict[str, float]):
         return [joints.get(n, 0.0) for n in self.robot.legs[side].joints]
 
-    def soles_in_base(self, joints: Dict[str, float]):
-        return (np.asarray(self.ik.forward("left", self.leg_angles("left", joints))),
-                np.asarray(self.ik.forward("right", self.leg_angles("right", joints))))
+    def sole_in_base(self, side: str, joints: Dict[str, float]) -> np.ndarray:
+        return np.asarray(self.ik.forward(side, self.leg_angles(side, joints)))
 
-    def com_in_support(self, support: str, joints: Dict[str, float]) -> np.ndarray:
-        """Centre of mass in the support sole's frame (x, y, z)."""
+    def soles_in_base(self, joints: Dict[str, float]):
+        return self.sole_in_base("left", joints), self.sole_in_base("right", joints)
+
+    def com_in_support(self, support: str, joints: Dict[str, float], sole: Optional[np.ndarray] = None) -> np.ndarray:
+        """Centre of mass in the support sole's frame (x, y, z); sole: the support sole in base_link when
+        the caller has it already (sole_in_base)."""
         com, _mass = self.ik.centre_of_mass(joints)
-        sole = np.asarray(self.ik.forward(support, self.leg_angles(support, joints)))
+        sole = self.sole_in_base(support, joints) if sole is None else sole
         return sole[:3, :3].T @ (np.asarray(com) - sole[:3, 3])
 
     def total_mass(self) -> float:

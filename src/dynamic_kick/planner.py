@@ -141,10 +141,6 @@ class PlannerProcess:
             except (OSError, subprocess.TimeoutExpired):
                 self.proc.kill()
 
-    @property
-    def alive(self) -> bool:
-        return self.proc.poll() is None
-
 
 def serve(inp, out):
     """The child's loop: (robot, urdf_xml) first, then (goal_id, goal, snapshot, lead) requests, each

@@ -294,12 +294,12 @@ class Stabilizer:
         return out
 
 
-def trunk_in_sole_roll_pitch(kinematics, support, joints):
-    """(roll, pitch) of the trunk relative to the support sole as the measured joint angles put it
-    (the leg's forward kinematics): StabilizerInput.trunk_model_rpy."""
-    left, right = kinematics.soles_in_base(joints)
-    R = np.asarray(left if support == "left" else right)[:3, :3].T       # the trunk in the sole frame
-    return np.array([math.atan2(R[2, 1], R[2, 2]), math.asin(max(-1.0, min(1.0, -R[2, 0])))])
+def trunk_in_sole_roll_pitch(sole_in_base):
+    """(roll, pitch) of the trunk relative to the support sole as the measured joint angles put it (the
+    support sole in base_link from the leg's forward kinematics): StabilizerInput.trunk_model_rpy."""
+    R = np.eye(4)
+    R[:3, :3] = np.asarray(sole_in_base)[:3, :3].T        # the trunk in the sole frame
+    return np.array(_roll_pitch(R))
 
 
 def _rotation(roll, pitch):

@@ -23,7 +23,10 @@ class StandingKinematics:
     def soles_in_base(self, joints):
         return pose_matrix([0, HALF, -H, 0, 0, 0]), pose_matrix([0, -HALF, -H, 0, 0, 0])
 
-    def com_in_support(self, support, joints):
+    def sole_in_base(self, side, joints):
+        return self.soles_in_base(joints)[0 if side == "left" else 1]
+
+    def com_in_support(self, support, joints, sole=None):
         return np.array([0.0, -HALF if support == "left" else HALF, 1.07 * H])
 
 
@@ -65,8 +68,8 @@ def test_a_nan_reading_never_reaches_the_command():
     class NanKinematics(StandingKinematics):
         broken = False
 
-        def com_in_support(self, support, joints):
-            com = super().com_in_support(support, joints)
+        def com_in_support(self, support, joints, sole=None):
+            com = super().com_in_support(support, joints, sole)
             return com * float("nan") if self.broken else com
     kinematics = NanKinematics()
     c = KickController(ROBOT, kinematics)

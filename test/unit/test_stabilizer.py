@@ -861,9 +861,9 @@ def test_trunk_in_sole_roll_pitch_of_the_standing_robot_and_a_rolled_ankle():
     kin = Kinematics(robot, open(DEFAULT_URDF).read())
     joints = dict(robot.standing_joints)
     for side in ("left", "right"):      # (the YAML's standing angles are rounded to 1e-4 rad)
-        assert np.allclose(trunk_in_sole_roll_pitch(kin, side, joints), 0.0, atol=5e-4)
+        assert np.allclose(trunk_in_sole_roll_pitch(kin.sole_in_base(side, joints)), 0.0, atol=5e-4)
     ankle_roll = robot.legs["left"].joints[-1]
     joints[ankle_roll] += 0.05
-    rp = trunk_in_sole_roll_pitch(kin, "left", joints)
+    rp = trunk_in_sole_roll_pitch(kin.sole_in_base("left", joints))
     assert abs(rp[0]) == pytest.approx(0.05, abs=5e-4)
     assert rp[1] == pytest.approx(0.0, abs=5e-4)
