@@ -1,0 +1,131 @@
+"""KidSim's sensors as the robot reads them: the joint states (state_delay old, with the encoders'
+zero offsets), the foot pressure cells, the centre of pressure and the IMU, each with the realism
+model's faults (dynamic_kick.realism) and seeded noise drawn once per tick.
+
+- Foot pressure: the normal force of every contact between a foot's links and the ground, shared among
+  the YAML's four sensor positions (bilinearly over the sole), in newtons: any URDF's feet, with or
+  without cleat shapes.
+- IMU: orientation, angular velocity and proper acceleration (with gravity: +9.81 on z upright) of the
+  imu link, with seeded gaussian noise.
+
+A mixin of sim.KidSim: it uses the sim's pybullet client `_p`, `body`, `ground`, `faults`, `_model`
+(sim_world.RobotModel), `robot_config`, the tick counter `_steps`, the run's RNG `_rng`, and the IMU
+link's state that KidSim.step reads once a tick (`_imu_link`, `_imu_acc`)."""
+import math
+
+import numpy as np
+
+from dynamic_kick import realism as faults_model
+from dynamic_kick.pressure import centre_of_pressure
+from dynamic_kick.robot_config import GRAVITY
+from dynamic_kick.sim_world import quat_to_matrix
+
+# IMU noise (standard deviations), roughly an MPU-6500 at 500 Hz.
+GYRO_NOISE = 0.005        # rad/s
+ACCEL_NOISE = 0.05        # m/s^2
+ORIENTATION_NOISE = 0.002  # rad (small random rotation)
+_NOISE_SCALE = np.array([GYRO_NOISE] * 3 + [ACCEL_NOISE] * 3 + [ORIENTATION_NOISE] * 3 + [1.0] * 8)
+
+
+class SensorMixin:
+    def _joint_state_now(self):
+        """(positions, velocities, efforts) of the joints at this tick: read from pybullet once a tick
+        (the servo model and the joint-state reading share it)."""
+        if self._joint_cache_step != self._steps:
+            states = self._p.getJointStates(self.body, self._joint_idx)
+            self._joint_cache = ([s[0] for s in states], [s[1] for s in states], [s[3] for s in states])
+            self._joint_cache_step = self._steps
+        return self._joint_cache
+
+    def joint_states(self):
+        """(names, positions, velocities, efforts) of the joints, in URDF order, as the robot reads them:
+        state_delay old and with the encoders' zero offsets."""
+        states = self._state_line.pop() if self.faults.state_delay else None
+        pos, vel, eff = states or self._joint_state_now()
+        offsets = self.faults.joint_offset
+        if offsets:
+            pos = [q + offsets.get(n, 0.0) for n, q in zip(self.joint_names, pos)]
+        return list(self.joint_names), list(pos), list(vel), list(eff)
+
+    def _pressure(self):
+        if self._cache_step != self._steps:
+            f = [[0.0] * 4, [0.0] * 4]
+            soles = {}
+            cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
+            model = self._model
+            for c in self._p.getContactPoints(self.body, self.ground):
+                foot = model.foot_of_link.get(c[3])
+                load = c[9]
+                if foot is None or load <= 0.0:
+                    continue
+                if foot not in soles:
+                    st = self._p.getLinkState(self.body, model.sole_idx[("left", "right")[foot]],
+                                              computeForwardKinematics=1)
+                    soles[foot] = (np.array(st[4]), quat_to_matrix(st[5]).T)
+                origin, Rt = soles[foot]
+                x, y = (Rt @ (np.array(c[5]) - origin))[:2].tolist()     # the contact in the sole frame
+                # shared bilinearly among the four sensors (see _sensor_weights)
+                u = min(max((x + cx) / (2 * cx), 0.0), 1.0)
+                v = min(max((y + cy) / (2 * cy), 0.0), 1.0)
+                row = f[foot]
+                row[0] += load * (u * v)
+                row[1] += load * (u * (1 - v))
+                row[2] += load * ((1 - u) * v)
+                row[3] += load * ((1 - u) * (1 - v))
+            f = np.array(f)
+            if not self.faults.ideal:    # the cells' gain, bias, noise and dead ones
+                f = faults_model.pressure_reading(f.ravel(), self.faults, self._noise_of_tick()[9:17]).reshape(2, 4)
+            self._cache_f = f
+            self._cache_step = self._steps
+        return self._cache_f
+
+    def _sensor_weights(self, x, y):
+        """A load at (x, y) of the sole shared among the four sensors (FL, FR, BL, BR at (+-cleat_x,
+        +-cleat_y)) bilinearly, as a foot plate resting on four strain gauges shares it; a load outside
+        their rectangle goes to its nearest edge. (_pressure inlines it.)"""
+        cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
+        u = min(max((x + cx) / (2 * cx), 0.0), 1.0)      # 1 at the front sensors
+        v = min(max((y + cy) / (2 * cy), 0.0), 1.0)      # 1 at the left sensors
+        return np.array([u * v, u * (1 - v), (1 - u) * v, (1 - u) * (1 - v)])
+
+    def foot_pressure(self):
+        """(left[4], right[4]) cleat loads in N, cleat order FL, FR, BL, BR."""
+        f = self._pressure()
+        return f[0].tolist(), f[1].tolist()
+
+    def cop(self, side):
+        """Centre of pressure (x, y) in that sole frame, or None when the foot carries < 5 N."""
+        xy = centre_of_pressure(self._pressure()[0 if side == "left" else 1], self._model.cleat_xy)
+        return None if xy is None else (float(xy[0]), float(xy[1]))
+
+    def imu(self):
+        """(orientation xyzw of the imu link in the world, angular velocity in the imu frame (rad/s),
+        linear acceleration including gravity in the imu frame (m/s^2))."""
+        st = self._imu_link      # read once a tick by step() (and by reset())
+        q = st[5]
+        R = quat_to_matrix(q)
+        gyro = R.T @ np.array(st[7])
+        acc = R.T @ (self._imu_acc + np.array([0.0, 0.0, GRAVITY]))
+        if self.imu_noise:
+            noise = self._noise_of_tick()[:9] * self.faults.imu_noise_scale
+            gyro = gyro + noise[0:3] + self.faults.gyro_bias
+            acc = acc + noise[3:6]
+            rv = noise[6:9]
+            ang = float(np.linalg.norm(rv))
+            if ang > 0:
+                ax = rv / ang
+                dq = (*(ax * math.sin(ang / 2)), math.cos(ang / 2))
+                q = self._p.multiplyTransforms([0, 0, 0], q, [0, 0, 0], dq)[1]
+        return tuple(q), tuple(gyro.tolist()), tuple(acc.tolist())
+
+    def _noise_of_tick(self):
+        """This tick's sensor noise, drawn once per tick, so that the run does not depend on how often
+        the readings are asked for (a ROS node publishes every tick, an in-process run reads only
+        while it kicks): IMU gyro, accelerometer and orientation (9 numbers, scaled), then 8 standard
+        normal numbers for the pressure cells."""
+        if self._noise_step != self._steps:
+            # one draw of 17 standard normal numbers, scaled: the same numbers as four draws of 3, 3, 3
+            # and 8 (numpy's normal(0, s) is s times the stream's standard normal)
+            self._noise = self._rng.standard_normal(17) * _NOISE_SCALE
+            self._noise_step = self._steps
+        return self._noise

@@ -1,0 +1,109 @@
+"""KidSim's servos: the joint goals as the simulation takes them (checked against the URDF's limits)
+and as the motors get them, with the realism model's servo faults (dynamic_kick.realism): the command
+delay, the encoders' zero offsets, gear play, softer position gains and torque falling with speed.
+
+Servo model (pybullet's velocity-level position motor): v_des = kp * (q_goal - q) / dt + kd * (0 - v),
+clamped to the servo's velocity limit (the URDF's), with at most the servo's effort limit (the URDF's).
+
+A mixin of sim.KidSim: it uses the sim's pybullet client `_p`, `body`, `faults`, the joint tables
+(`joint_names`, `_joint_idx`, `limits`, `effort`, `velocity_limit`) and keeps `_goals` (what was asked),
+`_applied` (what each motor aims at), `_targets` (the motors' side of the gear play) and
+`_command_line` (the delay line), all reset by KidSim.reset."""
+import math
+
+import pybullet
+
+from dynamic_kick import realism as faults_model
+
+POSITION_GAIN = 0.1       # -> first-order lag of dt / kp = 20 ms at 500 Hz
+VELOCITY_GAIN = 1.0
+
+
+class ServoMixin:
+    def validate_joint_goals(self, names, positions):
+        """An error string when the goals are unusable (unknown joint, NaN/inf, outside the URDF limits,
+        mismatched lengths), else None."""
+        if len(names) != len(positions):
+            return "joint_goals has %d names but %d positions" % (len(names), len(positions))
+        for n, v in zip(names, positions):
+            if n not in self.limits:
+                return "unknown joint %r" % (n,)
+            try:
+                v = float(v)
+            except (TypeError, ValueError):
+                return "joint %s: position %r is not a number" % (n, v)
+            if not math.isfinite(v):
+                return "joint %s: position %r is not finite" % (n, v)
+            lo, hi = self.limits[n]
+            if v < lo - 1e-6 or v > hi + 1e-6:
+                return "joint %s: position %.4f outside its limits [%.4f, %.4f]" % (n, v, lo, hi)
+        return None
+
+    def set_joint_goals(self, goals):
+        """goals: dict joint name -> position (rad), any subset. Raises ValueError (and changes nothing)
+        when validate_joint_goals refuses them."""
+        names = list(goals.keys())
+        err = self.validate_joint_goals(names, [goals[n] for n in names])
+        if err:
+            raise ValueError(err)
+        for n in names:
+            self._goals[n] = float(goals[n])
+        if not self.faults.command_delay:
+            self._apply_goals(self._goals)
+
+    def joint_goals(self):
+        return dict(self._goals)
+
+    def _servos_before_step(self):
+        """The servo faults' share of a tick, before the physics step: the goals of command_delay ago
+        reach the motors; the motors' torque follows their speed."""
+        if self.faults.command_delay:   # the goals reach the servos command_delay late
+            self._command_line.push(dict(self._goals))
+            self._apply_goals(self._command_line.pop())
+        if self.faults.torque_speed:
+            self._servo_torque_at_speed()
+
+    def _apply_goals(self, goals):
+        """Drive the servos to the goals (the robot's encoders read a joint's angle plus its zero
+        offset, so the motor aims at goal - offset; gear play stops it short). The first time after a
+        reset every servo gets its velocity limit (pybullet keeps it); later only the changed targets
+        go to pybullet, in one call."""
+        p, f = self._p, self.faults
+        gain = self.position_gain / f.compliance
+        first = not self._applied
+        changed = []
+        for n, i in zip(self.joint_names, self._joint_idx):
+            g = goals[n] - f.joint_offset.get(n, 0.0)
+            if f.backlash:
+                g = faults_model.backlash_target(g, self._targets.get(n, g), f.backlash)
+                self._targets[n] = g
+            if self._applied.get(n) == g:
+                continue
+            self._applied[n] = g
+            changed.append((i, g, self.effort[n]))
+            if first:
+                p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=g,
+                                        targetVelocity=0.0, force=self.effort[n],
+                                        maxVelocity=self.velocity_limit[n],
+                                        positionGain=gain, velocityGain=self.velocity_gain)
+        if changed and not first and not f.torque_speed:   # torque_speed sends every servo each tick
+            idx, targets, forces = zip(*changed)
+            k = len(idx)
+            p.setJointMotorControlArray(self.body, idx, pybullet.POSITION_CONTROL, targetPositions=targets,
+                                        targetVelocities=[0.0] * k, forces=forces,
+                                        positionGains=[gain] * k, velocityGains=[self.velocity_gain] * k)
+
+    def _servo_torque_at_speed(self):
+        """A DC motor's torque falls with its speed: stall torque at rest, none at the no-load speed
+        (the URDF's velocity limit). Every servo in one call."""
+        p, f = self._p, self.faults
+        gain = self.position_gain / f.compliance
+        names = self.joint_names
+        _pos, vel = self._joint_state_now()[:2]
+        forces = [self.effort[n] * max(0.05, 1.0 - abs(v) / max(self.velocity_limit[n], 1e-6))
+                  for n, v in zip(names, vel)]
+        k = len(names)
+        p.setJointMotorControlArray(self.body, self._joint_idx, pybullet.POSITION_CONTROL,
+                                    targetPositions=[self._applied[n] for n in names],
+                                    targetVelocities=[0.0] * k, forces=forces,
+                                    positionGains=[gain] * k, velocityGains=[self.velocity_gain] * k)
