@@ -26,9 +26,10 @@ class Feasibility(ServoChecks):
         self.robot, self.params, self.servos, self.reachability = robot, params, servos, reachability
 
     # ---------------------------------------------------------------- one call per candidate
-    def check(self, plan: KickPlan, samples, contact_checked=False) -> Verdict:
+    def check(self, plan: KickPlan, samples, kick_checked=False) -> Verdict:
         """Every check but the final word of `reachability` when there is an in-process model;
-        contact_checked: the servos' speed through the contact is known to suffice (contact_speed)."""
+        kick_checked: the servos on the kick phase are known to suffice (ServoChecks.kick_verdict on
+        the same kick phase), so the contact and run-up checks are left out."""
         v = self.ball_clearance(plan.ball, samples, until=plan.t_contact - self.params.contact_margin
                                 / max(plan.foot_velocity, 1e-6))
         if not v.ok:
@@ -42,7 +43,7 @@ class Feasibility(ServoChecks):
         v = self.poses(samples)
         if not v.ok:
             return v
-        if not contact_checked:
+        if not kick_checked:
             contact = self.contact_verdict(*self.contact_speed_fraction(plan), plan.foot_velocity)
             if not contact.ok:
                 return contact
@@ -50,9 +51,10 @@ class Feasibility(ServoChecks):
         if over:
             return Verdict(False, "the servos cannot follow the plan even slowed down", "servo_speed",
                            angles=v.angles, overload=over)
-        run_up = self.run_up_verdict(plan)
-        if not run_up.ok:
-            return run_up
+        if not kick_checked:
+            run_up = self.run_up_verdict(plan)
+            if not run_up.ok:
+                return run_up
         return Verdict(True, angles=v.angles)
 
     def poses(self, samples) -> Verdict:

@@ -96,48 +96,48 @@ class LegDynamics:
     def accelerations(self, side: str, q, gravity=(0.0, 0.0, -GRAVITY)):
         """(N, 6) the largest |acceleration| of each joint of the leg at each of the poses q (N, 6), from
         rest, against gravity (a vector in base_link, or (N, 3)): (effort - |gravity torque|) / inertia
-        about the axis of everything below the joint; 0 where gravity alone takes the whole effort."""
+        about the axis of everything below the joint; 0 where gravity alone takes the whole effort.
+        All bodies at once: each joint k sums over the bodies that move with joints k..5."""
         leg = self._packed(side)
         q = np.atleast_2d(np.asarray(q, float))
         n = len(q)
         g = np.broadcast_to(np.asarray(gravity, float), (n, 3))
         T = np.broadcast_to(np.eye(4), (n, 4, 4))
-        points, axes, coms, turned = [], [], [], []
+        points, axes, turned = np.empty((n, 6, 3)), np.empty((n, 6, 3)), np.empty((n, 6, 3, 3))
         for k in range(6):
             T = T @ leg["offsets"][k]
-            points.append(T[:, :3, 3])
-            axes.append(T[:, :3, :3] @ leg["axes"][k])
+            points[:, k] = T[:, :3, 3]
+            axes[:, k] = T[:, :3, :3] @ leg["axes"][k]
             T = T @ _rotations(leg["axes"][k], q[:, k])
-            # the CoMs of the bodies that move with joint k, in base_link: (N, B_k, 3)
-            coms.append(np.einsum("nij,bj->nbi", T[:, :3, :3], leg["com"][k]) + T[:, None, :3, 3])
-            turned.append(T[:, :3, :3])
-        inertia, torque = np.zeros((n, 6)), np.zeros((n, 6))
-        for k in range(6):
-            a, w = axes[k], np.cross(g, axes[k])            # torque of m g at r about a: m r . (g x a)
-            for j in range(k, 6):
-                if not len(leg["mass"][j]):
-                    continue
-                r = coms[j] - points[k][:, None, :]
-                along = np.einsum("nbi,ni->nb", r, a)
-                u = np.einsum("nji,nj->ni", turned[j], a)     # the axis in body j's frame
-                own = np.einsum("ni,bij,nj->nb", u, leg["inertia"][j], u)
-                m = leg["mass"][j]
-                inertia[:, k] += (m * (np.einsum("nbi,nbi->nb", r, r) - along ** 2) + own).sum(axis=1)
-                torque[:, k] += np.einsum("nbi,ni->nb", r, w) @ m
+            turned[:, k] = T[:, :3, :3]
+        moves_with = leg["moves_with"]                                   # (B,) the joint each body moves with
+        R = turned[:, moves_with]                                        # (N, B, 3, 3)
+        # each body's CoM in base_link: its joint's child frame (rotation R, origin at that joint's point)
+        coms = (R @ leg["com_all"][None, :, :, None])[..., 0] + points[:, moves_with]     # (N, B, 3)
+        r = coms[:, None, :, :] - points[:, :, None, :]                  # (N, 6, B, 3)
+        a = axes[:, :, None, :]                                          # (N, 6, 1, 3)
+        along = (r * a).sum(axis=3)
+        world = R @ leg["inertia_all"][None] @ np.swapaxes(R, 2, 3)      # each body's inertia in base_link
+        own = ((axes[:, :, :, None] * axes[:, :, None, :])[:, :, None] * world[:, None]).sum(axis=(3, 4))
+        below = leg["below"]                                             # (6, B): body moves with joint >= k
+        m = leg["mass_all"]
+        inertia = ((m * ((r * r).sum(axis=3) - along ** 2) + own) * below).sum(axis=2)
+        w = np.cross(g[:, None, :], axes)[:, :, None, :]                 # torque of m g at r about a: m r . (g x a)
+        torque = ((r * w).sum(axis=3) * (m * below)).sum(axis=2)
         room = np.maximum(self.efforts[side][None, :] - np.abs(torque), 0.0)
         return room / np.maximum(inertia, 1e-9)
 
     def _packed(self, side):
-        """The leg's bodies grouped by the joint they move with: arrays per joint (mass, com, inertia)."""
+        """The leg's bodies as arrays: mass, CoM and inertia (in the frame of the joint they move
+        with), that joint, and which joints each body lies below."""
         leg = self.legs[side]
-        if "mass" not in leg:
-            for key in ("mass", "com", "inertia"):
-                leg[key] = []
-            for k in range(6):
-                mine = [b for b in leg["bodies"] if b.joint == k]
-                leg["mass"].append(np.array([b.mass for b in mine]))
-                leg["com"].append(np.array([b.com for b in mine]).reshape(-1, 3))
-                leg["inertia"].append(np.array([b.inertia for b in mine]).reshape(-1, 3, 3))
+        if "mass_all" not in leg:
+            bodies = leg["bodies"]
+            leg["mass_all"] = np.array([b.mass for b in bodies])
+            leg["com_all"] = np.array([b.com for b in bodies]).reshape(-1, 3)
+            leg["inertia_all"] = np.array([b.inertia for b in bodies]).reshape(-1, 3, 3)
+            leg["moves_with"] = np.array([b.joint for b in bodies], int)
+            leg["below"] = (leg["moves_with"][None, :] >= np.arange(6)[:, None]).astype(float)
         return leg
 
 

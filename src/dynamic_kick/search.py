@@ -249,7 +249,8 @@ class FootSearch(KickOrder):
 
     def kick_poses(self, c: Candidate, g: KickGeometry) -> Verdict:
         """Stage 2: the kick's poses with the trunk the plan holds through the kick (IK, limits, the
-        legs' collision), and the servos' speed along the straight stretch through the contact."""
+        legs' collision), then the servos on the kick phase (ServoChecks.kick_verdict: their speed
+        through the contact, on the run-up, the leg's torque), exact for the plan."""
         if self.check.servos is None:
             return Verdict(True)
         poses = g.kick_poses(c.windup, self.params, c.approach)
@@ -261,15 +262,10 @@ class FootSearch(KickOrder):
         verdict.reason = verdict.reason.replace(" (t=0.00 s)", "")
         if not verdict.ok:
             return verdict
-        fraction, joint = self.check.contact_speed(self.support, trunk, poses["contact_in"], poses["contact_out"],
-                                                   g.foot_velocity)
-        verdict = self.check.contact_verdict(fraction, joint, g.foot_velocity)
-        if not verdict.ok:
-            return verdict
-        # the run-up from rest at the kick-ready pose to the contact stretch, as the plan's kick phase
+        # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
         velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
-        return self.check.run_up_torque(self.support, self.kicking, trunk, poses["ready"], poses["contact_in"],
-                                        velocity, kick_times(c.windup, g.foot_velocity, self.params)[0])
+        return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
+                                       kick_times(c.windup, g.foot_velocity, self.params))
 
     def path(self, c: Candidate, g: KickGeometry):
         """Stage 3: (verdict, candidate with its move_back path) for the lifted foot's way to the
@@ -359,7 +355,7 @@ class FootSearch(KickOrder):
         for _ in range(4):
             plan = self.engine.build(self.goal, c, self.start, slow, balance=self.balance)
             samples = plan.samples()
-            verdict = self.check.check(plan, samples, contact_checked=self.check.servos is not None)
+            verdict = self.check.check(plan, samples, kick_checked=self.check.servos is not None)
             if verdict.overload:
                 for name, (ratio, _joint) in verdict.overload.items():
                     slow[name] = slow.get(name, 1.0) * ratio * 1.05

@@ -94,37 +94,61 @@ class ServoChecks:
                                                   flying_foot=f, done=False) for t, f in zip(ts, feet)], step)
 
     def run_up_verdict(self, plan: KickPlan, step=0.004) -> Verdict:
-        """The servos on the run-up to the ball (kick phase start to the contact stretch's end).
-        Their speed: a joint at its speed limit falls behind the plan and catches up through the
-        contact, so the foot meets the ball faster than planned (a heavy leg on slow servos: the teen
-        humanoid's hip pitch made a 1.27 m/s kick a 1.91 m/s ball). Refused below
+        """The servos on the run-up to the ball (kick phase start to the contact stretch's end), from
+        the plan: window_verdict."""
+        window = self._run_up_window(plan, step)
+        if window is None:
+            return Verdict(True)
+        ts, samples, angles = window
+        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        return self.window_verdict(plan.support, plan.kicking_foot, plan.foot_velocity, ts, samples, angles,
+                                   plan.t_contact - half, step)
+
+    def kick_verdict(self, support, kicking, trunk, poses, velocity, times, step=0.004) -> Verdict:
+        """Everything the servos decide about the kick phase, without a plan, as keyframes.py plans it:
+        the foot leaves the kick-ready pose at rest, meets contact_in at `velocity` (6-vector) after
+        times[0] s on one quintic, runs straight at that speed to contact_out in times[1] s and stops
+        at the end pose in times[2] s (poses: KickGeometry.kick_poses), the trunk (4x4) held. One call
+        of the robot model for the window from the kick-ready pose to the contact stretch's end: the
+        servos' speed through the contact (each joint clamped to its limit), then window_verdict. The
+        whole plan's check then leaves these out (Feasibility.check, kick_checked)."""
+        if self.servos is None:
+            return Verdict(True)
+        ts, samples = kick_window(support, trunk, poses, velocity, times, step)
+        accelerate = times[0]
+        angles = self.servos.trajectory_angles(samples)
+        speed = float(np.linalg.norm(np.asarray(velocity)[:3]))
+        if angles is None:
+            return self.contact_verdict(0.0, "the IK", speed)
+        first = int(np.searchsorted(ts, accelerate - 1e-12))
+        verdict = self.contact_verdict(*self._clamped_fraction(samples[first:], step, angles[first:]), speed)
+        if not verdict.ok:
+            return verdict
+        return self.window_verdict(support, kicking, speed, ts, samples, angles, accelerate, step)
+
+    def window_verdict(self, support, kicking, speed, ts, samples, angles, stretch_start, step) -> Verdict:
+        """The servos on the run-up, from the kick phase's samples (times ts, from its start at rest to
+        the contact stretch's end, which starts at stretch_start) and their joint angles (None: out of
+        reach). Their speed: a joint at its speed limit falls behind the plan and catches up through
+        the contact, so the foot meets the ball faster than planned (a heavy leg on slow servos: the
+        teen humanoid's hip pitch made a 1.27 m/s kick a 1.91 m/s ball). Refused below
         min_contact_speed_fraction of the planned speed and above 1 + half that slack (the servo's own
         lag makes the real catch-up about twice what the clamped model says). Their torque: a run-up
         that needs more acceleration than a joint's torque gives the leg (leg_dynamics: the URDF's
         effort against the inertia and gravity below the joint) comes late and slow: the stretched
         leg's far kicks met the ball at 0.73-0.82 of the speed planned; refused below min_torque_pace."""
-        window = self._run_up_window(plan, step)
-        if window is None:
-            return Verdict(True)
-        ts, samples, angles = window
         if angles is None:
-            return self.contact_verdict(0.0, "the IK", plan.foot_velocity)
-        fraction, joint = self._tracked_fraction(plan, ts, angles, step)
+            return self.contact_verdict(0.0, "the IK", speed)
+        fraction, joint = self._tracked_fraction(support, ts, angles, stretch_start, step)
         low = self.params.min_contact_speed_fraction
         high = 1.0 + (1.0 - low) / 2
         if fraction < low:
-            return self.contact_verdict(fraction, joint, plan.foot_velocity)
+            return self.contact_verdict(fraction, joint, speed)
         if fraction > high:
             return Verdict(False, "%s would fall behind on the run-up and catch up through the contact: the foot "
-                           "would meet the ball at %.0f%% of the %.2f m/s planned" % (joint, 100 * fraction,
-                                                                                   plan.foot_velocity),
+                           "would meet the ball at %.0f%% of the %.2f m/s planned" % (joint, 100 * fraction, speed),
                            "contact_speed", badness=fraction - high)
-        return self.torque_verdict(plan, samples, angles, step)
-
-    def torque_verdict(self, plan: KickPlan, samples, angles, step) -> Verdict:
-        if getattr(self.servos, "dynamics", None) is None:
-            return Verdict(True)
-        return self._torque_verdict(plan.kicking_foot, plan.foot_velocity, samples, angles, step)
+        return self._torque_verdict(kicking, speed, samples, angles, step)
 
     def _torque_verdict(self, side, speed, samples, angles, step) -> Verdict:
         dynamics = getattr(self.servos, "dynamics", None)
@@ -139,24 +163,6 @@ class ServoChecks:
                        "acceleration it gives): the foot would meet the ball late and slower than the %.2f m/s "
                        "planned" % (name, dynamics.efforts[side][j], 1.0 / pace ** 2, speed),
                        "contact_speed", badness=self.params.min_torque_pace - pace, pace=pace)
-
-    def run_up_torque(self, support, kicking, trunk, ready, contact_in, velocity, duration, step=0.004) -> Verdict:
-        """torque_verdict for the kick phase's run-up given by its ends, without a plan: the foot leaves
-        the kick-ready pose (6-vector) at rest and meets contact_in at `velocity` (6-vector) after
-        `duration` s on one quintic, the trunk (4x4) held, as keyframes.py plans it."""
-        if getattr(self.servos, "dynamics", None) is None:
-            return Verdict(True)
-        ts = np.arange(0.0, duration + step / 2, step)
-        c = np.array([quintic_coefficients(a, 0.0, 0.0, b, v, 0.0, duration)
-                      for a, b, v in zip(ready, contact_in, velocity)])           # (6, 6)
-        feet = pose_matrices(np.stack([np.polyval(row[::-1], ts) for row in c], axis=1))
-        samples = [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
-                   for t, f in zip(ts, feet)]
-        angles = self.servos.trajectory_angles(samples)
-        if angles is None:
-            return Verdict(True)         # out of reach: the pose checks say so
-        speed = float(np.linalg.norm(np.asarray(velocity)[:3]))
-        return self._torque_verdict(kicking, speed, samples, angles, step)
 
     def _run_up_window(self, plan: KickPlan, step):
         """(times, samples, angles or None) from the kick phase's start to the contact stretch's end;
@@ -178,20 +184,20 @@ class ServoChecks:
             return 1.0, ""
         if window[2] is None:
             return 0.0, "the IK"
-        return self._tracked_fraction(plan, window[0], window[2], step)
-
-    def _tracked_fraction(self, plan, ts, angles, step):
         half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
+        return self._tracked_fraction(plan.support, window[0], window[2], plan.t_contact - half, step)
+
+    def _tracked_fraction(self, support, ts, angles, stretch_start, step):
         limits = np.asarray(self.servos.speed_limits, float) * step
         tracked = np.empty_like(angles)
         tracked[0] = angles[0]
         for k in range(1, len(angles)):
             tracked[k] = tracked[k - 1] + np.clip(angles[k] - tracked[k - 1], -limits, limits)
-        i = min(int(np.searchsorted(ts, plan.t_contact - half)), len(ts) - 2)
-        planned = self.servos.flying_in_support(plan.support, angles[-1])[:3, 3] - \
-            self.servos.flying_in_support(plan.support, angles[i])[:3, 3]
-        got = self.servos.flying_in_support(plan.support, tracked[-1])[:3, 3] - \
-            self.servos.flying_in_support(plan.support, tracked[i])[:3, 3]
+        i = min(int(np.searchsorted(ts, stretch_start)), len(ts) - 2)
+        planned = self.servos.flying_in_support(support, angles[-1])[:3, 3] - \
+            self.servos.flying_in_support(support, angles[i])[:3, 3]
+        got = self.servos.flying_in_support(support, tracked[-1])[:3, 3] - \
+            self.servos.flying_in_support(support, tracked[i])[:3, 3]
         lag = np.abs(angles[i:] - tracked[i:]).max(axis=0)
         joint = self.servos.joint_names[int(np.argmax(lag))] if lag.max() > 1e-9 else ""
         return float(np.dot(got, planned) / max(np.dot(planned, planned), 1e-12)), joint
@@ -206,12 +212,13 @@ class ServoChecks:
         return self._clamped_fraction(
             plan.samples(ts=np.arange(plan.t_contact - half, plan.t_contact + half + step / 2, step)), step)
 
-    def _clamped_fraction(self, samples, step, worst_steps=2):
+    def _clamped_fraction(self, samples, step, angles=None, worst_steps=2):
         """The fraction of the planned step of the foot that it makes with every joint clamped to its
         speed limit, at the worst_steps steps where a joint exceeds its limit most (forward kinematics
-        for those only), and the joint."""
+        for those only), and the joint; angles: the samples' joint angles when known."""
         limits = np.asarray(self.servos.speed_limits, float) * step
-        angles = self.servos.trajectory_angles(samples)
+        if angles is None:
+            angles = self.servos.trajectory_angles(samples)
         if angles is None:
             return 0.0, "the IK"
         dq = np.diff(angles, axis=0)
@@ -232,3 +239,21 @@ class ServoChecks:
             if fraction < worst:
                 worst, joint = fraction, self.servos.joint_names[int(np.argmax(ratio[k]))]
         return worst, joint
+
+
+def kick_window(support, trunk, poses, velocity, times, step=0.004):
+    """(times from the kick phase's start, KickSamples) of the kick phase from the kick-ready pose to
+    the contact stretch's end, as keyframes.py plans it (see ServoChecks.kick_verdict)."""
+    accelerate, stretch, stop = times
+    ts = np.arange(0.0, accelerate + stretch + step / 2, step)
+    moving = np.asarray(velocity, float)
+    segments = ((0.0, poses["ready"], 0.0 * moving, poses["contact_in"], moving, accelerate),
+                (accelerate, poses["contact_in"], moving, poses["contact_out"], moving, stretch),
+                (accelerate + stretch, poses["contact_out"], moving, poses["end"], 0.0 * moving, stop))
+    feet = np.zeros((len(ts), 6))
+    for t0, a, va, b, vb, T in segments:
+        c = np.array([quintic_coefficients(a[i], va[i], 0.0, b[i], vb[i], 0.0, T) for i in range(6)])
+        on = ts >= t0 - 1e-12
+        feet[on] = np.stack([np.polyval(row[::-1], ts[on] - t0) for row in c], axis=1)
+    return ts, [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
+                for t, f in zip(ts, pose_matrices(feet))]

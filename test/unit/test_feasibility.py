@@ -97,7 +97,7 @@ class RunUpPlan:
     contact stretch (contact_margin either side of t_contact)."""
 
     def __init__(self, run_up, contact, margin):
-        self.run_up, self.foot_velocity, self.support = run_up, contact, "right"
+        self.run_up, self.foot_velocity, self.support, self.kicking_foot = run_up, contact, "right", "left"
         self.half = margin / contact
         self.t_contact = 0.3 + self.half
 
@@ -165,3 +165,29 @@ def test_run_up_faster_than_the_torque_allows_is_refused(kinematics):
     strong = Feasibility(ROBOT, params(min_torque_pace=f.params.min_torque_pace / math.sqrt(10.0)),
                          servos=kinematics)
     assert strong.run_up_verdict(AcceleratingRunUp(1.0, 0.008, f.params.contact_margin)).ok
+
+
+@pytest.mark.parametrize("bx,by,deg", [(0.20, -0.09, 0), (0.20, 0.09, -20), (0.17, 0.10, 90)])
+def test_kick_window_is_the_plans_kick_phase(kinematics, bx, by, deg):
+    """The search judges the servos on the kick phase before any plan exists (kick_verdict, from the
+    kick's poses) and the whole plan's check then leaves them out: that holds only if the window it
+    builds is the plan's kick phase, sample for sample, trunk held."""
+    import robot_checks
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.servo_checks import kick_window
+    e, left, right, bias = robot_checks.in_process(ROBOT, kinematics)
+    plan = e.plan(KickGoal(bx, by, math.radians(deg), 1.0), left, right, com_bias=bias)
+    k0, k1 = plan.phase_times("kick")
+    stretch = 2 * e.params.contact_margin / plan.foot_velocity
+    accelerate = plan.t_contact - k0 - stretch / 2
+    at = lambda t: plan.foot.sample(t)      # noqa: E731
+    poses = {"ready": at(k0), "contact_in": at(k0 + accelerate), "contact_out": at(k0 + accelerate + stretch),
+             "end": at(k1)}
+    velocity = plan.foot.sample(plan.t_contact, 1)
+    trunk = plan.sample(k0).trunk
+    ts, window = kick_window(plan.support, trunk, poses, velocity, (accelerate, stretch, k1 - k0 - accelerate - stretch))
+    assert ts[-1] >= accelerate + stretch - 1e-9 and len(window) > 10
+    planned = plan.samples(ts=ts + k0)
+    for w, p in zip(window, planned):
+        np.testing.assert_allclose(w.flying_foot, p.flying_foot, atol=1e-9)
+        np.testing.assert_allclose(w.trunk, p.trunk, atol=1e-9)
