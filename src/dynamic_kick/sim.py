@@ -123,6 +123,8 @@ class KidSim(SensorMixin, ServoMixin):
             self.faults = faults
             self._build_world()
         self._resets += 1
+        self._faults_ideal = faults.ideal
+        self._servo_tables()
         self._rng = np.random.default_rng(run_seed)
         self._command_line = faults_model.DelayLine(faults.command_delay, self.time_step)
         self._state_line = faults_model.DelayLine(faults.state_delay, self.time_step)
@@ -159,6 +161,7 @@ class KidSim(SensorMixin, ServoMixin):
         # Rolling without slipping: omega = z x v / r.
         p.resetBaseVelocity(self.ball, [wx, wy, 0.0], [-wy / BALL_RADIUS, wx / BALL_RADIUS, 0.0])
         self._push = None
+        self._reset_step = self._steps
         self._cache_step = -1
         self._joint_cache_step = None
         st = p.getLinkState(self.body, self._model.imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)

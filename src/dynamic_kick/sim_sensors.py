@@ -9,8 +9,8 @@ model's faults (dynamic_kick.realism) and seeded noise drawn once per tick.
   imu link, with seeded gaussian noise.
 
 A mixin of sim.KidSim: it uses the sim's pybullet client `_p`, `body`, `ground`, `faults`, `_model`
-(sim_world.RobotModel), `robot_config`, the tick counter `_steps`, the run's RNG `_rng`, and the IMU
-link's state that KidSim.step reads once a tick (`_imu_link`, `_imu_acc`)."""
+(sim_world.RobotModel), `robot_config`, the tick counter `_steps` (`_reset_step`: its value at the last reset), the run's RNG `_rng`, and the IMU
+link's state that KidSim.step reads once a tick (`_imu_link`, `_imu_acc`); `_faults_ideal` (whether the reset's faults are none)."""
 import math
 
 import numpy as np
@@ -24,6 +24,7 @@ from dynamic_kick.sim_world import quat_to_matrix
 GYRO_NOISE = 0.005        # rad/s
 ACCEL_NOISE = 0.05        # m/s^2
 ORIENTATION_NOISE = 0.002  # rad (small random rotation)
+_UP = np.array([0.0, 0.0, GRAVITY])
 _NOISE_SCALE = np.array([GYRO_NOISE] * 3 + [ACCEL_NOISE] * 3 + [ORIENTATION_NOISE] * 3 + [1.0] * 8)
 
 
@@ -32,8 +33,8 @@ class SensorMixin:
         """(positions, velocities, efforts) of the joints at this tick: read from pybullet once a tick
         (the servo model and the joint-state reading share it)."""
         if self._joint_cache_step != self._steps:
-            states = self._p.getJointStates(self.body, self._joint_idx)
-            self._joint_cache = ([s[0] for s in states], [s[1] for s in states], [s[3] for s in states])
+            pos, vel, _reaction, eff = zip(*self._p.getJointStates(self.body, self._joint_idx))
+            self._joint_cache = (pos, vel, eff)
             self._joint_cache_step = self._steps
         return self._joint_cache
 
@@ -48,32 +49,39 @@ class SensorMixin:
         return list(self.joint_names), list(pos), list(vel), list(eff)
 
     def _pressure(self):
+        """The 8 cells' readings of this tick (left FL FR BL BR, right ...), computed once a tick: each
+        foot's contacts with the ground moved into its sole's frame in one matrix product."""
         if self._cache_step != self._steps:
-            f = [[0.0] * 4, [0.0] * 4]
-            soles = {}
+            p, model = self._p, self._model
+            foot_of_link = model.foot_of_link
+            by_foot = ([], [])
+            for c in p.getContactPoints(self.body, self.ground):
+                foot = foot_of_link.get(c[3])
+                if foot is not None and c[9] > 0.0:
+                    by_foot[foot].append(c)
             cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
-            model = self._model
-            for c in self._p.getContactPoints(self.body, self.ground):
-                foot = model.foot_of_link.get(c[3])
-                load = c[9]
-                if foot is None or load <= 0.0:
+            f = [[0.0] * 4, [0.0] * 4]
+            for foot, contacts in enumerate(by_foot):
+                if not contacts:
                     continue
-                if foot not in soles:
-                    st = self._p.getLinkState(self.body, model.sole_idx[("left", "right")[foot]],
-                                              computeForwardKinematics=1)
-                    soles[foot] = (np.array(st[4]), quat_to_matrix(st[5]).T)
-                origin, Rt = soles[foot]
-                x, y = (Rt @ (np.array(c[5]) - origin))[:2].tolist()     # the contact in the sole frame
-                # shared bilinearly among the four sensors (see _sensor_weights)
-                u = min(max((x + cx) / (2 * cx), 0.0), 1.0)
-                v = min(max((y + cy) / (2 * cy), 0.0), 1.0)
+                # after a step pybullet's link frames are the step's (its forward kinematics again
+                # would give the same numbers); after a reset they are recomputed
+                st = p.getLinkState(self.body, model.sole_idx[("left", "right")[foot]],
+                                    computeForwardKinematics=int(self._steps == self._reset_step))
+                # the contacts in the sole frame: R^T (c - origin) for each, as rows
+                xy = ((np.array([c[5] for c in contacts]) - np.array(st[4])) @ quat_to_matrix(st[5]))[:, :2].tolist()
                 row = f[foot]
-                row[0] += load * (u * v)
-                row[1] += load * (u * (1 - v))
-                row[2] += load * ((1 - u) * v)
-                row[3] += load * ((1 - u) * (1 - v))
+                for c, (x, y) in zip(contacts, xy):
+                    load = c[9]
+                    # shared bilinearly among the four sensors (see _sensor_weights)
+                    u = min(max((x + cx) / (2 * cx), 0.0), 1.0)
+                    v = min(max((y + cy) / (2 * cy), 0.0), 1.0)
+                    row[0] += load * (u * v)
+                    row[1] += load * (u * (1 - v))
+                    row[2] += load * ((1 - u) * v)
+                    row[3] += load * ((1 - u) * (1 - v))
             f = np.array(f)
-            if not self.faults.ideal:    # the cells' gain, bias, noise and dead ones
+            if not self._faults_ideal:    # the cells' gain, bias, noise and dead ones
                 f = faults_model.pressure_reading(f.ravel(), self.faults, self._noise_of_tick()[9:17]).reshape(2, 4)
             self._cache_f = f
             self._cache_step = self._steps
@@ -103,9 +111,8 @@ class SensorMixin:
         linear acceleration including gravity in the imu frame (m/s^2))."""
         st = self._imu_link      # read once a tick by step() (and by reset())
         q = st[5]
-        R = quat_to_matrix(q)
-        gyro = R.T @ np.array(st[7])
-        acc = R.T @ (self._imu_acc + np.array([0.0, 0.0, GRAVITY]))
+        # the world's angular velocity and proper acceleration in the imu frame (R^T w, as rows)
+        gyro, acc = np.array([st[7], self._imu_acc + _UP]) @ quat_to_matrix(q)
         if self.imu_noise:
             noise = self._noise_of_tick()[:9] * self.faults.imu_noise_scale
             gyro = gyro + noise[0:3] + self.faults.gyro_bias

@@ -13,7 +13,8 @@ import math
 
 import pybullet
 
-from dynamic_kick import realism as faults_model
+from dynamic_kick.realism import backlash_target
+
 
 POSITION_GAIN = 0.1       # -> first-order lag of dt / kp = 20 ms at 500 Hz
 VELOCITY_GAIN = 1.0
@@ -63,23 +64,35 @@ class ServoMixin:
         if self.faults.torque_speed:
             self._servo_torque_at_speed()
 
+    def _servo_tables(self):
+        """Per reset: the faults' per-joint numbers in the joints' order, for the tick's loops."""
+        f, names = self.faults, self.joint_names
+        self._offsets = [f.joint_offset.get(n, 0.0) for n in names]
+        self._efforts = [self.effort[n] for n in names]
+        self._speed_limits = [max(self.velocity_limit[n], 1e-6) for n in names]
+        k = len(names)
+        gain = self.position_gain / f.compliance
+        self._motor_gains = dict(targetVelocities=[0.0] * k, positionGains=[gain] * k,
+                                 velocityGains=[self.velocity_gain] * k)
+
     def _apply_goals(self, goals):
         """Drive the servos to the goals (the robot's encoders read a joint's angle plus its zero
-        offset, so the motor aims at goal - offset; gear play stops it short). The first time after a
-        reset every servo gets its velocity limit (pybullet keeps it); later only the changed targets
-        go to pybullet, in one call."""
+        offset, so the motor aims at goal - offset; gear play stops it short: see
+        realism.backlash_target). The first time after a reset every servo gets its velocity limit
+        (pybullet keeps it); later only the changed targets go to pybullet, in one call."""
         p, f = self._p, self.faults
         gain = self.position_gain / f.compliance
         first = not self._applied
+        applied, targets = self._applied, self._targets
         changed = []
-        for n, i in zip(self.joint_names, self._joint_idx):
-            g = goals[n] - f.joint_offset.get(n, 0.0)
+        for n, i, off in zip(self.joint_names, self._joint_idx, self._offsets):
+            g = goals[n] - off
             if f.backlash:
-                g = faults_model.backlash_target(g, self._targets.get(n, g), f.backlash)
-                self._targets[n] = g
-            if self._applied.get(n) == g:
+                g = backlash_target(g, targets.get(n, g), f.backlash)
+                targets[n] = g
+            if applied.get(n) == g:
                 continue
-            self._applied[n] = g
+            applied[n] = g
             changed.append((i, g, self.effort[n]))
             if first:
                 p.setJointMotorControl2(self.body, i, pybullet.POSITION_CONTROL, targetPosition=g,
@@ -96,14 +109,9 @@ class ServoMixin:
     def _servo_torque_at_speed(self):
         """A DC motor's torque falls with its speed: stall torque at rest, none at the no-load speed
         (the URDF's velocity limit). Every servo in one call."""
-        p, f = self._p, self.faults
-        gain = self.position_gain / f.compliance
-        names = self.joint_names
-        _pos, vel = self._joint_state_now()[:2]
-        forces = [self.effort[n] * max(0.05, 1.0 - abs(v) / max(self.velocity_limit[n], 1e-6))
-                  for n, v in zip(names, vel)]
-        k = len(names)
-        p.setJointMotorControlArray(self.body, self._joint_idx, pybullet.POSITION_CONTROL,
-                                    targetPositions=[self._applied[n] for n in names],
-                                    targetVelocities=[0.0] * k, forces=forces,
-                                    positionGains=[gain] * k, velocityGains=[self.velocity_gain] * k)
+        vel = self._joint_state_now()[1]
+        forces = [e * max(0.05, 1.0 - abs(v) / vmax) for e, v, vmax in zip(self._efforts, vel, self._speed_limits)]
+        applied = self._applied
+        self._p.setJointMotorControlArray(self.body, self._joint_idx, pybullet.POSITION_CONTROL,
+                                          targetPositions=[applied[n] for n in self.joint_names], forces=forces,
+                                          **self._motor_gains)
