@@ -88,6 +88,7 @@ class KickSession:
         """planner: where goals are planned (a planner.PlannerProcess), or None: in the caller's thread."""
         self.controller = controller
         self.planner = planner
+        self.last_planning = None      # (wall, CPU) s of the last goal's planning where it ran
         self.notices: List[str] = []    # for the next step's StepResult (said outside a step)
         self.robot = controller.robot
         self.params = params or SensorParams.from_dict(self.robot.kick_defaults)
@@ -148,14 +149,23 @@ class KickSession:
         Changes nothing, so it may run beside the control loop; a re-aimed kick then takes over `lead`
         s after the snapshot, and the control loop runs the old plan until then. With a planner
         process (planner.PlannerProcess) the plan is made there."""
-        if self.planner is not None:
-            try:
-                return self.planner.prepare(goal_id, goal, snap, lead)
-            except PlannerDied as e:
-                # the kick goes on without it: planned here from now on, and said so once
-                self.planner = None
-                self.notices.append("%s: goals are planned in the kick node's own process from now on" % e)
-        return prepare(self.controller, goal_id, goal, snap, lead)
+        try:
+            if self.planner is not None:
+                try:
+                    prepared = self.planner.prepare(goal_id, goal, snap, lead)
+                except PlannerDied as e:
+                    # the kick goes on without it: planned here from now on, and said so once
+                    self.planner = None
+                    self.notices.append("%s: goals are planned in the kick node's own process from now on" % e)
+                else:
+                    self.last_planning = prepared.planning
+                    return prepared
+            prepared = prepare(self.controller, goal_id, goal, snap, lead)
+        except (GoalRejected, GoalUnreachable) as e:
+            self.last_planning = getattr(e, "planning", None)
+            raise
+        self.last_planning = prepared.planning
+        return prepared
 
     def commit(self, prepared: Prepared, now: Optional[float] = None) -> List[GoalEvent]:
         """Start the prepared plan (the first control step starts a kick from standing; a re-aimed

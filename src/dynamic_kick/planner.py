@@ -18,6 +18,7 @@ import signal
 import subprocess
 import sys
 import threading
+import time
 from dataclasses import dataclass, replace
 from typing import Optional
 
@@ -54,6 +55,7 @@ class Prepared:
     replaces: Optional[KickPlan]       # the running plan it re-aims, or None (a kick from standing)
     held_time: float = 0.0
     same_as: Optional[str] = None      # the running goal's id when plan is None
+    planning: tuple = (0.0, 0.0)       # (wall, CPU) seconds prepare() took where it ran
 
 
 def same_goal(a: KickGoal, b: KickGoal, at: Optional[float] = None, params: Optional[KickParams] = None) -> bool:
@@ -73,7 +75,19 @@ def prepare(controller: KickController, goal_id: str, goal: KickGoal, snap: Snap
     """Plan the goal from the snapshot (raises GoalRejected / GoalUnreachable); changes nothing but the
     controller's engine parameters (set to the snapshot's). A re-aimed kick takes over `lead` s after
     the snapshot. The kick direction is wrapped to -pi..pi first (345 deg is -15 deg). The same goal
-    as the running kick's (within SAME_BALL, SAME_YAW, SAME_SPEED) is not re-planned."""
+    as the running kick's (within SAME_BALL, SAME_YAW, SAME_SPEED) is not re-planned. The answer (or
+    the exception, as its `planning`) carries the wall and CPU time it took where it ran."""
+    start, cpu = time.perf_counter(), time.thread_time()
+    try:
+        prepared = _prepare(controller, goal_id, goal, snap, lead)
+    except (GoalRejected, GoalUnreachable) as e:
+        e.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+        raise
+    prepared.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+    return prepared
+
+
+def _prepare(controller, goal_id, goal, snap, lead):
     engine = controller.engine
     if snap.params is not None:
         engine.params = snap.params

@@ -72,11 +72,12 @@ class ServoChecks:
         limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
         dt = np.maximum(np.diff([s.t for s in samples]), 1e-6)
         ratios = np.abs(np.diff(angles, axis=0)) / dt[:, None] / limits
+        worst, joint = ratios.max(axis=1), ratios.argmax(axis=1)
         over = {}
-        for s, r in zip(samples[1:], ratios):
-            i = int(np.argmax(r))
-            if s.phase != "kick" and r[i] > 1.0 and r[i] > over.get(s.phase, (0.0,))[0]:
-                over[s.phase] = (float(r[i]), self.servos.joint_names[i])
+        for k in np.flatnonzero(worst > 1.0):
+            phase = samples[k + 1].phase
+            if phase != "kick" and worst[k] > over.get(phase, (0.0,))[0]:
+                over[phase] = (float(worst[k]), self.servos.joint_names[int(joint[k])])
         return over
 
     def contact_speed(self, support, trunk, contact_in, contact_out, speed, step=0.004):
@@ -189,9 +190,11 @@ class ServoChecks:
 
     def _tracked_fraction(self, support, ts, angles, stretch_start, step):
         limits = np.asarray(self.servos.speed_limits, float) * step
-        tracked = np.empty_like(angles)
-        tracked[0] = angles[0]
-        for k in range(1, len(angles)):
+        over = (np.abs(np.diff(angles, axis=0)) > limits).any(axis=1)
+        if not over.any():
+            return 1.0, ""            # every joint keeps up: the foot runs as planned
+        tracked = angles.copy()       # exact up to the first step a joint cannot make
+        for k in range(int(np.argmax(over)) + 1, len(angles)):
             tracked[k] = tracked[k - 1] + np.clip(angles[k] - tracked[k - 1], -limits, limits)
         i = min(int(np.searchsorted(ts, stretch_start)), len(ts) - 2)
         planned = self.servos.flying_in_support(support, angles[-1])[:3, 3] - \

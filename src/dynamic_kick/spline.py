@@ -121,7 +121,22 @@ class PoseSpline:
             s.shift(dt)
         self.start_time += dt
         self.end_time += dt
+        self.__dict__.pop("_arrays", None)
 
     def sample_array(self, ts) -> np.ndarray:
-        """(len(ts), 6) poses."""
-        return np.stack([s.sample_array(ts) for s in self.splines], axis=1)
+        """(len(ts), 6) poses; the six axes at once (they share their keyframe times)."""
+        ts = np.asarray(ts, float)
+        first = self.splines[0]
+        if len(first.keyframes) == 1:
+            return np.stack([s.sample_array(ts) for s in self.splines], axis=1)
+        if "_arrays" not in self.__dict__:       # shift() drops them
+            self._arrays = (np.array(first.times), np.stack([np.array(s.coeffs) for s in self.splines], axis=1),
+                            np.array([s.keyframes[0].pos for s in self.splines]),
+                            np.array([s.keyframes[-1].pos for s in self.splines]))
+        times, coeffs, start, end = self._arrays              # coeffs: (segments, 6 axes, 6)
+        i = np.clip(np.searchsorted(times, ts, side="right") - 1, 0, len(coeffs) - 1)
+        u = (ts - times[i])[:, None]
+        c = coeffs[i]
+        out = c[..., 0] + u * (c[..., 1] + u * (c[..., 2] + u * (c[..., 3] + u * (c[..., 4] + u * c[..., 5]))))
+        out = np.where((ts <= times[0])[:, None], start[None, :], out)
+        return np.where((ts >= times[-1])[:, None], end[None, :], out)
