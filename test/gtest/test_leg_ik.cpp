@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "dynamic_kick/leg_ik.h"
+#include "kid_robot.h"
 
 using dynamic_kick::CentreOfMass;
 using dynamic_kick::LegIK;
@@ -18,30 +19,11 @@ using dynamic_kick::Side;
 using Eigen::Isometry3d;
 using Eigen::Vector3d;
 
+using kid_robot::kidConfig;
+using kid_robot::kidUrdf;
+using kid_robot::readFile;
+
 namespace {
-
-std::string readFile(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) return "";
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-const std::string& kidUrdf() {
-  static const std::string xml = readFile(DYNAMIC_KICK_URDF);
-  return xml;
-}
-
-LegIKConfig kidConfig() {
-  LegIKConfig c;
-  c.base_link = "base_link";
-  c.left_sole = "l_sole";
-  c.right_sole = "r_sole";
-  c.left_joints = {"LHipYaw", "LHipRoll", "LHipPitch", "LKnee", "LAnklePitch", "LAnkleRoll"};
-  c.right_joints = {"RHipYaw", "RHipRoll", "RHipPitch", "RKnee", "RAnklePitch", "RAnkleRoll"};
-  return c;
-}
 
 double positionError(const Isometry3d& a, const Isometry3d& b) { return (a.translation() - b.translation()).norm(); }
 double orientationError(const Isometry3d& a, const Isometry3d& b) {

@@ -15,6 +15,7 @@
 
 #include "dynamic_kick/self_collision.h"
 #include "dynamic_kick/trajectory_check.h"
+#include "kid_robot.h"
 
 using dynamic_kick::ExcludedPair;
 using dynamic_kick::LegAngles;
@@ -29,30 +30,11 @@ using dynamic_kick::TrajectorySample;
 using dynamic_kick::TrajectoryVerdict;
 using Eigen::Isometry3d;
 
+using kid_robot::kidConfig;
+using kid_robot::kidUrdf;
+using kid_robot::readFile;
+
 namespace {
-
-std::string readFile(const std::string& path) {
-  std::ifstream f(path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
-// ---- our robot ----
-const std::string& kidUrdf() {
-  static const std::string xml = readFile(DYNAMIC_KICK_URDF);
-  return xml;
-}
-
-LegIKConfig kidConfig() {
-  LegIKConfig c;
-  c.base_link = "base_link";
-  c.left_sole = "l_sole";
-  c.right_sole = "r_sole";
-  c.left_joints = {"LHipYaw", "LHipRoll", "LHipPitch", "LKnee", "LAnklePitch", "LAnkleRoll"};
-  c.right_joints = {"RHipYaw", "RHipRoll", "RHipPitch", "RKnee", "RAnklePitch", "RAnkleRoll"};
-  return c;
-}
 
 // urdf/kid_humanoid.yaml's standing pose (soles 0.16 m apart)
 LegSelfCollision::Options kidOptions() {
