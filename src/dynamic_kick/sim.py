@@ -6,6 +6,9 @@ sim_servos (the joint goals and the servo model), sim_sensors (joint states, foo
 sim_urdf (the URDF copy pybullet loads), realism (a real robot's faults). This module: the run —
 reset, the tick, the true state of robot and ball, pictures.
 
+- The robot pybullet simulates: the URDF's links, those on fixed joints (soles, toes, cleats, IMU,
+  camera) merged into their parents (the same masses, inertias and collision shapes in fewer links: a
+  cheaper step; their frames from their parents'; `merge_fixed_links`, sim_urdf.merge_fixed_links).
 - Servos: pybullet POSITION_CONTROL with force = the URDF effort limit, maxVelocity = the URDF velocity
   limit and Dynamixel-like (compliant, lagging) gains.
 - Self-collision always on: every pair of the robot's links collides except parent/child pairs and
@@ -35,10 +38,16 @@ from dynamic_kick.sim_world import (BALL_RADIUS, Client, RobotModel, build_world
 
 
 class KidSim(SensorMixin, ServoMixin):
+    # the links on fixed joints (soles, toes, cleats, IMU, camera) merged into their parents in the URDF
+    # copy pybullet loads (sim_urdf.merge_fixed_links): the same masses, inertias and collision shapes
+    # in fewer links, a cheaper step; the frames are computed from their parents. The default of
+    # KidSim(merge_fixed_links=None); sim_benchmark --links all measures without.
+    MERGE_FIXED_LINKS = True
+
     def __init__(self, urdf_path=DEFAULT_URDF, robot=None, gui=False, time_step=1.0 / 500,
                  ground_friction=1.0, imu_noise=True, seed=0, torso_mass_offset=None,
                  position_gain=POSITION_GAIN, velocity_gain=VELOCITY_GAIN, solver_iterations=20,
-                 torso_link=None, realism="ideal"):
+                 torso_link=None, realism="ideal", merge_fixed_links=None):
         self.robot_config = robot if robot is not None else load_robot_yaml()
         if not isinstance(realism, faults_model.FaultRanges) and realism not in faults_model.LEVELS:
             raise ValueError("realism %r is not one of %s" % (realism, ", ".join(faults_model.LEVELS)))
@@ -57,7 +66,9 @@ class KidSim(SensorMixin, ServoMixin):
         self._source_urdf, self._torso_mass_offset = urdf_path, torso_mass_offset
         self._root_massless = massless_root(urdf_path)
         self._massive_links = links_with_mass(urdf_path)
-        self._tmp_urdf = prepare_urdf(urdf_path, self.torso_link, torso_mass_offset)
+        self.merge_fixed_links = bool(self.MERGE_FIXED_LINKS if merge_fixed_links is None else merge_fixed_links)
+        self._tmp_urdf, self._merged = prepare_urdf(urdf_path, self.torso_link, torso_mass_offset,
+                                                    merge=self.merge_fixed_links)
         self._urdf_path = self._tmp_urdf
         self._cid = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
         if self._cid < 0:
@@ -78,7 +89,7 @@ class KidSim(SensorMixin, ServoMixin):
             self.ground_friction, self._root_massless)
         # one world's tables, assigned together: validate_joint_goals may read the limits from another
         # thread (sim_node's subscriber) while reset() rebuilds the world
-        model = RobotModel(self._p, self.body, self.robot_config, self.torso_link)
+        model = RobotModel(self._p, self.body, self.robot_config, self.torso_link, self._merged)
         self._model = model
         self.joint_names, self._joint_idx, self.link_index = model.joint_names, model.joint_idx, model.link_index
         self.limits, self.effort, self.velocity_limit = model.limits, model.effort, model.velocity_limit
@@ -116,8 +127,9 @@ class KidSim(SensorMixin, ServoMixin):
         if faults != self.faults or self._resets > 0:
             if faults.link_mass or faults.link_com or self.faults.link_mass or self.faults.link_com:
                 old_tmp = self._urdf_path
-                self._urdf_path = prepare_urdf(self._source_urdf, self.torso_link, self._torso_mass_offset,
-                                               faults)
+                self._urdf_path, self._merged = prepare_urdf(self._source_urdf, self.torso_link,
+                                                             self._torso_mass_offset, faults,
+                                                             merge=self.merge_fixed_links)
                 if old_tmp != self._tmp_urdf and os.path.exists(old_tmp):
                     os.unlink(old_tmp)
             self.faults = faults
@@ -141,8 +153,7 @@ class KidSim(SensorMixin, ServoMixin):
         for n, i in zip(self.joint_names, self._joint_idx):
             p.resetJointState(self.body, i, self._goals[n], 0.0)
         # Shift the base so that the soles' midpoint is at (x, y) and the lowest cleat on the ground.
-        soles = [np.array(p.getLinkState(self.body, i, computeForwardKinematics=1)[4])
-                 for i in self._model.sole_idx.values()]
+        soles = [np.array(self.link_pose(self.robot_config.legs[side].sole)[0]) for side in ("left", "right")]
         mid = 0.5 * (soles[0] + soles[1])
         zmin = min(sole[2] for sole in soles)     # the sole frames lie on the feet's contact plane
         base = np.array([0, 0, 1.0]) + np.array([x - mid[0], y - mid[1], 0.0002 - zmin])
@@ -164,9 +175,8 @@ class KidSim(SensorMixin, ServoMixin):
         self._reset_step = self._steps
         self._cache_step = -1
         self._joint_cache_step = None
-        st = p.getLinkState(self.body, self._model.imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
-        self._imu_link = st
-        self._imu_vel = np.array(st[6])
+        orientation, rate, self._imu_vel = self._imu_state()
+        self._imu_link = (orientation, rate)
         self._imu_acc = np.zeros(3)
 
     def push(self, force_xyz, duration):
@@ -196,11 +206,10 @@ class KidSim(SensorMixin, ServoMixin):
         p.stepSimulation()
         self._steps += 1
         self._noise_of_tick()    # every tick, read or not: the noise is a function of the tick
-        st = p.getLinkState(self.body, self._model.imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
-        v = np.array(st[6])
+        orientation, rate, v = self._imu_state()
         self._imu_acc = (v - self._imu_vel) / self.time_step
         self._imu_vel = v
-        self._imu_link = st
+        self._imu_link = (orientation, rate)
         if self.faults.state_delay:
             self._state_line.push(self._joint_state_now())
 
@@ -232,12 +241,29 @@ class KidSim(SensorMixin, ServoMixin):
         return math.acos(max(-1.0, min(1.0, zz)))
 
     def link_pose(self, name):
-        """(position, quaternion xyzw) of a URDF link frame in the world."""
-        i = self.link_index[name]
+        """(position, quaternion xyzw) of a URDF link frame in the world (a frame merged into its
+        parent, merge_fixed_links: from the parent's)."""
+        i, offset = self._model.carrier(name)
         if i < 0:
-            return self._p.getBasePositionAndOrientation(self.body)
-        st = self._p.getLinkState(self.body, i, computeForwardKinematics=1)
-        return tuple(st[4]), tuple(st[5])
+            pose = self._p.getBasePositionAndOrientation(self.body)
+        else:
+            st = self._p.getLinkState(self.body, i, computeForwardKinematics=1)
+            pose = (tuple(st[4]), tuple(st[5]))
+        if offset is not None:
+            pose = self._p.multiplyTransforms(pose[0], pose[1], *offset)
+        return tuple(pose[0]), tuple(pose[1])
+
+    def _imu_state(self):
+        """(orientation, angular velocity, linear velocity (an array)) of the IMU frame in the world, now."""
+        m = self._model
+        st = self._p.getLinkState(self.body, m.imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
+        if m.imu_offset is None:
+            return st[5], st[7], np.array(st[6])
+        # merged into its parent: the parent's state (its velocity is its centre of mass's) at the frame
+        pos, orientation = self._p.multiplyTransforms(st[4], st[5], *m.imu_offset)
+        (wx, wy, wz), (vx, vy, vz) = st[7], st[6]
+        rx, ry, rz = pos[0] - st[0][0], pos[1] - st[0][1], pos[2] - st[0][2]
+        return orientation, st[7], np.array((vx + wy * rz - wz * ry, vy + wz * rx - wx * rz, vz + wx * ry - wy * rx))
 
     def base_footprint(self):
         """(x, y, yaw) of base_footprint in the world: midway between the soles, yaw of base_link."""
@@ -293,3 +319,18 @@ class KidSim(SensorMixin, ServoMixin):
             import matplotlib.pyplot as plt
             plt.imsave(path, rgb)
         return path
+
+
+def add_links_argument(parser):
+    """--links merged|all for a benchmark script: the simulated robot's links on fixed joints merged into
+    their parents (KidSim's default) or every URDF link; apply it with use_links_argument."""
+    parser.add_argument("--links", choices=("merged", "all"), default=None,
+                        help="the simulated robot's links on fixed joints merged into their parents "
+                             "(the default) or all of the URDF's (the step before session 6)")
+
+
+def use_links_argument(args):
+    """KidSim's default as --links says, for every world built from now on (also in the worker processes
+    forked later)."""
+    if getattr(args, "links", None):
+        KidSim.MERGE_FIXED_LINKS = args.links == "merged"

@@ -10,7 +10,7 @@ model's faults (dynamic_kick.realism) and seeded noise drawn once per tick.
 
 A mixin of sim.KidSim: it uses the sim's pybullet client `_p`, `body`, `ground`, `faults`, `_model`
 (sim_world.RobotModel), `robot_config`, the tick counter `_steps` (`_reset_step`: its value at the last reset), the run's RNG `_rng`, and the IMU
-link's state that KidSim.step reads once a tick (`_imu_link`, `_imu_acc`); `_faults_ideal` (whether the reset's faults are none)."""
+frame's state that KidSim.step reads once a tick (`_imu_link`: orientation and angular velocity, `_imu_acc`); `_faults_ideal` (whether the reset's faults are none)."""
 import math
 
 import numpy as np
@@ -66,10 +66,14 @@ class SensorMixin:
                     continue
                 # after a step pybullet's link frames are the step's (its forward kinematics again
                 # would give the same numbers); after a reset they are recomputed
-                st = p.getLinkState(self.body, model.sole_idx[("left", "right")[foot]],
+                side = ("left", "right")[foot]
+                st = p.getLinkState(self.body, model.sole_idx[side],
                                     computeForwardKinematics=int(self._steps == self._reset_step))
+                origin, orientation = st[4], st[5]
+                if model.sole_offset[side] is not None:     # the sole merged into the foot
+                    origin, orientation = p.multiplyTransforms(origin, orientation, *model.sole_offset[side])
                 # the contacts in the sole frame: R^T (c - origin) for each, as rows
-                xy = ((np.array([c[5] for c in contacts]) - np.array(st[4])) @ quat_to_matrix(st[5]))[:, :2].tolist()
+                xy = ((np.array([c[5] for c in contacts]) - np.array(origin)) @ quat_to_matrix(orientation))[:, :2].tolist()
                 row = f[foot]
                 for c, (x, y) in zip(contacts, xy):
                     load = c[9]
@@ -109,10 +113,9 @@ class SensorMixin:
     def imu(self):
         """(orientation xyzw of the imu link in the world, angular velocity in the imu frame (rad/s),
         linear acceleration including gravity in the imu frame (m/s^2))."""
-        st = self._imu_link      # read once a tick by step() (and by reset())
-        q = st[5]
+        q, rate = self._imu_link      # read once a tick by step() (and by reset())
         # the world's angular velocity and proper acceleration in the imu frame (R^T w, as rows)
-        gyro, acc = np.array([st[7], self._imu_acc + _UP]) @ quat_to_matrix(q)
+        gyro, acc = np.array([rate, self._imu_acc + _UP]) @ quat_to_matrix(q)
         if self.imu_noise:
             noise = self._noise_of_tick()[:9] * self.faults.imu_noise_scale
             gyro = gyro + noise[0:3] + self.faults.gyro_bias

@@ -105,9 +105,10 @@ class RobotModel:
     velocity_limit: the URDF's; link_index: link name -> pybullet index (the root -1), link_name the
     reverse; foot_of_link: every link below a leg's last joint (the ankle roll) -> 0 left, 1 right
     (whichever touches the ground loads that foot's pressure sensors); leg_links: side -> the links from
-    the hip down; imu_idx, torso_idx, sole_idx (side -> index); cleat_xy: the YAML's sensor positions."""
+    the hip down; imu_idx, torso_idx, sole_idx (side -> index; imu_offset, sole_offset: the frame in
+    that link where it was merged into it, else None); cleat_xy: the YAML's sensor positions."""
 
-    def __init__(self, p, body, cfg, torso_link):
+    def __init__(self, p, body, cfg, torso_link, merged=None):
         names, idx, limits, effort, vlim = [], [], {}, {}, {}
         link_index = {p.getBodyInfo(body)[0].decode(): -1}
         for i in range(p.getNumJoints(body)):
@@ -128,9 +129,16 @@ class RobotModel:
         for foot, side in enumerate(("left", "right")):
             for i in _subtree(parent, self.name_to_idx[cfg.legs[side].joints[-1]]):
                 self.foot_of_link[i] = foot
-        self.imu_idx = link_index[cfg.imu_frame]
+        # frames merged into another link (sim_urdf.merge_fixed_links): name -> (that link's index, the
+        # frame's position and quaternion in it)
+        self.frames = {}
+        for name, (carrier, T) in (merged or {}).items():
+            self.frames[name] = (link_index[carrier], tuple(T[:3, 3].tolist()), matrix_to_quat(T[:3, :3]))
+        self.imu_idx, self.imu_offset = self.carrier(cfg.imu_frame)
         self.torso_idx = link_index.get(torso_link, -1)
-        self.sole_idx = {side: link_index[cfg.legs[side].sole] for side in ("left", "right")}
+        self.sole_idx, self.sole_offset = {}, {}
+        for side in ("left", "right"):
+            self.sole_idx[side], self.sole_offset[side] = self.carrier(cfg.legs[side].sole)
         self.cleat_xy = np.array(cfg.cleat_positions())
         self.link_name = {v: k for k, v in link_index.items()}
         self.leg_links = {side: _subtree(parent, self.name_to_idx[cfg.legs[side].joints[0]])
@@ -139,6 +147,23 @@ class RobotModel:
             # point contacts of small cleats have no torsional friction: without anchors the standing
             # robot slowly spins in place
             p.changeDynamics(body, i, frictionAnchor=1)
+
+    def carrier(self, name):
+        """(the index of the link whose state gives frame `name`, the frame's (position, quaternion) in
+        it, or None where the frame is that link's own)."""
+        if name in self.frames:
+            i, pos, quat = self.frames[name]
+            return i, (pos, quat)
+        return self.link_index[name], None
+
+
+def matrix_to_quat(R):
+    """A rotation matrix's quaternion (x, y, z, w)."""
+    w = 0.5 * math.sqrt(max(0.0, 1.0 + R[0, 0] + R[1, 1] + R[2, 2]))
+    x = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 + R[0, 0] - R[1, 1] - R[2, 2])), R[2, 1] - R[1, 2])
+    y = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] + R[1, 1] - R[2, 2])), R[0, 2] - R[2, 0])
+    z = 0.5 * math.copysign(math.sqrt(max(0.0, 1.0 - R[0, 0] - R[1, 1] + R[2, 2])), R[1, 0] - R[0, 1])
+    return (float(x), float(y), float(z), float(w))
 
 
 def exclude_standing_contacts(p, body, link_name):

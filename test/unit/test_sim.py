@@ -402,3 +402,60 @@ def test_realistic_pressure_cells_read_off_the_true_load():
     assert not np.allclose(f.cell_gain, 1.0) and not np.allclose(f.cell_bias, 0.0)
     # the sum still tells the weight roughly (gains within +-20 %), the cells differ from an ideal foot's
     assert sum(left) + sum(right) == pytest.approx(real.total_mass() * GRAVITY, rel=0.3)
+
+
+def _bodies(sim):
+    """Per pybullet link of the robot (-1 the base): (mass, centre of mass, inertia tensor about it) in the world."""
+    import pybullet
+    p, out = sim._p, {}
+    for i in range(-1, p.getNumJoints(sim.body)):
+        info = p.getDynamicsInfo(sim.body, i)
+        if i < 0:
+            pos, orn = p.getBasePositionAndOrientation(sim.body)
+        else:
+            pos, orn = p.getLinkState(sim.body, i, computeForwardKinematics=1)[:2]
+        R = np.array(pybullet.getMatrixFromQuaternion(orn)).reshape(3, 3)
+        name = p.getBodyInfo(sim.body)[0].decode() if i < 0 else p.getJointInfo(sim.body, i)[12].decode()
+        out[name] = (info[0], np.array(pos), R @ np.diag(info[2]) @ R.T)
+    return out
+
+
+def test_merged_fixed_links_keep_the_robot():
+    """merge_fixed_links: the links on fixed joints (soles, toes, cleats, IMU, camera) merged into their
+    parents give each rigid body the mass, centre of mass and inertia of its parts, the frames where
+    they were, the same IMU readings, and legs that still collide with each other."""
+    whole = KidSim(robot=ROBOT, imu_noise=False, merge_fixed_links=False)
+    merged = KidSim(robot=ROBOT, imu_noise=False, merge_fixed_links=True)
+    assert merged._p.getNumJoints(merged.body) < whole._p.getNumJoints(whole.body)
+    assert merged.total_mass() == pytest.approx(whole.total_mass(), abs=1e-9)
+    parts, bodies = _bodies(whole), _bodies(merged)
+    for name, (m, c, inertia) in bodies.items():
+        group = [name] + [n for n, (carrier, _T) in merged._merged.items() if carrier == name]
+        ms = sum(parts[n][0] for n in group)
+        cs = sum(parts[n][0] * parts[n][1] for n in group) / ms
+        I = sum(parts[n][2] + parts[n][0] * (np.dot(parts[n][1] - cs, parts[n][1] - cs) * np.eye(3)
+                                              - np.outer(parts[n][1] - cs, parts[n][1] - cs)) for n in group)
+        assert m == pytest.approx(ms, rel=1e-9), name
+        assert np.allclose(c, cs, atol=1e-9), name
+        assert np.allclose(inertia, I, atol=1e-9), name
+    for frame in (ROBOT.legs["left"].sole, ROBOT.legs["right"].sole, ROBOT.imu_frame, merged.torso_link):
+        a, b = whole.link_pose(frame), merged.link_pose(frame)
+        assert np.allclose(a[0], b[0], atol=1e-9) and np.allclose(a[1], b[1], atol=1e-9), frame
+    assert np.allclose(np.concatenate(whole.imu()), np.concatenate(merged.imu()), atol=1e-9)
+    # the IMU frame's velocity from its carrier's: the frame's own motion
+    merged.set_joint_goals({L_HIP_PITCH: -0.5})
+    for _ in range(50):
+        x0 = np.array(merged.link_pose(ROBOT.imu_frame)[0])
+        merged.step()
+        x1 = np.array(merged.link_pose(ROBOT.imu_frame)[0])
+    assert np.allclose(merged._imu_vel, (x1 - x0) / merged.time_step, atol=2e-3)
+    # the legs are as solid to each other as before
+    merged.reset()
+    merged.set_joint_goals({L_HIP_ROLL: -0.45, L_HIP_YAW: -0.6, L_HIP_PITCH: -0.9, L_KNEE: 1.2})
+    touched = set()
+    for _ in range(500):
+        merged.step()
+        touched.update(merged.leg_contacts())
+    assert touched and all(a.startswith("l_") and b.startswith("r_") for a, b in touched)
+    whole.close()
+    merged.close()
