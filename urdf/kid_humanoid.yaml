@@ -97,4 +97,5 @@ kick:
   imu_angle_gain: 0.05
   imu_rate_gain: 0.005
   imu_ankle_gain: 0.6
+  imu_ankle_damping: 0.05
   feedback_ramp: 0.05

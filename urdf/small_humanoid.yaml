@@ -101,4 +101,5 @@ kick:
   imu_angle_gain: 0.0326      # m/rad: 0.13 x leg length
   imu_rate_gain: 0.0033       # m s/rad: 0.013 x leg length
   imu_ankle_gain: 0.6         # fraction of the measured lean the support ankle turns back
+  imu_ankle_damping: 0.04     # s: 0.25 x the leg's pendulum time sqrt(L/g)
   feedback_ramp: 0.05         # s

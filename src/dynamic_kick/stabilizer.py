@@ -5,9 +5,10 @@
 - closed loop: plus a PID per axis (x and y separately) on the support foot's centre of pressure from
   its four strain gauges, low-pass filtered, derivative on the measurement, anti-windup, limited output;
 - IMU (beyond the paper): trunk pitch and roll error and their rates push the trunk against the lean,
-  and the ankle strategy turns the support foot flat again; in every phase, both feet down too. Both
-  measure from the standing start (imu_reference_time): a robot whose joint zeros are off stands
-  flat-footed at a lean its model does not know. The ankle acts on the sole's estimated tilt: the IMU's
+  and the ankle strategy turns the support foot flat again (held back while the tilt grows fast:
+  imu_ankle_damping); in every phase, both feet down too. Both measure from the standing start
+  (imu_reference_time): a robot whose joint zeros are off stands flat-footed at a lean its model does
+  not know. The ankle acts on the sole's estimated tilt: the IMU's
   lean less the lean the measured joint angles give the trunk over a flat sole (trunk_model_rpy).
 
 Every feedback source fades in and out over `feedback_ramp` seconds (bumpless switching): a change of
@@ -40,6 +41,10 @@ class StabilizerParams:
     imu_angle_gain: float = 0.05
     imu_rate_gain: float = 0.005
     imu_ankle_gain: float = 0.6      # fraction of the measured lean turned back by the support ankle
+    # s: the ankle turns back imu_ankle_gain x (tilt - this x the tilt's rate, the torso's roll and
+    # pitch rates): it holds back while the tilt grows fast, so a robot rocking on its support foot
+    # is not rocked harder (servo delay and gear play put the plain turn late)
+    imu_ankle_damping: float = 0.05
     # s: the lean (IMU against the plan) while both feet stand at the kick's start is the robot's own
     # (joint zeros, the IMU's mounting): its mean over this long is the reference the IMU feedback
     # measures the lean from; 0: from upright (the IMU's lean as it is)
@@ -255,8 +260,8 @@ class Stabilizer:
         if self.imu_weight > 0.0 and m.trunk_rpy is not None:
             roll_err, pitch_err = (raw - self.lean_reference).tolist()
             self.sole_tilt = raw_sole - self.sole_reference
-            lean = self.imu_weight * self.sole_tilt
             rates = m.trunk_rates if m.trunk_rates is not None else np.zeros(2)
+            lean = self.imu_weight * (self.sole_tilt - p.imu_ankle_damping * np.asarray(rates, float))
             # leaning forward (pitch > 0) moves the trunk back; leaning right (roll > 0) moves it left
             imu_correction = self.imu_weight * np.array([-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
                                                          p.imu_angle_gain * roll_err + p.imu_rate_gain * rates[0]])

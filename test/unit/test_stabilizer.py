@@ -531,6 +531,23 @@ def test_imu_ankle_gain_turns_trunk_with_the_lean(gain):
     assert yaw == pytest.approx(0.0, abs=1e-9)
 
 
+@pytest.mark.parametrize("damping", [0.0, 0.05, 0.1])
+def test_imu_ankle_holds_back_while_the_tilt_grows_fast(damping):
+    """The ankle turns back imu_ankle_gain of (the tilt less imu_ankle_damping times its rate): a tilt
+    growing fast is turned back less (servo delay and gear play would put the full turn late and rock
+    the robot harder); one that shrinks, more; at rest the plain turn."""
+    lean, rates = (0.1, -0.05), (0.4, 0.2)
+    p = StabilizerParams(imu_ankle_damping=damping)
+    _, growing = imu_run(rpy=lean, rates=rates, imu_ankle_damping=damping)
+    _, resting = imu_run(rpy=lean, imu_ankle_damping=damping)
+    roll, pitch, _ = roll_pitch_yaw(growing[:3, :3])
+    assert roll == pytest.approx(p.imu_ankle_gain * (lean[0] - damping * rates[0]), abs=1e-9)
+    assert pitch == pytest.approx(p.imu_ankle_gain * (lean[1] - damping * rates[1]), abs=1e-9)
+    roll, pitch, _ = roll_pitch_yaw(resting[:3, :3])
+    assert (roll, pitch) == (pytest.approx(p.imu_ankle_gain * lean[0], abs=1e-9),
+                             pytest.approx(p.imu_ankle_gain * lean[1], abs=1e-9))
+
+
 def test_imu_ankle_gain_zero_keeps_planned_orientation():
     _, out = imu_run(rpy=(0.1, 0.1), imu_ankle_gain=0.0)
     assert np.allclose(out[:3, :3], np.eye(3))

@@ -91,6 +91,7 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("imu_angle_gain", _num(0.13 * L), "m/rad: 0.13 x leg length")
     add("imu_rate_gain", _num(0.013 * L), "m s/rad: 0.013 x leg length")
     add("imu_ankle_gain", 0.6, "fraction of the measured lean the support ankle turns back")
+    add("imu_ankle_damping", _num(0.25 * T, 3), "s: 0.25 x the leg's pendulum time sqrt(L/g)")
     add("feedback_ramp", 0.05, "s")
     return e
 
