@@ -32,10 +32,31 @@ class Candidate:
     approach: float = 0.0        # rad the run-up (kick-ready point to the constant-speed stretch) is
                                  # turned from the kick direction: 0 is Eq. (2), else the foot comes in
                                  # on a curve and meets the ball moving along the kick direction
+    stretch: float = 0.0         # m the foot runs at constant speed either side of the contact (0:
+                                 # contact_margin); its plan and checks take it as their contact_margin
+                                 # (stretch_params), so Eq. (2)'s windup and the run-up count from it
 
     @property
     def support(self):
         return other_side(self.kicking)
+
+
+def stretch_params(params, candidate: Candidate):
+    """The kick's parameters with the candidate's constant-speed stretch (search.PASSES: a pass halves
+    it where the full stretch's poses fail) as contact_margin: keyframes, checks and plan agree on it."""
+    if candidate.stretch <= 0 or abs(candidate.stretch - params.contact_margin) < 1e-12:
+        return params
+    return replace(params, contact_margin=candidate.stretch)
+
+
+def shortest_stretch(params, kick_speed, fraction):
+    """The constant-speed stretch either side of the contact a kick at kick_speed may shorten to:
+    `fraction` of contact_margin, and in time no shorter than the whole stretch lasts at max_kick_speed
+    (the servos, lagging on the run-up, catch up to the planned speed on it: in the simulation the kid's
+    1.4 m/s kicks on half the stretch met the ball 20-26 % slow, its 0.6 and 1.0 m/s ones within 20 %)."""
+    p = params
+    timed = p.contact_margin * kick_speed / max(p.max_kick_speed, 1e-6)
+    return float(min(p.contact_margin, max(fraction * p.contact_margin, timed)))
 
 
 def windup_distances(params, min_run_up=MIN_RUN_UP, count=9, longest=3.0) -> List[float]:

@@ -11,7 +11,7 @@ from typing import Callable, Optional, Sequence, Tuple
 
 import numpy as np
 
-from .candidates import MIN_RUN_UP, windup_distances
+from .candidates import MIN_RUN_UP, stretch_params, windup_distances
 from .feasibility import Feasibility
 from .foot_selection import select_kicking_foot
 from .geometry import distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, pose_matrix, wrap_angle
@@ -61,9 +61,10 @@ class KickEngine:
         # the legs' span from the model's forward kinematics (the default search's reach bound)
         self.reach = LegReach.from_kinematics(servos, robot) if servos is not None else None
 
-    def feasibility(self) -> Feasibility:
-        """The checks with the current parameters (they may change between kicks)."""
-        return Feasibility(self.robot, self.params, self.servos, self.reachability)
+    def feasibility(self, params=None) -> Feasibility:
+        """The checks with the current parameters (they may change between kicks), or with `params`
+        (a search pass's: a shorter constant-speed stretch)."""
+        return Feasibility(self.robot, params or self.params, self.servos, self.reachability)
 
     def balanced_trunk(self, support, trunk, foot, fallback_bias):
         """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing
@@ -222,12 +223,13 @@ class KickEngine:
         """The plan of one candidate from a start state (keyframes.py). balance(foot) -> (trunk, bias):
         the balanced trunk (default: computed here)."""
         support = candidate.support
-        geometry = KickGeometry.of(goal, candidate, start.footprint, self.robot, self.params)
-        check = self.feasibility()
+        params = stretch_params(self.params, candidate)
+        geometry = KickGeometry.of(goal, candidate, start.footprint, self.robot, params)
+        check = self.feasibility(params)
         if balance is None:
             def balance(foot):
                 return self.balanced_trunk(support, _over_support(self.params), foot, start.com_bias)
-        keys = KickKeyframes(goal, candidate, geometry, start.footprint, self.robot, self.params,
+        keys = KickKeyframes(goal, candidate, geometry, start.footprint, self.robot, params,
                              balance=balance, servo_time=lambda a, b: check.servo_time(support, a, b), slow=slow)
         return keys.build(start.t0, start.trunk, start.foot, start.first_phase, start.com_bias, start.bias_now)
 

@@ -41,8 +41,10 @@ class KickOrder:
         neighbours, so the search spreads out instead of trying one neighbourhood through; after
         EXPLORE kicks it tries those nearest the closest miss so far."""
         p, reach = self.params, self.engine.reach
-        kicks = candidate_kicks(self.goal, self.kicking, self.robot, p, self.engine.windup_candidates(),
+        kicks = candidate_kicks(self.goal, self.kicking, self.robot, p, self.windup_candidates(),
                                 self.mode["offsets"], self.mode["tilts"], self.mode["approaches"])
+        if self.stretch:
+            kicks = [replace(c, stretch=self.stretch) for c in kicks]
         if not self.mode["reach_prune"] or reach is None:
             yield from kicks
             return

@@ -25,7 +25,8 @@ from typing import Optional
 
 import numpy as np
 
-from .candidates import Candidate, approaches, back_paths, paths, windup_waypoints
+from .candidates import (Candidate, approaches, back_paths, paths, shortest_stretch, windup_distances,
+                         windup_waypoints)
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
 from .ball import raised_pose
@@ -40,13 +41,21 @@ from .kick_plan import KickSample
 # they were.
 PASSES = ({}, {"run_up_turns": 5, "crouch": True, "pelvis_turn": 1, "kick_checks": 16, "full_checks": 3},
           {"run_up_turns": 5, "crouch": True, "pelvis_turn": -1, "kick_checks": 10, "full_checks": 2})
+# In every pass, a kick whose poses before the contact fail (the kick-ready pose, the constant-speed
+# stretch's start: inside the support leg, beyond the reach) is tried once more with the stretch down
+# to this fraction of contact_margin either side of the contact (for slower kicks: in time no shorter
+# than the whole stretch at max_kick_speed, candidates.shortest_stretch) and the same run-up, its
+# kick-ready point nearer the ball (FootSearch.stretched); the exhaustive search has it as a pass
+STRETCH_FRACTION = 0.5
+STRETCH_BUDGET = 0.5    # of the pass's kicks and whole plans, for those retried with the shorter stretch
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
     "default": dict(windups=dict(count=9, longest=3.0), offsets=3, tilts=3, heights=3, approaches=1,
                     run_up_turns=1, reach_prune=True, passes=PASSES,
                     kick_checks=48, full_checks=6, turn=12),
     "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, approaches=5,
-                       run_up_turns=1, reach_prune=False, passes=({}, {"crouch": True}),
+                       run_up_turns=1, reach_prune=False,
+                       passes=({}, {"crouch": True}, {"stretch": STRETCH_FRACTION}),
                        kick_checks=None, full_checks=None, turn=None),
 }
 TURNS_TRIED = 2                         # turned run-ups tried per kick whose kick-ready pose failed
@@ -75,7 +84,9 @@ def describe(c: Candidate):
             "forward_first": "forward/back first"}[c.via]
     tilt = ", tilted %.2f rad" % c.tilt if c.tilt else ""
     turn = ", run-up turned %.2f rad" % c.approach if c.approach else ""
-    return "windup %.2f m%s, contact %s%s, foot up to %.2f m, %s" % (c.windup, turn, where, tilt, c.rise, path)
+    stretch = ", constant speed %.3f m either side of the contact" % c.stretch if c.stretch else ""
+    return "windup %.2f m%s, contact %s%s, foot up to %.2f m, %s%s" % (c.windup, turn, where, tilt, c.rise, path,
+                                                                        stretch)
 
 
 def quintic_profile(u):
@@ -87,8 +98,9 @@ def quintic_profile(u):
 class FootSearch(KickOrder):
     def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None):
         """variant: one of a search's passes (PASSES): run_up_turns overrides the mode's, crouch plans
-        the kick with the trunk max_trunk_drop below trunk_height."""
-        self.engine, self.goal, self.kicking, self.start = engine, goal, kicking, start
+        the kick with the trunk max_trunk_drop below trunk_height, stretch runs the foot at constant
+        speed that fraction of contact_margin either side of the contact (its candidates carry it)."""
+        self.engine, self.goal, self.kicking, self.start, self.search = engine, goal, kicking, start, search
         self.robot, self.params = engine.robot, engine.params
         self.variant = dict(variant or {})
         self.mode = dict(SEARCHES[search], **{k: v for k, v in self.variant.items() if k in SEARCHES[search]})
@@ -101,9 +113,14 @@ class FootSearch(KickOrder):
         # flying leg twists less
         towards = np.sign(goal.kick_yaw) if abs(goal.kick_yaw) > 1e-3 else (-1.0 if kicking == "left" else 1.0)
         self.trunk_yaw = max(engine.params.max_trunk_turn, 0.0) * towards * float(self.variant.get("pelvis_turn", 0))
-        self.check = engine.feasibility()
+        self.stretch = 0.0
+        if self.variant.get("stretch"):
+            self.stretch = shortest_stretch(engine.params, goal.kick_speed, float(self.variant["stretch"]))
+            self.params = replace(self.params, contact_margin=self.stretch)
+        self.check = engine.feasibility(self.params)
         self.support = "right" if kicking == "left" else "left"
         self._balanced = {}
+        self._stretched = None
         self._trunk_model = None
         self.best = None            # (closeness, candidate, verdict) of the closest miss
         self.near = None            # (badness, kick) of the kick whose poses nearly passed
@@ -111,6 +128,11 @@ class FootSearch(KickOrder):
         self.kick_checks = 0
         side = 1.0 if kicking == "left" else -1.0
         self.home = np.array([0.0, side * self.params.foot_distance, 0.0, 0.0, 0.0, 0.0])
+
+    def windup_candidates(self):
+        """Windup distances to try, in order (candidates.windup_distances from this pass's stretch;
+        denser when exhaustive)."""
+        return windup_distances(self.params, self.engine.min_run_up, **SEARCHES[self.search]["windups"])
 
     def balance(self, foot):
         """The balanced trunk (pose, CoM bias) for a flying foot pose, computed once per pose; the
@@ -164,51 +186,118 @@ class FootSearch(KickOrder):
 
     def steps(self):
         """The search as a generator: yields after each kick tried (its poses, paths and whole plans),
-        returns the plan or None (then reason() says why)."""
-        p, s = self.params, self.start
+        returns the plan or None (then reason() says why). The kicks whose poses before the contact
+        failed are tried again with the shorter stretch after the others (before_contact), with a
+        budget of their own: a kick the full stretch finds stays as it was."""
+        deferred = []
         for base in self.ranked_kicks():
             if self.mode["kick_checks"] is not None and self.kick_checks >= self.mode["kick_checks"]:
-                return None
+                break
             self.kick_checks += 1
-            geometry = KickGeometry.of(self.goal, base, s.footprint, self.robot, p)
-            verdict = self.kick_poses(base, geometry)
-            if not verdict.ok and verdict.phase == "windup":
-                # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up
-                # turned, the turn that brings the kick-ready point nearest the hip first
-                for turned in self.turned_run_ups(base, geometry):
-                    again = self.kick_poses(turned, geometry)
-                    if again.ok:
-                        base, verdict = turned, again
-                        break
-                    self.miss(turned, again, 1)
-            if not verdict.ok and verdict.pace is not None and self.mode["reach_prune"]:
-                # the run-up too short for the legs' torque: at the same foot speed its acceleration
-                # falls as the run-up grows (v^2 / 2s), its pace as the square root of that
-                longer = self.longer_run_up(base, verdict.pace)
-                again = self.kick_poses(longer, geometry)
-                if again.ok:
-                    base, verdict = longer, again
-                else:
-                    self.miss(longer, again, 1)
+            search = self.searching(base)
+            base, geometry, verdict = search.screen(base)
+            if not verdict.ok:
+                self.miss(base, verdict, 1)
+                if self.before_contact(base, verdict):
+                    deferred.append(base)
+                yield
+                continue
+            result = yield from self.paths_of(search, base, geometry)
+            if result is not None:
+                return result or None
+        if self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]:
+            return None
+        # the poses before the contact failed (the kick-ready pose, or the stretch's start: inside the
+        # support leg, beyond the reach) where the contact's may not: the same run-up onto the shorter
+        # stretch, the kick-ready point nearer the ball
+        share = STRETCH_BUDGET
+        kicks = len(deferred) if self.mode["kick_checks"] is None else int(self.mode["kick_checks"] * share)
+        if self.mode["full_checks"] is not None:
+            self.full_checks = self.mode["full_checks"] - max(1, int(self.mode["full_checks"] * share))
+        search = self.stretched()
+        for base in deferred[:kicks]:
+            base, geometry, verdict = search.screen(search.shortened(base))
             if not verdict.ok:
                 self.miss(base, verdict, 1)
                 yield
                 continue
-            for c in paths(base, p, self.mode["heights"]):
-                verdict, c = self.path(c, geometry)
-                if not verdict.ok:
-                    self.miss(c, verdict, 2)
-                    continue
-                plan, verdict = self.whole(c)
-                if plan is not None:
-                    return plan
-                if self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]:
-                    return None
-                if verdict.phase in ("trunk_to_support", "kick"):
-                    break       # the same for every path of this windup and contact point
-            yield
+            result = yield from self.paths_of(search, base, geometry)
+            if result is not None:
+                return result or None
         return None
 
+    def paths_of(self, search, base, geometry):
+        """Stages 3 and 4 for a kick that passed stage 2 (with `search`'s parameters): the plan, False
+        when the whole plans' budget is spent, or None to go on with the next kick."""
+        for c in paths(base, search.params, self.mode["heights"]):
+            verdict, c = search.path(c, geometry)
+            if not verdict.ok:
+                self.miss(c, verdict, 2)
+                continue
+            search.full_checks = self.full_checks
+            plan, verdict = search.whole(c)
+            self.full_checks = search.full_checks
+            if plan is not None:
+                return plan
+            if self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]:
+                return False
+            if verdict.phase in ("trunk_to_support", "kick"):
+                break       # the same for every path of this windup and contact point
+        yield
+        return None
+
+    def screen(self, base: Candidate):
+        """Stage 2 for one kick, with its retries: (kick, geometry, verdict) — the run-up turned where
+        the kick-ready pose fails, lengthened where the legs' torque cannot drive it."""
+        geometry = KickGeometry.of(self.goal, base, self.start.footprint, self.robot, self.params)
+        verdict = self.kick_poses(base, geometry)
+        if not verdict.ok and verdict.phase == "windup":
+            # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up
+            # turned, the turn that brings the kick-ready point nearest the hip first
+            for turned in self.turned_run_ups(base, geometry):
+                again = self.kick_poses(turned, geometry)
+                if again.ok:
+                    return turned, geometry, again
+                self.miss(turned, again, 1)
+        if not verdict.ok and verdict.pace is not None and self.mode["reach_prune"]:
+            # the run-up too short for the legs' torque: at the same foot speed its acceleration
+            # falls as the run-up grows (v^2 / 2s), its pace as the square root of that
+            longer = self.longer_run_up(base, verdict.pace)
+            again = self.kick_poses(longer, geometry)
+            if again.ok:
+                return longer, geometry, again
+            self.miss(longer, again, 1)
+        return base, geometry, verdict
+
+    # ---------------------------------------------------------------- the shorter stretch
+    def before_contact(self, c: Candidate, verdict: Verdict):
+        """Whether the kick's poses failed before the contact (the kick-ready pose or the constant-speed
+        stretch's start: stage 2 checks ready, contact in, contact out, end) in the robot model, so
+        that a shorter stretch may pass (default search only: the exhaustive one has it as a pass)."""
+        p = self.engine.params
+        return (self.mode["reach_prune"] and not c.stretch and verdict.kind in ("ik", "collision", "limits")
+                and verdict.progress < 0.5
+                and shortest_stretch(p, self.goal.kick_speed, STRETCH_FRACTION) < p.contact_margin - 0.002)
+
+    def stretched(self):
+        """This pass with the constant-speed stretch at STRETCH_FRACTION of contact_margin: its own
+        parameters and checks, the balanced trunks, the budgets and the misses shared with this one."""
+        if self._stretched is None:
+            other = FootSearch(self.engine, self.goal, self.kicking, self.start, self.search,
+                               dict(self.variant, stretch=STRETCH_FRACTION))
+            other._balanced, other.miss = self._balanced, self.miss
+            self._stretched = other
+        return self._stretched
+
+    def searching(self, c: Candidate):
+        """The search whose parameters fit the kick's stretch (this one, or stretched())."""
+        return self.stretched() if c.stretch and not self.stretch else self
+
+    def shortened(self, c: Candidate):
+        """The kick on this search's stretch with the same run-up: its kick-ready point nearer the ball
+        by what the stretch lost."""
+        lost = self.engine.params.contact_margin - self.stretch
+        return replace(c, stretch=self.stretch, windup=c.windup - lost)
 
     def longer_run_up(self, c: Candidate, pace):
         """The kick with the run-up (kick-ready point to the constant-speed stretch) long enough for the
