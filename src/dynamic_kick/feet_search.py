@@ -1,7 +1,9 @@
 """Both feet and the search's passes (search.SEARCHES[...]["passes"]): each pass's FootSearches, one per
 foot, take turns (so that a foot that cannot kick does not spend the time the other needs); the first
-plan found is the kick; when no pass finds one, each foot's closest miss (the first pass's, and the later
-passes' where they came nearer) names what stopped it."""
+plan found is the kick; when no pass finds one, each pass's kicks whose poses before the contact failed
+are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); when that finds none
+either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
+what stopped it."""
 from .search import SEARCHES, FootSearch
 
 
@@ -9,12 +11,19 @@ def plan_feet(engine, goal, starts, search="default"):
     """(plan, None) of the first pass (SEARCHES[search]["passes"]) that finds a kick for either foot
     (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
     pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
-    first, later = {}, {}
+    first, later, tried = {}, {}, []
     for variant in SEARCHES[search]["passes"]:
         searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
         plan = search_feet(searches, SEARCHES[search]["turn"])
         if plan is not None:
             return plan, None
+        tried.append(searches)
+    # last, each pass's kicks whose poses before the contact failed, on the shorter stretch
+    for searches in tried:
+        plan = search_feet(searches, SEARCHES[search]["turn"], FootSearch.stretched_steps)
+        if plan is not None:
+            return plan, None
+    for searches in tried:
         for f in searches:
             if f.kicking not in first:
                 first[f.kicking] = f
@@ -40,11 +49,12 @@ class FootMiss:
         return r
 
 
-def search_feet(searches, turn=None):
+def search_feet(searches, turn=None, generator=FootSearch.steps):
     """The first plan of several FootSearches (the preferred foot's first), or None. turn: kicks each
     foot tries before the next one has its turn (so that a foot that cannot kick does not spend the
-    time the other needs); None: each foot to its end."""
-    running = [(f, f.steps()) for f in searches]
+    time the other needs); None: each foot to its end. generator: the FootSearch generator to run
+    (FootSearch.stretched_steps: the retries on the shorter stretch, after steps)."""
+    running = [(f, generator(f)) for f in searches]
     while running:
         for f, steps in list(running):
             for _ in range(turn or 10 ** 9):

@@ -121,6 +121,7 @@ class FootSearch(KickOrder):
         self.support = "right" if kicking == "left" else "left"
         self._balanced = {}
         self._stretched = None
+        self.deferred = []          # kicks whose poses before the contact failed (stretched_steps)
         self._trunk_model = None
         self.best = None            # (closeness, candidate, verdict) of the closest miss
         self.near = None            # (badness, kick) of the kick whose poses nearly passed
@@ -175,21 +176,23 @@ class FootSearch(KickOrder):
 
     # ---------------------------------------------------------------- the search
     def run(self):
-        """(plan, "") for the first candidate that passes, or (None, the closest miss's reason)."""
-        steps = self.steps()
-        while True:
-            try:
-                next(steps)
-            except StopIteration as done:
-                plan = done.value
-                return (plan, "") if plan is not None else (None, self.reason())
+        """(plan, "") for the first candidate that passes (the kicks on the configured stretch, then
+        those retried on the shorter one), or (None, the closest miss's reason)."""
+        for steps in (self.steps(), self.stretched_steps()):
+            while True:
+                try:
+                    next(steps)
+                except StopIteration as done:
+                    if done.value is not None:
+                        return done.value, ""
+                    break
+        return None, self.reason()
 
     def steps(self):
         """The search as a generator: yields after each kick tried (its poses, paths and whole plans),
         returns the plan or None (then reason() says why). The kicks whose poses before the contact
-        failed are tried again with the shorter stretch after the others (before_contact), with a
-        budget of their own: a kick the full stretch finds stays as it was."""
-        deferred = []
+        failed are kept for stretched_steps (before_contact)."""
+        self.deferred = []
         for base in self.ranked_kicks():
             if self.mode["kick_checks"] is not None and self.kick_checks >= self.mode["kick_checks"]:
                 break
@@ -199,23 +202,28 @@ class FootSearch(KickOrder):
             if not verdict.ok:
                 self.miss(base, verdict, 1)
                 if self.before_contact(base, verdict):
-                    deferred.append(base)
+                    self.deferred.append(base)
                 yield
                 continue
             result = yield from self.paths_of(search, base, geometry)
             if result is not None:
                 return result or None
-        if self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]:
-            return None
-        # the poses before the contact failed (the kick-ready pose, or the stretch's start: inside the
-        # support leg, beyond the reach) where the contact's may not: the same run-up onto the shorter
-        # stretch, the kick-ready point nearer the ball
+        return None
+
+    def stretched_steps(self):
+        """After steps() (for every pass: feet_search.plan_feet, so that a kick on the configured
+        stretch, at any pass, stays as it was): the kicks whose poses before the contact failed
+        (the kick-ready pose, or the stretch's start: inside the support leg, beyond the reach) where
+        the contact's may not, again on the shorter stretch with the same run-up, the kick-ready point
+        nearer the ball; STRETCH_BUDGET of the pass's kicks and whole plans. A generator as steps()."""
         share = STRETCH_BUDGET
-        kicks = len(deferred) if self.mode["kick_checks"] is None else int(self.mode["kick_checks"] * share)
+        kicks = self.deferred
+        if self.mode["kick_checks"] is not None:
+            kicks = kicks[:int(self.mode["kick_checks"] * share)]
         if self.mode["full_checks"] is not None:
             self.full_checks = self.mode["full_checks"] - max(1, int(self.mode["full_checks"] * share))
-        search = self.stretched()
-        for base in deferred[:kicks]:
+        search = self.stretched() if kicks else None
+        for base in kicks:
             base, geometry, verdict = search.screen(search.shortened(base))
             if not verdict.ok:
                 self.miss(base, verdict, 1)
