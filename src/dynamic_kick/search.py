@@ -18,20 +18,22 @@ The default search has budgets (kicks and whole plans per foot, the feet taking 
 search (`search="exhaustive"`) has none, no reach bound, and denser windups, contact points, tilts and
 heights: what it plans and the default does not is what the default misses (scripts/reach_benchmark).
 
-Both feet and the passes: feet_search.py. One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
+Stage 2's retries (the run-up turned, lengthened): kick_retries.py; stage 3: path_stage.py; a kick whose
+poses before the contact fail is kept and tried last on a shorter constant-speed stretch
+(stretched_steps). Both feet and the passes: feet_search.py. One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
 the engine holds only the robot model and the parameters."""
 from dataclasses import dataclass, replace
 from typing import Optional
 
 import numpy as np
 
-from .candidates import (Candidate, approaches, back_paths, paths, shortest_stretch, windup_distances,
-                         windup_waypoints)
+from .candidates import Candidate, back_paths, paths, shortest_stretch, windup_distances
 from .feasibility import Verdict
-from .geometry import pose_matrices, pose_matrix
-from .ball import raised_pose
-from .keyframes import KickGeometry, foot_distance, kick_times, rest_time
+from .geometry import pose_matrix
+from .keyframes import KickGeometry, kick_times
 from .kick_order import KickOrder
+from .kick_retries import RunUpRetries
+from .path_stage import PathStage
 from .kick_plan import KickSample
 
 # The default search's passes, each run for both feet only when the ones before found no kick:
@@ -58,9 +60,6 @@ SEARCHES = {
                        passes=({}, {"crouch": True}, {"stretch": STRETCH_FRACTION}),
                        kick_checks=None, full_checks=None, turn=None),
 }
-TURNS_TRIED = 2                         # turned run-ups tried per kick whose kick-ready pose failed
-PATH_STEPS = np.linspace(0.0, 1.0, 9)   # where along a straight segment the path stage looks for the ball
-PATH_SAMPLES = 8                        # poses per segment the path stage checks with the robot model
 
 
 @dataclass
@@ -89,13 +88,7 @@ def describe(c: Candidate):
                                                                         stretch)
 
 
-def quintic_profile(u):
-    """Where a rest-to-rest quintic is at the fraction u of its time (0..1 of the way)."""
-    u = min(max(float(u), 0.0), 1.0)
-    return u * u * u * (10.0 - 15.0 * u + 6.0 * u * u)
-
-
-class FootSearch(KickOrder):
+class FootSearch(KickOrder, RunUpRetries, PathStage):
     def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None):
         """variant: one of a search's passes (PASSES): run_up_turns overrides the mode's, crouch plans
         the kick with the trunk max_trunk_drop below trunk_height, stretch runs the foot at constant
@@ -254,29 +247,6 @@ class FootSearch(KickOrder):
         yield
         return None
 
-    def screen(self, base: Candidate):
-        """Stage 2 for one kick, with its retries: (kick, geometry, verdict) — the run-up turned where
-        the kick-ready pose fails, lengthened where the legs' torque cannot drive it."""
-        geometry = KickGeometry.of(self.goal, base, self.start.footprint, self.robot, self.params)
-        verdict = self.kick_poses(base, geometry)
-        if not verdict.ok and verdict.phase == "windup":
-            # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up
-            # turned, the turn that brings the kick-ready point nearest the hip first
-            for turned in self.turned_run_ups(base, geometry):
-                again = self.kick_poses(turned, geometry)
-                if again.ok:
-                    return turned, geometry, again
-                self.miss(turned, again, 1)
-        if not verdict.ok and verdict.pace is not None and self.mode["reach_prune"]:
-            # the run-up too short for the legs' torque: at the same foot speed its acceleration
-            # falls as the run-up grows (v^2 / 2s), its pace as the square root of that
-            longer = self.longer_run_up(base, verdict.pace)
-            again = self.kick_poses(longer, geometry)
-            if again.ok:
-                return longer, geometry, again
-            self.miss(longer, again, 1)
-        return base, geometry, verdict
-
     # ---------------------------------------------------------------- the shorter stretch
     def before_contact(self, c: Candidate, verdict: Verdict):
         """Whether the kick's poses failed before the contact (the kick-ready pose or the constant-speed
@@ -306,28 +276,6 @@ class FootSearch(KickOrder):
         by what the stretch lost."""
         lost = self.engine.params.contact_margin - self.stretch
         return replace(c, stretch=self.stretch, windup=c.windup - lost)
-
-    def longer_run_up(self, c: Candidate, pace):
-        """The kick with the run-up (kick-ready point to the constant-speed stretch) long enough for the
-        pace the legs' torque allows (default search only: the exhaustive one has the windups in its
-        grid)."""
-        p = self.params
-        stretch = p.contact_radius + p.contact_margin
-        run_up = max(c.windup - stretch, 0.005) * (p.min_torque_pace / max(pace, 1e-3)) ** 2 * 1.1
-        return replace(c, windup=stretch + run_up)
-
-    def turned_run_ups(self, c: Candidate, g: KickGeometry):
-        """The kick with its run-up turned by the default search's turns (candidates.approaches): the
-        TURNS_TRIED whose kick-ready points lie nearest the flying leg's hip, nearest first (default
-        search only: the exhaustive one has the turns in its grid)."""
-        turns = [u for u in approaches(self.params, self.mode["run_up_turns"]) if abs(u - c.approach) > 1e-9]
-        if not turns or self.engine.reach is None:
-            return []
-        base, _gain, _raised = self.trunk_model()
-        hip = pose_matrix(base)[:3, :3] @ self.engine.reach.hip[self.kicking] + np.asarray(base[:3])
-        ready = [g.ready_surface_point(c.windup, self.params, u) for u in turns]
-        order = np.argsort([np.linalg.norm(r - hip[:2]) for r in ready])[:TURNS_TRIED]
-        return [replace(c, approach=turns[i]) for i in order]
 
     def trunk_model(self):
         """(trunk pose at the raised foot, gain, raised foot pose): balancing puts the trunk at
@@ -363,73 +311,6 @@ class FootSearch(KickOrder):
         velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
         return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
                                        kick_times(c.windup, g.foot_velocity, self.params))
-
-    def path(self, c: Candidate, g: KickGeometry):
-        """Stage 3: (verdict, candidate with its move_back path) for the lifted foot's way to the
-        kick-ready point and back. Between rest keyframes the foot moves straight; over a phase the
-        trunk runs one rest-to-rest profile from its pose at the phase's start to its pose at the end,
-        so the poses in between follow from the waypoints and the legs' durations (exactly for one
-        segment; for more, the durations the distances give, which the servos rarely stretch): the way
-        there against the ball, the raise, the windup and the way back through the robot model (IK,
-        limits, the legs' collision). A foot already moving when replanned is left to the whole check."""
-        s, p = self.start, self.params
-        here = np.asarray(s.foot[-1][1], float)
-        moving = len(s.foot[-1]) > 2 and np.any(np.abs(np.asarray(s.foot[-1][2], float)) > 1e-9)
-        poses = g.kick_poses(c.windup, p, c.approach)
-        points = [here]
-        if s.first_phase <= 1:
-            points.append(raised_pose(here, c.rise, g.ball, self.robot, p))
-        windup = windup_waypoints(c.via, points[-1], poses["ready"], c.rise)
-        points += windup
-        first = 1 if moving else 0
-        if c.approach:
-            points.append(poses["contact_in"])    # a turned run-up comes in from the side: on its way too
-        feet = [a + (b - a) * x for a, b in zip(points[first:], points[first + 1:]) for x in PATH_STEPS]
-        if feet:
-            v = self.check.ball_clearance(g.ball, feet, pose_matrices(feet))
-            if not v.ok:
-                return v, c
-        if self.check.servos is None or moving:
-            return Verdict(True), c
-        ready_trunk = self.balance(poses["ready"])[0]
-        phases = []                                   # (phase, foot waypoints from the start, trunk from, to)
-        if s.first_phase <= 1:
-            raised = points[1]
-            phases.append(("raise_foot", [points[0], raised], self.balance(points[0])[0], self.balance(raised)[0]))
-        start = points[-len(windup) - 1]
-        phases.append(("windup", [start] + windup, self.balance(start)[0], ready_trunk))
-        v = self.phases(phases)
-        if not v.ok:
-            return v, c
-        raised_home = self.home + [0, 0, p.foot_rise, 0, 0, 0]
-        back_trunk = self.balance(raised_home)[0]
-        for back in back_paths(c):
-            way = [poses["end"]] + windup_waypoints(back, poses["end"], raised_home, c.rise)
-            v = self.phases([("move_back", way, ready_trunk, back_trunk)])
-            if v.ok:
-                return v, replace(c, back=back)
-        return v, c
-
-    def phases(self, phases) -> Verdict:
-        """The robot model (one call) on poses through phases given as (name, the foot's rest waypoints,
-        trunk at the start, trunk at the end): the foot's legs timed by their distances at foot_speed."""
-        p = self.params
-        samples = []
-        for name, way, ta, tb in phases:
-            legs = [rest_time(foot_distance(a, b), p.foot_speed, p.min_phase_time) for a, b in zip(way, way[1:])]
-            ends = np.cumsum(legs) / sum(legs)
-            for u in np.linspace(0.0, 1.0, PATH_SAMPLES * len(legs) + 1)[1:]:
-                k = min(int(np.searchsorted(ends, u - 1e-12)), len(legs) - 1)
-                u0 = ends[k - 1] if k else 0.0
-                x = quintic_profile((u - u0) / (ends[k] - u0))
-                samples.append(KickSample(t=0.0, phase=name, support=self.support,
-                                          trunk=pose_matrix(ta + (tb - ta) * quintic_profile(u)),
-                                          flying_foot=pose_matrix(way[k] + (way[k + 1] - way[k]) * x), done=False))
-        if not samples:
-            return Verdict(True)
-        v = self.check.poses(samples)
-        v.reason = v.reason.replace(" (t=0.00 s)", "")
-        return v
 
     def whole(self, c: Candidate):
         """Stage 4: (plan, verdict), the plan slowed where the servos lag, another way back when the

@@ -1,0 +1,60 @@
+"""The retries of one kick's stage 2 (the kick's poses, the servos on the kick phase; search.py): the
+run-up turned where the kick-ready pose fails, lengthened where the legs' torque cannot drive it. A mixin
+of search.FootSearch, which provides the goal, the robot, the parameters, the checks (kick_poses), the
+trunk model and the misses."""
+from dataclasses import replace
+
+import numpy as np
+
+from .candidates import Candidate, approaches
+from .geometry import pose_matrix
+from .keyframes import KickGeometry
+
+TURNS_TRIED = 2                         # turned run-ups tried per kick whose kick-ready pose failed
+
+
+class RunUpRetries:
+    def screen(self, base: Candidate):
+        """Stage 2 for one kick, with its retries: (kick, geometry, verdict) — the run-up turned where
+        the kick-ready pose fails, lengthened where the legs' torque cannot drive it."""
+        geometry = KickGeometry.of(self.goal, base, self.start.footprint, self.robot, self.params)
+        verdict = self.kick_poses(base, geometry)
+        if not verdict.ok and verdict.phase == "windup":
+            # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up
+            # turned, the turn that brings the kick-ready point nearest the hip first
+            for turned in self.turned_run_ups(base, geometry):
+                again = self.kick_poses(turned, geometry)
+                if again.ok:
+                    return turned, geometry, again
+                self.miss(turned, again, 1)
+        if not verdict.ok and verdict.pace is not None and self.mode["reach_prune"]:
+            # the run-up too short for the legs' torque: at the same foot speed its acceleration
+            # falls as the run-up grows (v^2 / 2s), its pace as the square root of that
+            longer = self.longer_run_up(base, verdict.pace)
+            again = self.kick_poses(longer, geometry)
+            if again.ok:
+                return longer, geometry, again
+            self.miss(longer, again, 1)
+        return base, geometry, verdict
+
+    def longer_run_up(self, c: Candidate, pace):
+        """The kick with the run-up (kick-ready point to the constant-speed stretch) long enough for the
+        pace the legs' torque allows (default search only: the exhaustive one has the windups in its
+        grid)."""
+        p = self.params
+        stretch = p.contact_radius + p.contact_margin
+        run_up = max(c.windup - stretch, 0.005) * (p.min_torque_pace / max(pace, 1e-3)) ** 2 * 1.1
+        return replace(c, windup=stretch + run_up)
+
+    def turned_run_ups(self, c: Candidate, g: KickGeometry):
+        """The kick with its run-up turned by the default search's turns (candidates.approaches): the
+        TURNS_TRIED whose kick-ready points lie nearest the flying leg's hip, nearest first (default
+        search only: the exhaustive one has the turns in its grid)."""
+        turns = [u for u in approaches(self.params, self.mode["run_up_turns"]) if abs(u - c.approach) > 1e-9]
+        if not turns or self.engine.reach is None:
+            return []
+        base, _gain, _raised = self.trunk_model()
+        hip = pose_matrix(base)[:3, :3] @ self.engine.reach.hip[self.kicking] + np.asarray(base[:3])
+        ready = [g.ready_surface_point(c.windup, self.params, u) for u in turns]
+        order = np.argsort([np.linalg.norm(r - hip[:2]) for r in ready])[:TURNS_TRIED]
+        return [replace(c, approach=turns[i]) for i in order]
