@@ -44,10 +44,11 @@ from .kick_plan import KickSample
 PASSES = ({}, {"run_up_turns": 5, "crouch": True, "pelvis_turn": 1, "kick_checks": 16, "full_checks": 3},
           {"run_up_turns": 5, "crouch": True, "pelvis_turn": -1, "kick_checks": 10, "full_checks": 2})
 # In every pass, a kick whose poses before the contact fail (the kick-ready pose, the constant-speed
-# stretch's start: inside the support leg, beyond the reach) is tried once more with the stretch down
-# to this fraction of contact_margin either side of the contact (for slower kicks: in time no shorter
-# than the whole stretch at max_kick_speed, candidates.shortest_stretch) and the same run-up, its
-# kick-ready point nearer the ball (FootSearch.stretched); the exhaustive search has it as a pass
+# stretch's start: inside the support leg, beyond the reach) is kept; when no pass finds a kick, the
+# kept ones are tried once more (FootSearch.stretched_steps, pass by pass) with the stretch down to
+# this fraction of contact_margin either side of the contact (for faster kicks: in time no shorter than
+# the whole stretch at max_kick_speed, candidates.shortest_stretch) and the same run-up, the kick-ready
+# point nearer the ball; the exhaustive search has it as a pass
 STRETCH_FRACTION = 0.5
 STRETCH_BUDGET = 0.5    # of the pass's kicks and whole plans, for those retried with the shorter stretch
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
