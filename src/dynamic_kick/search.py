@@ -31,7 +31,7 @@ from .candidates import Candidate, back_paths, paths, shortest_stretch, windup_d
 from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry, kick_times
-from .kick_order import KickOrder
+from .kick_order import REACH_TOLERANCE, KickOrder
 from .kick_retries import RunUpRetries
 from .path_stage import PathStage
 from .kick_plan import KickSample
@@ -217,6 +217,12 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         if self.mode["full_checks"] is not None:
             self.full_checks = self.mode["full_checks"] - max(1, int(self.mode["full_checks"] * share))
         search = self.stretched() if kicks else None
+        if kicks and self.engine.reach is not None:
+            # the reach bound on the shortened kicks' own poses, as on every kick: a contact beyond the
+            # leg's span is not brought nearer by a shorter stretch
+            spans = search.kick_spans([search.shortened(b) for b in kicks])
+            kicks = [b for b, span in zip(kicks, spans)
+                     if span.max() <= self.engine.reach.span_max + REACH_TOLERANCE]
         for base in kicks:
             base, geometry, verdict = search.screen(search.shortened(base))
             if not verdict.ok:
