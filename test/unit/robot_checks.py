@@ -43,3 +43,15 @@ def in_process(robot, kin):
     left, right = kin.soles_in_base(joints)
     bias = kin.com_in_support("left", joints)[:2] - np.linalg.inv(left)[:2, 3]
     return e, left, right, bias
+
+
+def assert_kicked_as_asked(result, goal):
+    """A simulated kick (evaluation.Worker.run's result) did what was asked: kicked, the ball hit, the
+    robot up (torso within 20 deg), the ball within 15 deg and 20 % of the goal's direction and speed,
+    the legs never touching."""
+    r = result
+    assert r["status"] == "kicked", r["reason"]
+    assert r["ball_hit"] and not r["fell"] and r["max_tilt"] < 20.0
+    assert r["direction_error"] <= 15.0, r["direction_error"]
+    assert abs(r["ball_speed"] / goal[3] - 1.0) <= 0.2, r["ball_speed"]
+    assert r["leg_contacts"] == 0, r["leg_contact_links"]

@@ -15,6 +15,7 @@ from dynamic_kick.evaluation import Worker, task
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.kick_params import KickParams
 from dynamic_kick.robot_config import load_robot_yaml
+import robot_checks
 
 ROBOT = load_robot_yaml()
 PARAMS = KickParams.from_dict(ROBOT.kick_defaults)
@@ -59,9 +60,4 @@ def worker():
 @pytest.mark.parametrize("ahead,aside,deg", [OUTSIDE[0], OUTSIDE[3]])
 def test_a_ball_outside_a_foot_kicked_inward_is_kicked_in_the_simulation(worker, ahead, aside, deg):
     goal = PLACES.goal(ahead, aside, deg, 2 / 3)
-    r = worker.run(task("dynamic", goal, seed=3))
-    assert r["status"] == "kicked", r["reason"]
-    assert r["ball_hit"] and not r["fell"] and r["max_tilt"] < 20.0
-    assert r["direction_error"] <= 15.0, r["direction_error"]
-    assert abs(r["ball_speed"] / goal[3] - 1.0) <= 0.2, r["ball_speed"]
-    assert r["leg_contacts"] == 0, r["leg_contact_links"]
+    robot_checks.assert_kicked_as_asked(worker.run(task("dynamic", goal, seed=3)), goal)
