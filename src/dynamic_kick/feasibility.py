@@ -1,8 +1,9 @@
 """Can a planned kick be kicked? The checks of one candidate trajectory, in one call: the legs' reach
 (IK, joint limits) and self-collision (the URDF's collision geometry, min_leg_distance apart), room at
 the joint limits for the stabilizer, the lifted foot keeping off the ball (a sphere) until the kick,
-and the servos' speed limits and the leg's torque (servo_checks.py: in the phases around the kick,
-on the run-up and at the contact).
+and the servos' speed limits in the phases around the kick (servo_checks.py; the kick phase's own
+servo checks — through the contact, on the run-up, the leg's torque — are the search's stage 2,
+ServoChecks.kick_verdict).
 
 `servos` is the in-process robot model (dynamic_kick.kinematics.Kinematics, or a stand-in with the same
 members): joint_names, speed_limits, lower_limits, upper_limits (arrays in joint_names order),
@@ -26,10 +27,10 @@ class Feasibility(ServoChecks):
         self.robot, self.params, self.servos, self.reachability = robot, params, servos, reachability
 
     # ---------------------------------------------------------------- one call per candidate
-    def check(self, plan: KickPlan, samples, kick_checked=False) -> Verdict:
-        """Every check but the final word of `reachability` when there is an in-process model;
-        kick_checked: the servos on the kick phase are known to suffice (ServoChecks.kick_verdict on
-        the same kick phase), so the contact and run-up checks are left out."""
+    def check(self, plan: KickPlan, samples) -> Verdict:
+        """Every check but the final word of `reachability` when there is an in-process model. The
+        servos on the kick phase (through the contact, on the run-up, the leg's torque) are the
+        search's stage 2 (ServoChecks.kick_verdict on the same kick phase), so they are not here."""
         v = self.ball_clearance(plan.ball, samples, until=plan.t_contact - self.params.contact_margin
                                 / max(plan.foot_velocity, 1e-6))
         if not v.ok:
@@ -43,18 +44,10 @@ class Feasibility(ServoChecks):
         v = self.poses(samples)
         if not v.ok:
             return v
-        if not kick_checked:
-            contact = self.contact_verdict(*self.contact_speed_fraction(plan), plan.foot_velocity)
-            if not contact.ok:
-                return contact
         over = self.servo_overload(samples, v.angles)
         if over:
             return Verdict(False, "the servos cannot follow the plan even slowed down", "servo_speed",
                            angles=v.angles, overload=over)
-        if not kick_checked:
-            run_up = self.run_up_verdict(plan)
-            if not run_up.ok:
-                return run_up
         return Verdict(True, angles=v.angles)
 
     def poses(self, samples) -> Verdict:

@@ -191,15 +191,7 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             if self.mode["kick_checks"] is not None and self.kick_checks >= self.mode["kick_checks"]:
                 break
             self.kick_checks += 1
-            search = self.searching(base)
-            base, geometry, verdict = search.screen(base)
-            if not verdict.ok:
-                self.miss(base, verdict, 1)
-                if self.before_contact(base, verdict):
-                    self.deferred.append(base)
-                yield
-                continue
-            result = yield from self.paths_of(search, base, geometry)
+            result = yield from self.try_kick(self.searching(base), base, keep=True)
             if result is not None:
                 return result or None
         return None
@@ -224,15 +216,23 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             kicks = [b for b, span in zip(kicks, spans)
                      if span.max() <= self.engine.reach.span_max + REACH_TOLERANCE]
         for base in kicks:
-            base, geometry, verdict = search.screen(search.shortened(base))
-            if not verdict.ok:
-                self.miss(base, verdict, 1)
-                yield
-                continue
-            result = yield from self.paths_of(search, base, geometry)
+            result = yield from self.try_kick(search, search.shortened(base))
             if result is not None:
                 return result or None
         return None
+
+    def try_kick(self, search, base, keep=False):
+        """One kick through stage 2 (with `search`'s parameters), then stages 3 and 4: as paths_of
+        (the plan, False, or None); keep: a kick whose poses before the contact fail is kept for
+        stretched_steps."""
+        base, geometry, verdict = search.screen(base)
+        if not verdict.ok:
+            self.miss(base, verdict, 1)
+            if keep and self.before_contact(base, verdict):
+                self.deferred.append(base)
+            yield
+            return None
+        return (yield from self.paths_of(search, base, geometry))
 
     def paths_of(self, search, base, geometry):
         """Stages 3 and 4 for a kick that passed stage 2 (with `search`'s parameters): the plan, False
@@ -340,7 +340,7 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         for _ in range(4):
             plan = self.engine.build(self.goal, c, self.start, slow, balance=self.balance)
             samples = plan.samples()
-            verdict = self.check.check(plan, samples, kick_checked=self.check.servos is not None)
+            verdict = self.check.check(plan, samples)
             if verdict.overload:
                 for name, (ratio, _joint) in verdict.overload.items():
                     slow[name] = slow.get(name, 1.0) * ratio * 1.05

@@ -81,8 +81,9 @@ class ServoChecks:
         return over
 
     def contact_speed(self, support, trunk, contact_in, contact_out, speed, step=0.004):
-        """contact_speed_fraction for the stretch through the contact given by its two ends (6-vector
-        poses): the foot runs straight between them at constant speed while the trunk (4x4) holds, as
+        """The smallest fraction of the planned foot speed the servos (each joint clamped to its speed
+        limit) give the foot through the contact, and the joint that limits it, for the stretch given
+        by its two ends (6-vector poses): the foot runs straight between them at constant speed while the trunk (4x4) holds, as
         the plan has it, so no plan is needed to know it."""
         if self.servos is None:
             return 1.0, ""
@@ -112,7 +113,7 @@ class ServoChecks:
         at the end pose in times[2] s (poses: KickGeometry.kick_poses), the trunk (4x4) held. One call
         of the robot model for the window from the kick-ready pose to the contact stretch's end: the
         servos' speed through the contact (each joint clamped to its limit), then window_verdict. The
-        whole plan's check then leaves these out (Feasibility.check, kick_checked)."""
+        whole plan's check then leaves these out (Feasibility.check)."""
         if self.servos is None:
             return Verdict(True)
         ts, samples = kick_window(support, trunk, poses, velocity, times, step)
@@ -204,16 +205,6 @@ class ServoChecks:
         lag = np.abs(angles[i:] - tracked[i:]).max(axis=0)
         joint = self.servos.joint_names[int(np.argmax(lag))] if lag.max() > 1e-9 else ""
         return float(np.dot(got, planned) / max(np.dot(planned, planned), 1e-12)), joint
-
-    def contact_speed_fraction(self, plan: KickPlan, step=0.004):
-        """The smallest fraction of the planned foot speed that the servos can give the flying foot
-        while it runs through the contact (each joint clamped to its speed limit), and the joint
-        that limits it: (1.0, "") when they keep up."""
-        if self.servos is None:
-            return 1.0, ""
-        half = self.params.contact_margin / max(plan.foot_velocity, 1e-6)
-        return self._clamped_fraction(
-            plan.samples(ts=np.arange(plan.t_contact - half, plan.t_contact + half + step / 2, step)), step)
 
     def _clamped_fraction(self, samples, step, angles=None, worst_steps=2):
         """The fraction of the planned step of the foot that it makes with every joint clamped to its
