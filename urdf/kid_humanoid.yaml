@@ -78,6 +78,7 @@ kick:
   contact_radius: 0.07
   contact_margin: 0.04
   min_leg_distance: 0.01  # the legs (URDF collision geometry) keep this far apart in every planned pose
+  ground_clearance: 0.0132  # 0.035 x leg length: the swinging foot's plate keeps this far above the ground
   joint_limit_margin: 0.05
   fall_tilt: 0.6
   stabilizer: closed_loop

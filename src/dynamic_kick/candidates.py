@@ -3,6 +3,7 @@ side meets the ball, how high the lifted foot rises and which path it takes to t
 
 Pure geometry and ordering; whether a candidate can be kicked is feasibility.py's question, and the
 keyframes of a candidate are keyframes.py's."""
+import math
 from dataclasses import dataclass, replace
 from typing import List
 
@@ -92,10 +93,11 @@ def rises(params, count=3) -> List[float]:
     return [float(x) for x in np.linspace(lo, hi, count)] if hi > lo + 1e-6 else [float(lo)]
 
 
-def tilts(params, count=3) -> List[float]:
+def tilts(params, count=3, limit=math.inf) -> List[float]:
     """Tilts of the kicking foot about its contact face's normal, flat first: 0, then +-max_foot_tilt
-    (and steps between when count > 3). A tilted foot lets the leg reach further out or back."""
-    t = abs(params.max_foot_tilt)
+    or `limit` if less (and steps between when count > 3). A tilted foot lets the leg reach further out
+    or back."""
+    t = min(abs(params.max_foot_tilt), limit)
     if t < 1e-6 or count < 2:
         return [0.0]
     steps = np.linspace(0.0, t, (count + 1) // 2)[1:]
@@ -123,10 +125,20 @@ def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approa
     out = []
     for face in faces(goal.kick_yaw, params.max_foot_turn):
         along = contact_offsets(face, kicking, robot.sole_length, robot.sole_width, offsets)
+        limit = ground_tilt(face, robot, params)
         out += [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face, approach=u)
                 for u in approaches(params, approach_count) for w in windups
-                for a in along for t in tilts(params, tilt_count)]
+                for a in along for t in tilts(params, tilt_count, limit)]
     return out
+
+
+def ground_tilt(face, robot, params) -> float:
+    """The largest tilt about the face's normal that keeps the plate's lower edge ground_clearance above
+    the ground at kick_height (a toe kick tilts about the foot's length, lowering a side by half the
+    sole's width; a side kick about its width, lowering the toe or the heel by half its length)."""
+    half = robot.sole_width / 2 if face == "front" else robot.sole_length / 2
+    room = (params.kick_height - params.ground_clearance) / max(half, 1e-9)
+    return math.asin(min(max(room, 0.0), 1.0))
 
 
 def paths(kick: Candidate, params, heights=3) -> List[Candidate]:

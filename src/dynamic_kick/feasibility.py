@@ -1,6 +1,7 @@
 """Can a planned kick be kicked? The checks of one candidate trajectory, in one call: the legs' reach
 (IK, joint limits) and self-collision (the URDF's collision geometry, min_leg_distance apart), room at
-the joint limits for the stabilizer, the lifted foot keeping off the ball (a sphere) until the kick,
+the joint limits for the stabilizer, the lifted foot keeping off the ball (a sphere) until the kick
+and its plate off the ground while it swings,
 and the servos' speed limits in the phases around the kick (servo_checks.py; the kick phase's own
 servo checks — through the contact, on the run-up, the leg's torque — are the search's stage 2,
 ServoChecks.kick_verdict).
@@ -18,8 +19,17 @@ from .ball import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
 from .servo_checks import STAGES, ServoChecks, Verdict   # noqa: F401 (STAGES, Verdict: this module's API too)
 
-# the phases in which the legs come closest to each other, to the ends of their reach and to the ball
+# the phases in which the legs come closest to each other, to the ends of their reach and to the ball,
+# and in which the lifted foot swings (and tilts) near the ground
 RISKY_PHASES = ("windup", "kick", "move_back")
+
+
+def plate_bottom(feet, robot):
+    """The lowest point (m above the support sole's plane) of the foot plate (sole_length x sole_width
+    at the sole) at each flying sole pose (N, 4, 4): its lowest corner."""
+    feet = np.asarray(feet)
+    return (feet[:, 2, 3] - np.abs(feet[:, 2, 0]) * robot.sole_length / 2
+            - np.abs(feet[:, 2, 1]) * robot.sole_width / 2)
 
 
 class Feasibility(ServoChecks):
@@ -58,6 +68,9 @@ class Feasibility(ServoChecks):
         risky = [i for i, s in enumerate(samples) if s.phase in RISKY_PHASES]
         order = risky + [i for i, s in enumerate(samples) if s.phase not in RISKY_PHASES]
         parts = (order[:len(risky)], order[len(risky):]) if 0 < len(risky) < len(samples) else (order,)
+        v = self.ground_clearance(samples)
+        if not v.ok:
+            return v
         angles = np.zeros((len(samples), len(self.servos.joint_names)))
         for part in parts:
             c = self.servos.validate([samples[i] for i in part], self.params.min_leg_distance)
@@ -116,6 +129,29 @@ class Feasibility(ServoChecks):
         return Verdict(False, "the lifted foot would touch the ball before the kick %s (%.3f m from it, %.3f "
                        "m kept)" % (when, max(gap[i], 0.0), self.params.ball_clearance), "ball", i / len(feet),
                        phase=s.phase if isinstance(s, KickSample) else "")
+
+    # ---------------------------------------------------------------- the ground
+    def ground_clearance(self, samples) -> Verdict:
+        """The swinging flying foot's plate keeps ground_clearance above the ground (the support sole's
+        plane) in the phases it swings (RISKY_PHASES): a foot tilted about its face's normal lowers its
+        toe or heel by half its length times the tilt, and a leg a little behind its plan in a fast kick
+        would stub it on the ground (seen: the teen's 0.27 m foot tilted 0.2 rad, 14 mm planned)."""
+        swinging = [i for i, s in enumerate(samples) if s.phase in RISKY_PHASES]
+        if not swinging:
+            return Verdict(True)
+        feet = np.array([samples[i].flying_foot for i in swinging])
+        lowest = plate_bottom(feet, self.robot)
+        low = lowest < self.params.ground_clearance
+        if not low.any():
+            return Verdict(True)
+        k = int(np.argmax(low))
+        i = swinging[k]
+        return Verdict(False, "the flying foot's plate would come within %.3f m of the ground in phase %s (t=%.2f "
+                       "s; %.3f m kept: a tilted foot's toe or heel)" % (max(lowest[k], 0.0), samples[i].phase,
+                                                                       samples[i].t - samples[0].t,
+                                                                       self.params.ground_clearance),
+                       "ground", i / len(samples), phase=samples[i].phase,
+                       badness=float(self.params.ground_clearance - lowest[k]))
 
     # ---------------------------------------------------------------- joints and servos
     def limit_room(self, samples, angles):

@@ -39,6 +39,7 @@ class KickParams:
     contact_margin: float = 0.04         # the foot runs at constant speed this far either side of contact
     min_leg_distance: float = 0.01       # the legs keep this far apart (m; the URDF's collision geometry)
     ball_clearance: float = 0.01         # the lifted foot keeps this far from the ball until the kick
+    ground_clearance: float = 0.0132     # the swinging foot's plate keeps this far above the ground
     servo_speed_fraction: float = 0.9    # joints may move at most this fraction of their speed limit
     min_contact_speed_fraction: float = 0.8  # reject kicks whose foot the servos slow more at contact
     min_torque_pace: float = 0.6         # reject kicks whose run-up needs more than 1/this^2 the acceleration

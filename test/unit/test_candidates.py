@@ -2,6 +2,7 @@
 import math
 
 import numpy as np
+import pytest
 
 from dynamic_kick.candidates import (WINDUP_PATHS, Candidate, approaches, contact_offsets, kicks, paths, rises,
                                      tilts, windup_distances, windup_waypoints)
@@ -64,3 +65,24 @@ def test_waypoints_go_sideways_or_forward_first_at_the_rise():
     fwd = windup_waypoints("forward_first", here, ready, 0.08)[0]
     assert side[0] == here[0] and side[1] == ready[1] and side[2] == 0.08
     assert fwd[0] == ready[0] and fwd[1] == here[1] and fwd[2] == 0.08
+
+
+def test_a_long_foot_tilts_no_further_than_the_ground_allows():
+    """A side kick tilts the foot about its width: the toe or heel goes down by half the sole's length
+    times the tilt. A long foot at the kick's height may tilt only as far as keeps its
+    plate ground_clearance above the ground; a toe kick (half the width) keeps max_foot_tilt. (The foot:
+    long enough that half max_foot_tilt lowers its toe to ground_clearance.)"""
+    from dataclasses import replace as with_
+    from dynamic_kick.candidates import ground_tilt
+    from dynamic_kick.geometry import pose_matrix
+    from dynamic_kick.feasibility import plate_bottom
+    room = PARAMS.kick_height - PARAMS.ground_clearance
+    long_foot = with_(ROBOT, sole_length=2.0 * room / math.sin(PARAMS.max_foot_tilt / 2))
+    side = ground_tilt("side", long_foot, PARAMS)
+    assert side == pytest.approx(PARAMS.max_foot_tilt / 2)
+    tilted = pose_matrix([0.1, 0.1, PARAMS.kick_height, 0.0, side, 0.0])[None]
+    assert plate_bottom(tilted, long_foot)[0] == pytest.approx(PARAMS.ground_clearance, abs=1e-9)
+    assert ground_tilt("front", long_foot, PARAMS) >= PARAMS.max_foot_tilt
+    goal = KickGoal(0.2, 0.0, math.radians(90), 1.0)
+    side_kicks = [c for c in kicks(goal, "right", long_foot, PARAMS, [PARAMS.windup_distance]) if c.face == "side"]
+    assert side_kicks and max(abs(c.tilt) for c in side_kicks) == pytest.approx(side)

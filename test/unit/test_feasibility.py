@@ -41,10 +41,27 @@ def test_ball_is_a_sphere(foot, touches):
         assert v.kind == "ball" and "ball" in v.reason and "windup" in v.reason
 
 
+@pytest.mark.parametrize("phase,tilt,ok", [
+    ("kick", 0.0, True),          # flat at the kick's height
+    ("kick", 0.6, False),         # tilted 0.6 rad about its width: the toe or heel near the ground
+    ("windup", -0.6, False),
+    ("lower_foot", 0.6, True),    # not swinging: the foot comes down to the ground there
+])
+def test_swinging_foot_keeps_its_plate_off_the_ground(phase, tilt, ok):
+    p = params()
+    low = p.kick_height - ROBOT.sole_length / 2 * math.sin(abs(tilt))
+    assert (low >= p.ground_clearance) == (tilt == 0.0)
+    v = Feasibility(ROBOT, p).ground_clearance([sample([0.0, 0.16, 0.0, 0, 0, 0], phase="trunk_to_support"),
+                                                sample([0.05, 0.12, p.kick_height, 0, tilt, 0], phase=phase)])
+    assert v.ok == ok
+    if not ok:
+        assert v.kind == "ground" and "ground" in v.reason and phase in v.reason
+
+
 def test_legs_crossing_name_the_two_links(kinematics):
     f = Feasibility(ROBOT, params(), servos=kinematics)
     # the flying (left) foot placed right through the support (right) leg
-    v = f.poses([sample([0.0, 0.16, 0.0, 0, 0, 0], trunk=(0.0, 0.08, 0.39)),
+    v = f.poses([sample([0.0, 0.16, 0.0, 0, 0, 0], trunk=(0.0, 0.08, 0.39), phase="trunk_to_support"),
                  sample([0.02, 0.03, 0.06, 0, 0, 0], trunk=(0.0, 0.04, 0.39))])
     assert not v.ok and v.kind == "collision"
     assert "l_" in v.reason and "r_" in v.reason and "windup" in v.reason

@@ -68,6 +68,8 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
         "contact")
     add("min_leg_distance", 0.01, "m the legs' collision geometry keeps apart")
     add("ball_clearance", 0.01, "m the lifted foot keeps from the ball before the kick")
+    add("ground_clearance", _num(0.035 * L), "0.035 x leg length: the swinging foot's plate keeps this far above "
+        "the ground (a 2 degree error of the leg, at the foot)")
     add("servo_speed_fraction", SERVO_SPEED_FRACTION, "of each joint's URDF velocity limit the plans may use")
     add("min_contact_speed_fraction", 0.8, "a kick whose foot the servos slow below this at contact is not planned")
     add("joint_limit_margin", 0.05, "rad from the URDF's joint limits")
