@@ -23,14 +23,15 @@ def quintic_profile(u):
 
 
 class PathStage:
-    def path(self, c: Candidate, g: KickGeometry):
+    def path(self, c: Candidate, g: KickGeometry, screen=True):
         """Stage 3: (verdict, candidate with its move_back path) for the lifted foot's way to the
         kick-ready point and back. Between rest keyframes the foot moves straight; over a phase the
         trunk runs one rest-to-rest profile from its pose at the phase's start to its pose at the end,
         so the poses in between follow from the waypoints and the legs' durations (exactly for one
         segment; for more, the durations the distances give, which the servos rarely stretch): the way
         there against the ball, the raise, the windup and the way back through the robot model (IK,
-        limits, the legs' collision). A foot already moving when replanned is left to the whole check."""
+        limits, the legs' collision). A foot already moving when replanned is left to the whole check, and
+        so is the robot model of a path that the whole check is to screen (screen=False)."""
         s, p = self.start, self.params
         here = np.asarray(s.foot[-1][1], float)
         moving = len(s.foot[-1]) > 2 and np.any(np.abs(np.asarray(s.foot[-1][2], float)) > 1e-9)
@@ -48,7 +49,7 @@ class PathStage:
             v = self.check.ball_clearance(g.ball, feet, pose_matrices(feet))
             if not v.ok:
                 return v, c
-        if self.check.servos is None or moving:
+        if self.check.servos is None or moving or not screen:
             return Verdict(True), c
         ready_trunk = self.balance(poses["ready"])[0]
         phases = []                                   # (phase, foot waypoints from the start, trunk from, to)

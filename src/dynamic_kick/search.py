@@ -238,7 +238,11 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         """Stages 3 and 4 for a kick that passed stage 2 (with `search`'s parameters): the plan, False
         when the whole plans' budget is spent, or None to go on with the next kick."""
         for c in paths(base, search.params, self.mode["heights"]):
-            verdict, c = search.path(c, geometry)
+            # the first pass's first kick and path, the configured order's most comfortable: it mostly
+            # passes, so the whole plan's check is its screen too (the path's robot-model poses would
+            # be checked twice); the ball along its way is checked as for every path
+            first = not self.variant and self.kick_checks == 1 and self.full_checks == 0
+            verdict, c = search.path(c, geometry, screen=not first)
             if not verdict.ok:
                 self.miss(c, verdict, 2)
                 continue
