@@ -125,10 +125,10 @@ def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approa
     out = []
     for face in faces(goal.kick_yaw, params.max_foot_turn):
         along = contact_offsets(face, kicking, robot.sole_length, robot.sole_width, offsets)
-        limit = ground_tilt(face, robot, params)
+        face_tilts = tilts(params, tilt_count, ground_tilt(face, robot, params))
         out += [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face, approach=u)
                 for u in approaches(params, approach_count) for w in windups
-                for a in along for t in tilts(params, tilt_count, limit)]
+                for a in along for t in face_tilts]
     return out
 
 
