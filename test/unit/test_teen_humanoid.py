@@ -158,3 +158,29 @@ def test_kicks_where_it_was_sent(sim, aside, deg, foot):
     assert o.direction_error < 15.0
     assert abs(o.ball_speed / goal.kick_speed - 1.0) < 0.2, (o.ball_speed, goal.kick_speed)
     assert o.leg_contacts == 0, o.leg_contact_links
+
+
+@pytest.mark.parametrize("deg", [90, -90])
+def test_side_kicks_from_between_the_feet_keep_the_tilted_foot_off_the_ground(deg):
+    """The teen's 0.27 m foot tilted 0.2 rad about its width put its toe 14 mm above the ground at
+    kick_height: in the simulation it stubbed the ground mid-kick and the robot fell (ball between the
+    feet, +-90 deg, 2/3 of max_kick_speed; the same tilt at half of it). Every plan keeps the swinging foot's plate ground_clearance
+    above the ground (or the goal is refused); some of them plan."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import GoalUnreachable, KickGoal
+    from dynamic_kick.feasibility import RISKY_PHASES, plate_bottom
+    from dynamic_kick.kinematics import Kinematics
+    controller = KickController(ROBOT.config, Kinematics(ROBOT.config, ROBOT.urdf_xml))
+    clearance = controller.engine.params.ground_clearance
+    planned = 0
+    places = [(ahead, aside, speed) for ahead in (1.0625, 1.25) for aside in (-0.5, 0.0, 0.5) for speed in (0.5,)]
+    for ahead, aside, speed in places:
+        goal = KickGoal(*GoalPlaces.of(ROBOT.config).goal(ahead, aside, deg, speed))
+        try:
+            plan = controller.plan_kick(goal, Sensors(t=0.0, joints=dict(ROBOT.config.standing_joints)))
+        except GoalUnreachable:
+            continue
+        planned += 1
+        feet = np.array([s.flying_foot for s in plan.samples() if s.phase in RISKY_PHASES])
+        assert plate_bottom(feet, ROBOT.config).min() >= clearance - 1e-9, (ahead, aside, speed, deg)
+    assert planned >= 1
