@@ -19,6 +19,7 @@ from .urdf_tree import Joint, RobotYamlError, UrdfTree
 
 SENSOR_INSET = (0.06, 0.15)  # pressure sensors without frames in the URDF: inset by these fractions of
                            # the sole's length and width from its edges
+TILT_TOLERANCE_DEG = 1.0   # the foot's box may be tilted this much against the sole frame
 
 
 @dataclass
@@ -104,7 +105,8 @@ def _find_legs(tree: UrdfTree, base: str) -> List[Tuple[str, List[Joint]]]:
 
 
 def _collision_boxes(tree: UrdfTree, links: List[str], frame: str):
-    """[(link, min xyz, max xyz, kind)] of the links' collision shapes, axis-aligned in `frame`."""
+    """[(link, min xyz, max xyz, kind, rotation)] of the links' collision shapes, axis-aligned in `frame`
+    (rotation: the shape's axes in `frame`)."""
     out = []
     for name in links:
         T_link = np.linalg.inv(tree.pose(frame)) @ tree.pose(name)
@@ -120,20 +122,22 @@ def _collision_boxes(tree: UrdfTree, links: List[str], frame: str):
                 continue
             corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
             pts = (T[:3, :3] @ corners.T).T + T[:3, 3]
-            out.append((name, pts.min(axis=0), pts.max(axis=0), c.kind))
+            out.append((name, pts.min(axis=0), pts.max(axis=0), c.kind, T[:3, :3]))
     return out
 
 
-def _foot(tree: UrdfTree, ankle: Joint, sole: Optional[str], side: str) -> FootFacts:
-    """The sole frame, toe, sensor frames and sole box of the foot below the ankle joint."""
+def _foot(tree: UrdfTree, base: str, ankle: Joint, sole: Optional[str], side: str) -> FootFacts:
+    """The sole frame, toe, sensor frames and sole box of the foot below the ankle joint. "Bottom" and
+    "below" are along base_link's z at the zero pose (the ankle's own frame may be turned any way)."""
     foot_links = tree.fixed_subtree(ankle.child)
     if sole is None:
-        shapes = _collision_boxes(tree, foot_links, ankle.child)
+        shapes = _collision_boxes(tree, foot_links, base)
         if not shapes:
             raise RobotYamlError("the %s foot (%s, below %s) has no collision geometry: the sole's size comes from "
                                  "its collision box" % (side, ", ".join(foot_links), ankle.name))
-        bottom = min(s[1][2] for s in shapes)
-        frames = [(n, tree.pose(n, base=ankle.child)[:3, 3]) for n in foot_links]
+        ankle_at = tree.pose(ankle.child, base=base)[:3, 3]
+        bottom = min(s[1][2] for s in shapes) - ankle_at[2]
+        frames = [(n, tree.pose(n, base=base)[:3, 3] - ankle_at) for n in foot_links]
         lowest = min(p[2] for _n, p in frames)
         if lowest - bottom > 0.005:
             raise RobotYamlError(
@@ -147,7 +151,12 @@ def _foot(tree: UrdfTree, ankle: Joint, sole: Optional[str], side: str) -> FootF
     if not boxes:
         raise RobotYamlError("the %s foot (%s) has no collision <box>: the sole's length and width come from the "
                              "foot's largest box" % (side, ", ".join(foot_links)))
-    link, lo, hi, _kind = max(boxes, key=lambda s: (s[2][0] - s[1][0]) * (s[2][1] - s[1][1]))
+    link, lo, hi, _kind, turn = max(boxes, key=lambda s: (s[2][0] - s[1][0]) * (s[2][1] - s[1][1]))
+    tilt = math.degrees(math.acos(min(1.0, float(np.max(np.abs(turn[2, :]))))))
+    if tilt > TILT_TOLERANCE_DEG:
+        raise RobotYamlError("the %s foot's collision box (%s) is tilted %.1f deg against the sole frame %s: a sole "
+                             "frame's z is the normal of the foot's ground plane (REP 120); add a level one or name "
+                             "it with --%s-sole" % (side, link, tilt, sole, side))
     length, width = float(hi[0] - lo[0]), float(hi[1] - lo[1])
     centre = tuple(float(v) for v in (lo + hi) / 2)
     # the frames on the sole plane, in the sole's frame: the toe and the pressure sensors
@@ -206,7 +215,7 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
                 found = [(a, _leg_chain(tree, base, named[side]), s) if s == side else (a, c, s) for a, c, s in found]
     legs = {}
     for _a, chain, side in found:
-        foot = _foot(tree, chain[-1], named[side], side)
+        foot = _foot(tree, base, chain[-1], named[side], side)
         axes = []
         for j in chain:
             T = tree.pose(j.child, base=base)
