@@ -8,6 +8,7 @@ from typing import Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from .geometry import inverse
+from .imu_mount import ImuMount
 from .leg_dynamics import LegDynamics
 from .robot_config import RobotConfig
 
@@ -45,6 +46,7 @@ class Kinematics:
         limits = {j.get("name"): float(j.find("limit").get("velocity", "inf"))
                   for j in ET.fromstring(urdf_xml).iter("joint") if j.find("limit") is not None}
         self.dynamics = LegDynamics.from_urdf(urdf_xml, robot)   # the legs' torque against their inertia
+        self.imu_mount = ImuMount.from_urdf(urdf_xml, robot)      # the IMU's readings as the trunk's (None: as read)
         self.speed_limits = np.array([limits.get(n, float("inf")) for n in self.joint_names])
         lower_upper = [self.ik.joint_limits(side) for side in ("left", "right")]
         self.lower_limits = np.array(list(lower_upper[0][0]) + list(lower_upper[1][0]))

@@ -33,6 +33,7 @@ class SensorInputs:
         self.joint_range = ({n: (lo - JOINT_RANGE_MARGIN, hi + JOINT_RANGE_MARGIN)
                              for n, lo, hi in zip(names, low, high)} if names is not None and low is not None
                             else {})
+        self.imu_mount = getattr(kinematics, "imu_mount", None)    # the IMU frame turned in base_link
         mass = kinematics.total_mass() if hasattr(kinematics, "total_mass") else None
         self.max_load = MAX_LOAD_FACTOR * mass * GRAVITY if mass else float("inf")
         self.joints: Dict[str, float] = {}
@@ -92,7 +93,8 @@ class SensorInputs:
 
     def on_imu(self, orientation: Sequence[float], angular_velocity: Sequence[float],
                stamp: float) -> Optional[str]:
-        """An IMU reading: orientation (x, y, z, w) in the world, angular velocity in the IMU frame."""
+        """An IMU reading: orientation (x, y, z, w) in the world, angular velocity in the IMU frame (the
+        readings kept are base_link's: a turned IMU frame is turned back, imu_mount.py)."""
         values = [float(v) for v in list(orientation) + list(angular_velocity)]
         if len(values) != 7 or not all(math.isfinite(v) for v in values):
             return self._drop("imu/data", "not finite")
@@ -106,6 +108,8 @@ class SensorInputs:
             return self._drop("imu/data", "out of order")
         self.imu_orientation = tuple(v / norm for v in values[:4])
         self.imu_rates = tuple(values[4:])
+        if self.imu_mount is not None:
+            self.imu_orientation, self.imu_rates = self.imu_mount.trunk(self.imu_orientation, self.imu_rates)
         self.imu_stamp = stamp
         return None
 

@@ -1,0 +1,60 @@
+"""An IMU mounted turned in the trunk (upside down, a quarter turn: its URDF frame turned against
+base_link) reports its own frame's orientation and rates; the kick must read them as the trunk's
+(imu_mount.ImuMount), or an upright robot reads as fallen and its roll and pitch rates swap."""
+import math
+import os
+
+import numpy as np
+import pytest
+
+from dynamic_kick.geometry import matrix_rpy, quaternion_from_rpy, rpy_matrix, tilt_of_quaternion
+from dynamic_kick.imu_mount import ImuMount
+from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+from dynamic_kick.sensor_inputs import SensorInputs
+from urdf_reframe import reframe
+
+ROBOT = load_robot_yaml()
+TURN = (math.pi, 0.0, -math.pi / 2)     # upside down, a quarter turn about the vertical
+
+
+def read(path):
+    with open(path) as f:
+        return f.read()
+
+
+class _Kinematics:
+    def __init__(self, mount):
+        self.imu_mount = mount
+
+
+def _quaternion_matrix(q):
+    x, y, z, w = q
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+                     [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+                     [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)]])
+
+
+def test_the_kid_imu_is_not_turned():
+    assert ImuMount.from_urdf(read(DEFAULT_URDF), ROBOT) is None
+
+
+def test_a_turned_imu_reads_as_the_trunk():
+    mount = ImuMount.from_urdf(reframe(read(DEFAULT_URDF), {ROBOT.imu_frame: TURN}), ROBOT)
+    assert mount is not None and np.allclose(mount.rotation, rpy_matrix(*TURN), atol=1e-9)
+    trunk = rpy_matrix(0.05, -0.1, 0.7)                 # base_link in the world: leaning, turned
+    rates = np.array([0.2, -0.3, 0.05])                 # base_link's angular velocity in base_link
+    imu = trunk @ mount.rotation                        # what the turned board reports
+    reading = quaternion_from_rpy(*matrix_rpy(imu)), tuple(mount.rotation.T @ rates)
+    inputs = SensorInputs(ROBOT, _Kinematics(mount))
+    assert inputs.on_imu(*reading, stamp=1.0) is None
+    assert np.allclose(_quaternion_matrix(inputs.imu_orientation), trunk, atol=1e-9)
+    assert np.allclose(inputs.imu_rates, rates, atol=1e-12)
+    assert math.degrees(tilt_of_quaternion(*inputs.imu_orientation)) < 7
+    assert math.degrees(tilt_of_quaternion(*reading[0])) > 170      # as read: upside down
+
+
+def test_an_imu_on_a_moving_link_is_an_error():
+    robot = load_robot_yaml()
+    robot.imu_frame = "head"
+    with pytest.raises(ValueError, match="not fixed to base_link.*HeadPan"):
+        ImuMount.from_urdf(read(DEFAULT_URDF), robot)
