@@ -146,7 +146,7 @@ class KidSim(SensorMixin, ServoMixin):
         p = self._p
         x, y, yaw = (float(v) for v in robot_pose)
         q = quat_from_yaw(yaw)
-        p.resetBasePositionAndOrientation(self.body, [0, 0, 1.0], q)
+        self._model.reset_root(p, self.body, [0, 0, 1.0], q)
         p.resetBaseVelocity(self.body, [0, 0, 0], [0, 0, 0])
         standing = self.robot_config.standing_joints
         self._goals = {n: float(standing.get(n, 0.0)) for n in self.joint_names}
@@ -157,7 +157,7 @@ class KidSim(SensorMixin, ServoMixin):
         mid = 0.5 * (soles[0] + soles[1])
         zmin = min(sole[2] for sole in soles)     # the sole frames lie on the feet's contact plane
         base = np.array([0, 0, 1.0]) + np.array([x - mid[0], y - mid[1], 0.0002 - zmin])
-        p.resetBasePositionAndOrientation(self.body, base.tolist(), q)
+        self._model.reset_root(p, self.body, base.tolist(), q)
         self._applied = {}
         self._joint_cache_step = None
         self._apply_goals(self._goals)
@@ -230,13 +230,13 @@ class KidSim(SensorMixin, ServoMixin):
 
     def robot_state(self):
         """((position, quaternion xyzw), (linear, angular velocity)) of base_link in the world."""
-        pos, q = self._p.getBasePositionAndOrientation(self.body)
-        lin, ang = self._p.getBaseVelocity(self.body)
+        pos, q = self._model.root_pose(self._p, self.body)
+        lin, ang = self._model.root_velocity(self._p, self.body)
         return (tuple(pos), tuple(q)), (tuple(lin), tuple(ang))
 
     def torso_tilt(self):
         """Angle (rad) between base_link's z axis and the world's z axis."""
-        _, (x, y, z, w) = self._p.getBasePositionAndOrientation(self.body)
+        _, (x, y, z, w) = self._model.root_pose(self._p, self.body)
         zz = 1.0 - 2.0 * (x * x + y * y) / (x * x + y * y + z * z + w * w)    # R[2, 2]
         return math.acos(max(-1.0, min(1.0, zz)))
 
@@ -245,7 +245,7 @@ class KidSim(SensorMixin, ServoMixin):
         parent, merge_fixed_links: from the parent's)."""
         i, offset = self._model.carrier(name)
         if i < 0:
-            pose = self._p.getBasePositionAndOrientation(self.body)
+            pose = self._model.root_pose(self._p, self.body)
         else:
             st = self._p.getLinkState(self.body, i, computeForwardKinematics=1)
             pose = (tuple(st[4]), tuple(st[5]))
@@ -269,7 +269,7 @@ class KidSim(SensorMixin, ServoMixin):
         """(x, y, yaw) of base_footprint in the world: midway between the soles, yaw of base_link."""
         a = self.link_pose(self.robot_config.legs["left"].sole)[0]
         b = self.link_pose(self.robot_config.legs["right"].sole)[0]
-        _, q = self._p.getBasePositionAndOrientation(self.body)
+        _, q = self._model.root_pose(self._p, self.body)
         R = quat_to_matrix(q)
         return 0.5 * (a[0] + b[0]), 0.5 * (a[1] + b[1]), math.atan2(R[1, 0], R[0, 0])
 

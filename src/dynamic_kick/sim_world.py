@@ -110,6 +110,9 @@ class RobotModel:
 
     def __init__(self, p, body, cfg, torso_link, merged=None):
         names, idx, limits, effort, vlim = [], [], {}, {}, {}
+        info = p.getDynamicsInfo(body, -1)
+        self._inertial_in_root = (tuple(info[3]), tuple(info[4]))      # pybullet's base in the root link
+        self._root_from_inertial = p.invertTransform(*self._inertial_in_root)
         link_index = {p.getBodyInfo(body)[0].decode(): -1}
         for i in range(p.getNumJoints(body)):
             info = p.getJointInfo(body, i)
@@ -147,6 +150,24 @@ class RobotModel:
             # point contacts of small cleats have no torsional friction: without anchors the standing
             # robot slowly spins in place
             p.changeDynamics(body, i, frictionAnchor=1)
+
+    def root_pose(self, p, body):
+        """(position, quaternion) of the URDF's root link frame in the world: pybullet's base is the root's
+        inertial frame (its centre of mass, turned to the principal axes of a tensor with off-diagonal
+        terms), not the link frame."""
+        pos, q = p.getBasePositionAndOrientation(body)
+        return p.multiplyTransforms(pos, q, *self._root_from_inertial)
+
+    def reset_root(self, p, body, position, orientation):
+        """Put the URDF's root link frame at (position, quaternion) in the world."""
+        p.resetBasePositionAndOrientation(body, *p.multiplyTransforms(position, orientation, *self._inertial_in_root))
+
+    def root_velocity(self, p, body):
+        """(linear velocity of the root link frame's origin, angular velocity) in the world."""
+        (vx, vy, vz), w = p.getBaseVelocity(body)
+        com = p.getBasePositionAndOrientation(body)[0]
+        r = np.array(self.root_pose(p, body)[0]) - np.array(com)
+        return tuple((np.array([vx, vy, vz]) + np.cross(w, r)).tolist()), tuple(w)
 
     def carrier(self, name):
         """(the index of the link whose state gives frame `name`, the frame's (position, quaternion) in
