@@ -27,7 +27,7 @@
     <inertial>
       <origin xyz="-0.01 0 0.11" rpy="0 0 0"/>
       <mass value="3.9"/>
-      <inertia ixx="0.03445" ixy="0" ixz="0" iyy="0.02509" iyz="0" izz="0.0221"/>
+      <inertia ixx="0.0332863" ixy="0.000888246" ixz="-0.00346033" iyy="0.0251833" iyz="-0.000274767" izz="0.0231704"/>
     </inertial>
     <visual>
       <origin xyz="-0.01 0 0.11" rpy="0 0 0"/>

@@ -23,7 +23,7 @@ How it differs from kid_humanoid, small_humanoid and teen_humanoid (what the pac
 - the IMU frame `torso_imu` is mounted turned (upside down and a quarter turn about the vertical);
 - cylinders for the hip and shank collision shapes (a cylinder along x at the hip);
 - other proportions: wide hips (0.144 m), long feet (0.215 x 0.125 m), a heavy trunk (3.9 of 9.6 kg);
-  other joint limits and servos.
+  other joint limits and servos; the root's inertia has products of inertia (its principal axes turned).
 Physically the legs are still hip yaw -> roll -> pitch, knee, ankle pitch -> roll with the three hip
 axes meeting in a point and the two ankle axes meeting.
 """
@@ -119,15 +119,16 @@ class CadUrdf:
         self.mass = 0.0
         self.dof = 0
 
-    def link(self, name, at, rot=I3, mass=None, com=(0, 0, 0), inertia=(0, 0, 0), shapes=()):
+    def link(self, name, at, rot=I3, mass=None, com=(0, 0, 0), inertia=(0, 0, 0), shapes=(), axes=I3):
         """at, com: in the root frame (com relative to `at`, unrotated); inertia: principal moments along
-        the root's axes; shapes: [(geom, centre relative to `at` (unrotated), rotation of the shape in
-        the root frame, material, collides)]."""
+        `axes` (a rotation in the root frame); shapes: [(geom, centre relative to `at` (unrotated),
+        rotation of the shape in the root frame, material, collides)]."""
         self.frames[name] = (list(at), rot)
         inv = tr(rot)
         out = ['  <link name="%s">' % name]
         if mass is not None:
-            I = mul(inv, [[inertia[0], 0, 0], [0, inertia[1], 0], [0, 0, inertia[2]]], rot)
+            principal = mul(axes, [[inertia[0], 0, 0], [0, inertia[1], 0], [0, 0, inertia[2]]], tr(axes))
+            I = mul(inv, principal, rot)
             out.append('    <inertial>\n      <origin xyz="%s" rpy="0 0 0"/>\n      <mass value="%s"/>\n'
                        '      <inertia ixx="%s" ixy="%s" ixz="%s" iyy="%s" iyz="%s" izz="%s"/>\n'
                        '    </inertial>' % (vec(apply(inv, com)), f(mass), num(I[0][0]), num(I[0][1]),
@@ -187,7 +188,8 @@ def build():
     # ---- trunk: the root carries its mass ----
     trunk = (0.14, 0.22, 0.24)
     trunk_c = (-0.01, 0, 0.11)
-    u.link("body_link", (0, 0, 0), I3, 3.9, trunk_c, box_inertia(3.9, trunk),
+    # its principal axes turned (the battery behind, the computer in front): products of inertia
+    u.link("body_link", (0, 0, 0), I3, 3.9, trunk_c, box_inertia(3.9, trunk), axes=mul(ry(0.3), rz(0.1)),
            shapes=[(("box", trunk), trunk_c, I3, "white", True),
                    (("box", (0.05, 0.14, 0.10)), (-0.10, 0, 0.14), I3, "dark", False)])   # battery
     # the IMU board mounted upside down and turned a quarter about the vertical

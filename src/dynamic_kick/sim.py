@@ -256,6 +256,10 @@ class KidSim(SensorMixin, ServoMixin):
     def _imu_state(self):
         """(orientation, angular velocity, linear velocity (an array)) of the IMU frame in the world, now."""
         m = self._model
+        if m.imu_idx < 0:     # no IMU link: the root's frame (base_link) is the IMU's
+            _pos, orientation = m.root_pose(self._p, self.body)
+            v, w = m.root_velocity(self._p, self.body)
+            return orientation, w, np.array(v)
         st = self._p.getLinkState(self.body, m.imu_idx, computeLinkVelocity=1, computeForwardKinematics=1)
         if m.imu_offset is None:
             return st[5], st[7], np.array(st[6])

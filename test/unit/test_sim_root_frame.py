@@ -41,3 +41,18 @@ def test_base_link_stands_where_the_yaml_puts_it(tmp_path, products):
     assert sim.torso_tilt() < math.radians(3)
     (_pos, _q), (linear, angular) = sim.robot_state()
     assert np.linalg.norm(linear) < 0.02 and np.linalg.norm(angular) < 0.1
+
+
+def test_a_robot_without_an_imu_link_reads_base_link():
+    """make_robot_yaml names base_link as the IMU where the URDF has no IMU link."""
+    import copy
+    from dynamic_kick.sim import KidSim
+    robot = copy.deepcopy(SMALL)
+    robot.imu_frame = robot.base_link
+    sim = KidSim(SMALL_URDF, robot=robot, imu_noise=False)
+    sim.reset()
+    for _ in range(50):
+        sim.step()
+    q, gyro, acc = sim.imu()
+    assert np.allclose(q, sim.robot_state()[0][1], atol=1e-9)
+    assert np.linalg.norm(gyro) < 0.5 and acc[2] == pytest.approx(9.81, abs=0.5)
