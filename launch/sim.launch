@@ -3,8 +3,10 @@
        kick, so a client can send goals to `dynamic_kick` right away. The simulation steps in lockstep
        with the controller on sim time. -->
   <arg name="gui" default="false"/>
-  <arg name="ball_x" default="0.2"/>
-  <arg name="ball_y" default="-0.09"/>
+  <arg name="ball_x" default="" doc="m in base_footprint; empty: ball_ahead in the robot's units"/>
+  <arg name="ball_y" default="" doc="m; empty: ball_aside in the robot's units"/>
+  <arg name="ball_ahead" default="1.25" doc="reaches ahead (half the sole plus the ball: 1 touches the toes; goal_places.py)"/>
+  <arg name="ball_aside" default="-1.125" doc="half stances aside (-1: in front of the right foot)"/>
   <arg name="real_time_factor" default="1.0" doc="pace while no kick runs; 0 = as fast as possible"/>
   <arg name="imu_noise" default="true"/>
   <arg name="ground_friction" default="1.0"/>
@@ -21,6 +23,8 @@
     <arg name="gui" value="$(arg gui)"/>
     <arg name="ball_x" value="$(arg ball_x)"/>
     <arg name="ball_y" value="$(arg ball_y)"/>
+    <arg name="ball_ahead" value="$(arg ball_ahead)"/>
+    <arg name="ball_aside" value="$(arg ball_aside)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="imu_noise" value="$(arg imu_noise)"/>
     <arg name="ground_friction" value="$(arg ground_friction)"/>

@@ -7,8 +7,10 @@
   <arg name="real_time_factor" default="1.0"/>
   <arg name="imu_noise" default="true"/>
   <arg name="ground_friction" default="1.0"/>
-  <arg name="ball_x" default="0.2"/>
-  <arg name="ball_y" default="0.0"/>
+  <arg name="ball_x" default="" doc="m in base_footprint; empty: ball_ahead in the robot's units"/>
+  <arg name="ball_y" default="" doc="m; empty: ball_aside in the robot's units"/>
+  <arg name="ball_ahead" default="1.25" doc="reaches ahead (half the sole plus the ball: 1 touches the toes; goal_places.py)"/>
+  <arg name="ball_aside" default="0.0" doc="half stances aside (-1: in front of the right foot)"/>
   <arg name="seed" default="0"/>
   <arg name="realism" default="ideal" doc="ideal, robot (a typical Dynamixel kid-size robot's faults) or randomized (drawn at every reset from the seed)"/>
   <arg name="torso_mass_offset" default="[]" doc="[kg, x, y, z]: extra mass in the torso at that point (m), e.g. [0.3, 0.1, 0.06, 0.1]"/>
@@ -30,6 +32,8 @@
     <param name="ground_friction" value="$(arg ground_friction)"/>
     <param name="ball_x" value="$(arg ball_x)"/>
     <param name="ball_y" value="$(arg ball_y)"/>
+    <param name="ball_ahead" value="$(arg ball_ahead)"/>
+    <param name="ball_aside" value="$(arg ball_aside)"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="realism" value="$(arg realism)"/>
     <rosparam param="torso_mass_offset" subst_value="true">$(arg torso_mass_offset)</rosparam>

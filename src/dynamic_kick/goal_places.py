@@ -49,3 +49,13 @@ class GoalPlaces:
 
     def speeds(self, fractions: Sequence[float]):
         return [self.speed(f) for f in fractions]
+
+
+def ball_place(robot: RobotConfig, x="", y="", ahead: float = 1.25, aside: float = 0.0) -> Tuple[float, float]:
+    """(x, y) m of a ball in base_footprint: x and y where given (metres, a number or its text), else
+    placed in the robot's units (`ahead`, `aside`) -- the simulation's starting ball (sim_node's ~ball_x,
+    ~ball_y, ~ball_ahead, ~ball_aside): 1.25 ahead lies a quarter of a reach clear of the toes on every
+    robot, where a fixed 0.2 m would overlap a long foot."""
+    places = GoalPlaces.of(robot)
+    return (places.x(float(ahead)) if x in ("", None) else float(x),
+            places.y(float(aside)) if y in ("", None) else float(y))

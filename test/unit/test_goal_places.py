@@ -47,3 +47,22 @@ def test_small_goals_follow_its_feet():
     assert x == pytest.approx(robot.sole_length / 2 + 0.07) and y == pytest.approx(robot.foot_distance / 2)
     assert v == pytest.approx(robot.kick_defaults["max_kick_speed"])
     assert SMALL.reach < KID.reach and SMALL.half_stance < KID.half_stance
+
+
+@pytest.mark.parametrize("name", ["kid_humanoid", "small_humanoid", "teen_humanoid", "cad_humanoid"])
+def test_the_simulations_starting_ball_is_clear_of_every_robots_feet(name):
+    """sim_node's ball where the launch files give no metres: 1.25 reaches ahead, the kid's old 0.2 m
+    (a fixed 0.2 m would overlap the teen's 0.27 m feet: 0.135 m + the 0.07 m ball)."""
+    from dynamic_kick.geometry import distance_to_rectangle
+    from dynamic_kick.goal_places import ball_place
+    import numpy as np
+    robot = load_robot_yaml(os.path.join(PACKAGE_ROOT, "urdf", name + ".yaml"))
+    for aside in (0.0, -1.125):
+        x, y = ball_place(robot, "", "", 1.25, aside)
+        for side in (1, -1):
+            foot = np.eye(4)
+            foot[1, 3] = side * robot.foot_distance / 2
+            assert distance_to_rectangle((x, y), foot, robot.sole_length, robot.sole_width) > 0.07 + 0.01
+    if name == "kid_humanoid":
+        assert ball_place(robot, "", "", 1.25, -1.125) == pytest.approx((0.2, -0.09))
+    assert ball_place(robot, "0.3", 0.1) == (0.3, 0.1)
