@@ -224,3 +224,19 @@ def test_the_script(tmp_path):
     r = subprocess.run([sys.executable, script, str(bad)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 1 and "make_robot_yaml: " in r.stderr and "no two legs" in r.stderr
     assert r.stdout == ""
+
+
+def test_the_stance_is_between_the_feet_not_their_sole_frames():
+    """A sole frame under the ankle of a foot whose box reaches 1 cm outward: the feet's boxes stand
+    where they stand on a robot with centred soles; the sole frames 2 cm nearer each other."""
+    root = ET.fromstring(read(SMALL_URDF))
+    for name, sy in (("l_ank_roll_link", 1), ("r_ank_roll_link", -1)):
+        link = next(l for l in root.iter("link") if l.get("name") == name)
+        for tag in ("collision", "visual"):
+            o = link.find(tag + "/origin")
+            x, y, z = (float(v) for v in o.get("xyz").split())
+            o.set("xyz", "%g %g %g" % (x, y + sy * 0.01, z))
+    shifted = yaml.safe_load(make_robot_yaml(ET.tostring(root, encoding="unicode")))
+    plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
+    assert shifted["standing"]["foot_distance"] == pytest.approx(plain["standing"]["foot_distance"] - 0.02, abs=2e-4)
+    assert shifted["kick"]["foot_distance"] == shifted["standing"]["foot_distance"]

@@ -15,10 +15,17 @@ KICK_CROUCH = 0.84         # kicking: lower, the support knee bent more (reach f
 SERVO_SPEED_FRACTION = 0.9   # KickParams.servo_speed_fraction: the plans use this much of each joint's limit
 
 
+def soles_off_the_boxes(facts: RobotFacts) -> float:
+    """m by which the feet's boxes lie further apart than the sole frames (a sole frame under the ankle of
+    a foot that reaches outward)."""
+    return facts.legs["left"].foot.box_centre[1] - facts.legs["right"].foot.box_centre[1]
+
+
 def standing_stance(facts: RobotFacts) -> float:
-    """m between the soles standing: the hip distance plus half the sole's width, at least 1.25 widths."""
+    """m between the sole frames standing: the feet's boxes the hip distance plus half the sole's width
+    apart (at least 1.25 widths), less soles_off_the_boxes."""
     foot = facts.legs["left"].foot
-    return max(facts.hip_distance + foot.width / 2, 1.25 * foot.width)
+    return max(facts.hip_distance + foot.width / 2, 1.25 * foot.width) - soles_off_the_boxes(facts)
 
 
 def standing_trunk_height(facts: RobotFacts) -> float:

@@ -8,7 +8,7 @@ from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import Entry, kick_entries, known_kick_keys
 from .stance import (STANDING_CROUCH, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
-                     standing_stance, standing_trunk_height)
+                     soles_off_the_boxes, standing_stance, standing_trunk_height)
 from .urdf_tree import UrdfTree
 from .values import num as _num, text as _text
 
@@ -95,7 +95,7 @@ def _sole(f: RobotFacts) -> List[str]:
 
 
 def _standing(f: RobotFacts, stance: float, trunk_height: float, joints: Dict[str, float], com) -> List[str]:
-    L, foot = f.leg_length, f.legs["left"].foot
+    L, foot, off = f.leg_length, f.legs["left"].foot, soles_off_the_boxes(f)
     w = [
         "# Default standing pose from the IK: soles flat, base_link upright over their midpoint; joints not"
         " listed",
@@ -103,8 +103,9 @@ def _standing(f: RobotFacts, stance: float, trunk_height: float, joints: Dict[st
         "standing:",
         "  trunk_height: %s  # hips %.2f x leg length above the soles (%.4f + %.2f x %.4f m)" % (
             _text(_num(trunk_height)), STANDING_CROUCH, f.hip_drop, STANDING_CROUCH, L),
-        "  foot_distance: %s  # %s" % (_text(_num(stance)), "hip distance %.4f + half the sole width %.4f m" % (
-            f.hip_distance, foot.width / 2) if stance > 1.25 * foot.width else "1.25 x the sole width (the feet apart)"),
+        "  foot_distance: %s  # %s%s" % (_text(_num(stance)), "hip distance %.4f + half the sole width %.4f m" % (
+            f.hip_distance, foot.width / 2) if stance + off > 1.25 * foot.width else "1.25 x the sole width (the feet apart)",
+            "" if abs(off) < 5e-4 else " between the feet's boxes, %.4f m less between the sole frames" % off),
         "  joints:"]
     for name in f.legs["left"].joints + f.legs["right"].joints:
         if abs(joints[name]) > 5e-5:
