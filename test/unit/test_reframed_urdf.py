@@ -71,3 +71,17 @@ def test_a_sole_frame_tilted_against_its_foot_is_an_error():
         make_robot_yaml(reframe(xml, {"l_foot_contact": (0.0, 0.1, 0.0)}))
     assert "left foot's collision box" in str(e.value) and "tilted 5.7 deg" in str(e.value)
     assert "--left-sole" in str(e.value)
+
+
+def test_a_sole_frame_whose_x_is_not_forward_is_an_error():
+    """A foot link's frame used as the sole with its x along the side (boxes measured along the wrong
+    axes, every foot pose turned) is named, not taken."""
+    from dynamic_kick.robot_yaml import RobotYamlError
+    from urdf_reframe import reframe
+    xml, _robot = urdf_and_config("small_humanoid")
+    with pytest.raises(RobotYamlError) as e:
+        make_robot_yaml(reframe(xml, {"r_foot_contact": (0.0, 0.0, 1.5708)}))
+    assert "right sole frame r_foot_contact is turned 90 deg about z" in str(e.value)
+    assert "--right-sole" in str(e.value)
+    text = make_robot_yaml(reframe(xml, {"r_foot_contact": (0.0, 0.0, 0.2)}))
+    assert "NOTE: the right sole frame r_foot_contact points 11.5 deg off base_link's x" in text

@@ -20,6 +20,8 @@ from .urdf_tree import Joint, RobotYamlError, UrdfTree
 SENSOR_INSET = (0.06, 0.15)  # pressure sensors without frames in the URDF: inset by these fractions of
                            # the sole's length and width from its edges
 TILT_TOLERANCE_DEG = 1.0   # the foot's box may be tilted this much against the sole frame
+SOLE_YAW_NOTE_DEG = 5.0    # a sole frame turned this far about z against base_link (legs at zero): a note
+SOLE_YAW_ERROR_DEG = 45.0  # ... this far: its x is not forward, an error
 
 
 @dataclass
@@ -190,6 +192,27 @@ def _foot(tree: UrdfTree, base: str, ankle: Joint, sole: Optional[str], side: st
                      sensors_from=sensors_from)
 
 
+def _sole_turn(tree: UrdfTree, base: str, sole: str, side: str) -> List[str]:
+    """The sole frame against base_link with the legs at zero: its x must point forward (an error when it is
+    turned SOLE_YAW_ERROR_DEG or more about the vertical, a note from SOLE_YAW_NOTE_DEG) and its z up (a note:
+    the legs at zero do not stand the foot flat)."""
+    R = tree.pose(sole, base=base)[:3, :3]
+    yaw = math.degrees(math.atan2(R[1, 0], R[0, 0]))
+    tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R[2, 2])))))
+    if abs(yaw) >= SOLE_YAW_ERROR_DEG or tilt >= 90.0:
+        raise RobotYamlError("the %s sole frame %s is turned %.0f deg about z (tilted %.0f deg) against %s with the "
+                             "legs at zero: a sole frame's x points forward and its z up (REP 120); add such a frame "
+                             "or name it with --%s-sole" % (side, sole, yaw, tilt, base, side))
+    notes = []
+    if abs(yaw) >= SOLE_YAW_NOTE_DEG:
+        notes.append("the %s sole frame %s points %.1f deg off base_link's x with the legs at zero: the standing pose "
+                     "turns the foot straight" % (side, sole, yaw))
+    if tilt >= TILT_TOLERANCE_DEG:
+        notes.append("the %s sole frame %s is tilted %.1f deg against base_link with the legs at zero: the standing "
+                     "pose sets the foot flat" % (side, sole, tilt))
+    return notes
+
+
 def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optional[str] = None,
                 right_sole: Optional[str] = None) -> RobotFacts:
     """Everything the YAML needs that the URDF says, or RobotYamlError naming what is missing."""
@@ -214,8 +237,10 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
             if named[side]:
                 found = [(a, _leg_chain(tree, base, named[side]), s) if s == side else (a, c, s) for a, c, s in found]
     legs = {}
+    notes = []
     for _a, chain, side in found:
         foot = _foot(tree, base, chain[-1], named[side], side)
+        notes += _sole_turn(tree, base, foot.sole, side)
         axes = []
         for j in chain:
             T = tree.pose(j.child, base=base)
@@ -223,7 +248,6 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
         hip = tree.pose(chain[2].child, base=base)[:3, 3]
         sole = tree.pose(foot.sole, base=base)[:3, 3]
         legs[side] = LegFacts(side, [j.name for j in chain], foot, hip, sole, axes)
-    notes = []
     for side, leg in legs.items():
         if leg.axes != ["z", "x", "y", "y", "y", "x"]:
             notes.append("the %s leg's joint axes are %s at the zero pose, not hip yaw z, roll x, pitch y, knee y, "
