@@ -58,3 +58,16 @@ def test_an_imu_on_a_moving_link_is_an_error():
     robot.imu_frame = "head"
     with pytest.raises(ValueError, match="not fixed to base_link.*HeadPan"):
         ImuMount.from_urdf(read(DEFAULT_URDF), robot)
+
+
+def test_the_maker_takes_no_imu_on_a_moving_link():
+    """An IMU link in the head is no trunk IMU: make_robot_yaml names base_link, with a note."""
+    import xml.etree.ElementTree as ET
+    import yaml
+    from dynamic_kick.robot_config import PACKAGE_ROOT
+    from dynamic_kick.robot_yaml import make_robot_yaml
+    root = ET.fromstring(read(os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.urdf")))
+    next(j for j in root.iter("joint") if j.get("name") == "body_imu_joint").find("parent").set("link", "head_tilt_link")
+    text = make_robot_yaml(ET.tostring(root, encoding="unicode"))
+    assert yaml.safe_load(text)["frames"]["imu"] == "base_link"
+    assert "NOTE: the IMU link body_imu moves against base_link" in text

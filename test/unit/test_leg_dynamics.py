@@ -12,7 +12,7 @@ from dynamic_kick.robot_config import load_robot_yaml
 URDF_DIR = os.path.join(os.path.dirname(__file__), "..", "..", "urdf")
 
 
-@pytest.mark.parametrize("name", ["kid_humanoid", "teen_humanoid"])
+@pytest.mark.parametrize("name", ["kid_humanoid", "teen_humanoid", "cad_humanoid"])
 def test_inertia_and_gravity_match_pybullet(name):
     robot = load_robot_yaml(os.path.join(URDF_DIR, name + ".yaml"))
     path = os.path.join(URDF_DIR, name + ".urdf")

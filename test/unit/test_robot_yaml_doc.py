@@ -13,7 +13,7 @@ from dynamic_kick.robot_config import PACKAGE_ROOT
 from dynamic_kick.stabilizer import StabilizerParams
 
 DOC = os.path.join(PACKAGE_ROOT, "docs", "robot_yaml.md")
-ROBOTS = ("kid_humanoid", "small_humanoid", "teen_humanoid")
+ROBOTS = ("kid_humanoid", "small_humanoid", "teen_humanoid", "cad_humanoid")
 SECTIONS = ("frames", "legs.left, legs.right", "sole", "standing", "kick")
 
 

@@ -192,6 +192,12 @@ def _foot(tree: UrdfTree, base: str, ankle: Joint, sole: Optional[str], side: st
                      sensors_from=sensors_from)
 
 
+def _fixed_to(tree: UrdfTree, link: str, base: str) -> bool:
+    """Whether no movable joint lies between the two links."""
+    a, b = tree.path(link), tree.path(base)
+    return not any(j.movable and (j in a) != (j in b) for j in a + b)
+
+
 def _sole_turn(tree: UrdfTree, base: str, sole: str, side: str) -> List[str]:
     """The sole frame against base_link with the legs at zero: its x must point forward (an error when it is
     turned SOLE_YAW_ERROR_DEG or more about the vertical, a note from SOLE_YAW_NOTE_DEG) and its z up (a note:
@@ -259,7 +265,11 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
     leg_length = float(np.mean([lg.hip[2] - lg.sole[2] for lg in (L, R)]))
     hip_drop = float(-np.mean([L.hip[2], R.hip[2]]))
     hip_distance = float(L.hip[1] - R.hip[1])
-    imu = next((n for n in sorted(tree.links) if "imu" in n.lower()), base)
+    imus = [n for n in sorted(tree.links) if "imu" in n.lower()]
+    imu = next((n for n in imus if _fixed_to(tree, n, base)), base)
+    if imus and imu == base:
+        notes.append("the IMU link%s %s move%s against %s (the kick's IMU feedback is the trunk's): imu is %s"
+                     % ("s" if len(imus) > 1 else "", ", ".join(imus), "" if len(imus) > 1 else "s", base, base))
     torso = max(tree.links.values(), key=lambda l: (l.mass, l.name))
     return RobotFacts(urdf_name=tree.name, base_link=base, imu=imu, torso=torso.name, torso_mass=torso.mass,
                       urdf_mass=tree.total_mass(), legs=legs, leg_length=leg_length, hip_drop=hip_drop,

@@ -56,7 +56,7 @@ def _frames(f: RobotFacts, urdf_root: str) -> List[str]:
                                                  "" if f.base_link == urdf_root else " (--base-link)"),
         "  base_footprint: base_footprint  # published by base_footprint_publisher, not in the URDF",
         "  imu: %s%s# %s" % (f.imu, " " * max(1, 28 - len(f.imu)),
-                             "the link named like an IMU" if f.imu != f.base_link else "no IMU link found: base_link"),
+                             "the link named like an IMU" if f.imu != f.base_link else "no IMU link fixed to it found: base_link"),
         "  torso: %s%s# the URDF's heaviest link (%.3f kg): pushes and extra mass in the simulation" % (
             f.torso, " " * max(1, 26 - len(f.torso)), f.torso_mass)]
 
