@@ -183,7 +183,9 @@ def box(mass, size, centre, material, rot=I3, collides=True):
                 shapes=[(("box", size), centre, rot, material, collides)])
 
 
-def build():
+def build(hip_pitch_first=False):
+    """hip_pitch_first: the hip's pitch joint before its roll joint (yaw -> pitch -> roll), a variant for the
+    tests (the committed URDF has yaw -> roll -> pitch)."""
     u = CadUrdf("cad_humanoid")
     # ---- trunk: the root carries its mass ----
     trunk = (0.14, 0.22, 0.24)
@@ -238,6 +240,8 @@ def build():
         yaw = (-0.9, 1.2) if sy > 0 else (-1.2, 0.9)
         ankle_roll = (-0.6, 0.8) if sy > 0 else (-0.8, 0.6)
         limits = [yaw, roll, (-2.0, 0.8), (-0.05, 2.5), (-1.1, 0.9), ankle_roll]
+        if hip_pitch_first:
+            axes[1], axes[2], limits[1], limits[2] = axes[2], axes[1], limits[2], limits[1]
         servos = [SMALL, HIP, HIP, KNEE, ANKLE, ANKLE]
         bodies = [
             box(0.12, (0.04, 0.04, 0.03), (0, 0, -0.015), "dark", collides=False),

@@ -118,3 +118,26 @@ def test_kicks_where_it_was_sent(sim, kinematics, aside, deg, foot):
     assert o.direction_error < 15.0
     assert abs(o.ball_speed / goal.kick_speed - 1.0) < 0.2, (o.ball_speed, goal.kick_speed)
     assert o.leg_contacts == 0, o.leg_contact_links
+
+
+def test_hip_pitch_before_roll_plans():
+    """The variant with the hip's pitch joint before its roll joint (yaw -> pitch -> roll, still meeting
+    in a point): the maker says the order is not the usual one, and straight kicks with each foot plan
+    (nothing takes the second joint for the roll)."""
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.robot_config import load_robot_config
+    from dynamic_kick.robot_yaml import make_robot_yaml
+    sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
+    import gen_cad_humanoid
+    xml = gen_cad_humanoid.build(hip_pitch_first=True).xml()
+    text = make_robot_yaml(xml)
+    assert "axes are z y x y y x at the zero pose" in text
+    robot = load_robot_config(yaml.safe_load(text))
+    kin = Kinematics(robot, xml)
+    assert kin.ik.has_closed_form("left") and kin.ik.has_closed_form("right")
+    engine, left, right, bias = in_process(robot, kin)
+    places = GoalPlaces.of(robot)
+    for aside in (-1.125, 1.125):
+        plan = engine.plan(KickGoal(*places.goal(1.25, aside, 0.0, 0.6)), left, right, com_bias=bias)
+        assert plan.kicking_foot == ("right" if aside < 0 else "left")
