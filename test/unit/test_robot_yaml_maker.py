@@ -240,3 +240,16 @@ def test_the_stance_is_between_the_feet_not_their_sole_frames():
     plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
     assert shifted["standing"]["foot_distance"] == pytest.approx(plain["standing"]["foot_distance"] - 0.02, abs=2e-4)
     assert shifted["kick"]["foot_distance"] == shifted["standing"]["foot_distance"]
+
+
+def test_zero_servo_limits_are_an_error():
+    """velocity="0" effort="0", as CAD exporters write them, would give a YAML with every speed 0."""
+    root = ET.fromstring(read(SMALL_URDF))
+    joints = {j.get("name"): j for j in root.iter("joint")}
+    joints["l_hip_yaw"].find("limit").set("velocity", "0")
+    joints["r_knee"].find("limit").set("velocity", "0")
+    joints["r_knee"].find("limit").set("effort", "0")
+    with pytest.raises(RobotYamlError) as e:
+        make_robot_yaml(ET.tostring(root, encoding="unicode"))
+    assert "leg joints whose <limit> gives 0: l_hip_yaw (velocity), r_knee (velocity, effort)" in str(e.value)
+    assert "no-load speed" in str(e.value)

@@ -192,6 +192,17 @@ def _foot(tree: UrdfTree, base: str, ankle: Joint, sole: Optional[str], side: st
                      sensors_from=sensors_from)
 
 
+def _servo_limits(joints: List[Joint]):
+    """The leg joints' <limit velocity> and effort must be positive (a CAD exporter writes 0 for both):
+    the kick's speeds, the servo checks and the run-up's torque check come from them."""
+    zero = ["%s (%s)" % (j.name, ", ".join(k for k in ("velocity", "effort") if getattr(j, k) <= 0.0))
+            for j in joints if j.velocity <= 0.0 or j.effort <= 0.0]
+    if zero:
+        raise RobotYamlError("leg joints whose <limit> gives 0: %s. The kick's speeds come from the servos' speed "
+                             "and its run-up check from their torque: write your servos' no-load speed (rad/s) "
+                             "and stall torque (N m) there" % ", ".join(zero))
+
+
 def _fixed_to(tree: UrdfTree, link: str, base: str) -> bool:
     """Whether no movable joint lies between the two links."""
     a, b = tree.path(link), tree.path(base)
@@ -242,6 +253,7 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
         for side in SIDES:   # a sole named on the command line replaces the found one
             if named[side]:
                 found = [(a, _leg_chain(tree, base, named[side]), s) if s == side else (a, c, s) for a, c, s in found]
+    _servo_limits([j for _a, chain, _s in found for j in chain])
     legs = {}
     notes = []
     for _a, chain, side in found:
