@@ -253,3 +253,21 @@ def test_zero_servo_limits_are_an_error():
         make_robot_yaml(ET.tostring(root, encoding="unicode"))
     assert "leg joints whose <limit> gives 0: l_hip_yaw (velocity), r_knee (velocity, effort)" in str(e.value)
     assert "no-load speed" in str(e.value)
+
+
+def test_a_base_footprint_root_is_not_the_trunk():
+    """A URDF whose root is a base_footprint link on the ground (base_footprint -> base_link, as many
+    descriptions have): base_link is where the legs branch off, not the root (trunk_height was 0), and
+    the kick's own frame between the soles gets another name than the URDF's link."""
+    root = ET.fromstring(read(SMALL_URDF))
+    ET.SubElement(root, "link", name="base_footprint")
+    joint = ET.SubElement(root, "joint", name="base_footprint_joint", type="fixed")
+    ET.SubElement(joint, "parent", link="base_footprint")
+    ET.SubElement(joint, "child", link="base_link")
+    ET.SubElement(joint, "origin", xyz="0 0 0.2885", rpy="0 0 0")
+    made = yaml.safe_load(make_robot_yaml(ET.tostring(root, encoding="unicode")))
+    plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
+    assert made["frames"]["base_link"] == "base_link"
+    assert made["frames"]["base_footprint"] == "kick_footprint"
+    assert made["standing"] == plain["standing"] and made["legs"] == plain["legs"]
+    assert made["kick"]["trunk_height"] == plain["kick"]["trunk_height"]

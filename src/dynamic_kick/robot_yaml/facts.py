@@ -20,6 +20,8 @@ from .urdf_tree import Joint, RobotYamlError, UrdfTree
 SENSOR_INSET = (0.06, 0.15)  # pressure sensors without frames in the URDF: inset by these fractions of
                            # the sole's length and width from its edges
 TILT_TOLERANCE_DEG = 1.0   # the foot's box may be tilted this much against the sole frame
+FOOTPRINT = "base_footprint"          # the kick's frame between the soles ...
+FOOTPRINT_RENAMED = "kick_footprint"  # ... where the URDF has a link of that name already
 SOLE_YAW_NOTE_DEG = 5.0    # a sole frame turned this far about z against base_link (legs at zero): a note
 SOLE_YAW_ERROR_DEG = 45.0  # ... this far: its x is not forward, an error
 
@@ -54,6 +56,7 @@ class LegFacts:
 class RobotFacts:
     urdf_name: str
     base_link: str
+    footprint: str                # the kick's frame between the soles (base_footprint unless the URDF has one)
     imu: str
     torso: str
     torso_mass: float
@@ -203,6 +206,13 @@ def _servo_limits(joints: List[Joint]):
                              "and stall torque (N m) there" % ", ".join(zero))
 
 
+def _branch(tree: UrdfTree, base: str, hips: List[Joint]) -> str:
+    """The link below base where the legs' chains part (both hips hang from it or below it)."""
+    paths = [[base] + [j.child for j in tree.path(hip.parent, base)] for hip in hips]
+    common = [a for a, b in zip(*paths) if a == b]
+    return common[-1]
+
+
 def _fixed_to(tree: UrdfTree, link: str, base: str) -> bool:
     """Whether no movable joint lies between the two links."""
     a, b = tree.path(link), tree.path(base)
@@ -254,8 +264,13 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
             if named[side]:
                 found = [(a, _leg_chain(tree, base, named[side]), s) if s == side else (a, c, s) for a, c, s in found]
     _servo_limits([j for _a, chain, _s in found for j in chain])
-    legs = {}
     notes = []
+    if not base_link:
+        branch = _branch(tree, base, [chain[0] for _a, chain, _s in found])
+        if branch != base:
+            notes.append("base_link is %s, where the legs branch off, not the URDF's root %s" % (branch, base))
+            base = branch
+    legs = {}
     for _a, chain, side in found:
         foot = _foot(tree, base, chain[-1], named[side], side)
         notes += _sole_turn(tree, base, foot.sole, side)
@@ -283,6 +298,12 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
         notes.append("the IMU link%s %s move%s against %s (the kick's IMU feedback is the trunk's): imu is %s"
                      % ("s" if len(imus) > 1 else "", ", ".join(imus), "" if len(imus) > 1 else "s", base, base))
     torso = max(tree.links.values(), key=lambda l: (l.mass, l.name))
-    return RobotFacts(urdf_name=tree.name, base_link=base, imu=imu, torso=torso.name, torso_mass=torso.mass,
+    footprint = FOOTPRINT
+    if footprint in tree.links:
+        footprint = FOOTPRINT_RENAMED
+        notes.append("the URDF has a link %s: the kick's frame between the soles is %s (base_footprint_publisher "
+                     "publishes it)" % (FOOTPRINT, footprint))
+    return RobotFacts(urdf_name=tree.name, base_link=base, footprint=footprint, imu=imu, torso=torso.name,
+                      torso_mass=torso.mass,
                       urdf_mass=tree.total_mass(), legs=legs, leg_length=leg_length, hip_drop=hip_drop,
                       hip_distance=hip_distance, notes=notes)

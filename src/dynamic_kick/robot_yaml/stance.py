@@ -45,7 +45,7 @@ def standing_config(facts: RobotFacts, stance: float, trunk_height: float) -> Ro
     legs = {s: Leg(side=s, sole=lg.foot.sole, toe=lg.foot.toe, joints=list(lg.joints), cleats=list(lg.foot.sensors))
             for s, lg in facts.legs.items()}
     foot = facts.legs["left"].foot
-    return RobotConfig(base_link=facts.base_link, base_footprint="base_footprint", imu_frame=facts.imu, legs=legs,
+    return RobotConfig(base_link=facts.base_link, base_footprint=facts.footprint, imu_frame=facts.imu, legs=legs,
                        sole_length=foot.length, sole_width=foot.width, sole_height=foot.height,
                        cleat_x=foot.sensor_x, cleat_y=foot.sensor_y, trunk_height=trunk_height,
                        foot_distance=stance, standing_joints={}, torso=facts.torso)

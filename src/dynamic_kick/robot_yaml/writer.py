@@ -52,9 +52,11 @@ def _header(f: RobotFacts, urdf_name: str, ik_mass: float) -> List[str]:
 def _frames(f: RobotFacts, urdf_root: str) -> List[str]:
     return [
         "frames:",
-        "  base_link: %s%s# the URDF's root%s" % (f.base_link, " " * max(1, 22 - len(f.base_link)),
-                                                 "" if f.base_link == urdf_root else " (--base-link)"),
-        "  base_footprint: base_footprint  # published by base_footprint_publisher, not in the URDF",
+        "  base_link: %s%s# %s" % (f.base_link, " " * max(1, 22 - len(f.base_link)),
+                                  "the URDF's root" if f.base_link == urdf_root else
+                                  "below the URDF's root %s (--base-link, or where the legs branch off)" % urdf_root),
+        "  base_footprint: %s%s# published by base_footprint_publisher, not in the URDF" % (
+            f.footprint, " " * max(1, 16 - len(f.footprint))),
         "  imu: %s%s# %s" % (f.imu, " " * max(1, 28 - len(f.imu)),
                              "the link named like an IMU" if f.imu != f.base_link else "no IMU link fixed to it found: base_link"),
         "  torso: %s%s# the URDF's heaviest link (%.3f kg): pushes and extra mass in the simulation" % (

@@ -77,7 +77,7 @@ def _client(tasks, out):
         p0 = state["ball"].pose.pose.position
         state.update(tilt=0.0, speed=0.0, watch=True)
         g = KickGoalMsg()
-        g.header.frame_id = "base_footprint"
+        g.header.frame_id = rospy.get_param("/robot_config/frames/base_footprint", "base_footprint")
         g.ball_position = Point(bx, by, 0.0)
         g.kick_direction.z, g.kick_direction.w = math.sin(yaw / 2), math.cos(yaw / 2)
         g.kick_speed = speed
