@@ -271,3 +271,22 @@ def test_a_base_footprint_root_is_not_the_trunk():
     assert made["frames"]["base_footprint"] == "kick_footprint"
     assert made["standing"] == plain["standing"] and made["legs"] == plain["legs"]
     assert made["kick"]["trunk_height"] == plain["kick"]["trunk_height"]
+
+
+def test_a_foot_plate_in_pieces_is_one_sole():
+    """The small humanoid's foot plate as a heel box and a longer toe box (a CAD model's pieces): the sole
+    is both, not the larger piece."""
+    root = ET.fromstring(read(SMALL_URDF))
+    for name in ("l_ank_roll_link", "r_ank_roll_link"):
+        link = next(l for l in root.iter("link") if l.get("name") == name)
+        c = link.find("collision")
+        lx, ly, lz = (float(v) for v in c.find("geometry/box").get("size").split())
+        x, y, z = (float(v) for v in c.find("origin").get("xyz").split())
+        c.find("geometry/box").set("size", "%g %g %g" % (0.6 * lx, ly, lz))
+        c.find("origin").set("xyz", "%g %g %g" % (x + 0.2 * lx, y, z))
+        heel = ET.SubElement(link, "collision")
+        ET.SubElement(heel, "origin", xyz="%g %g %g" % (x - 0.3 * lx, y, z), rpy="0 0 0")
+        ET.SubElement(ET.SubElement(heel, "geometry"), "box", size="%g %g %g" % (0.4 * lx, ly, lz))
+    pieces = yaml.safe_load(make_robot_yaml(ET.tostring(root, encoding="unicode")))
+    plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
+    assert pieces["sole"] == plain["sole"]

@@ -6,7 +6,8 @@ frames and sole box, the leg length, the hips' height and distance, the IMU and 
   nearest below the ankle; the toe: such a frame at the front edge on the foot's centre line; the
   pressure sensors: four such frames in the four corners (the kid humanoid's cleats), else a rectangle
   inset in the sole;
-- the sole's size from the foot's largest collision box.
+- the sole's size from the foot's largest collision box and the boxes whose bottoms lie on its bottom
+  (a plate in pieces).
 """
 import math
 from dataclasses import dataclass, field
@@ -19,6 +20,7 @@ from .urdf_tree import Joint, RobotYamlError, UrdfTree
 
 SENSOR_INSET = (0.06, 0.15)  # pressure sensors without frames in the URDF: inset by these fractions of
                            # the sole's length and width from its edges
+PLATE_PIECE_TOLERANCE = 0.003  # m: boxes whose bottoms lie this near the largest box's make one sole with it
 TILT_TOLERANCE_DEG = 1.0   # the foot's box may be tilted this much against the sole frame
 FOOTPRINT = "base_footprint"          # the kick's frame between the soles ...
 FOOTPRINT_RENAMED = "kick_footprint"  # ... where the URDF has a link of that name already
@@ -162,6 +164,10 @@ def _foot(tree: UrdfTree, base: str, ankle: Joint, sole: Optional[str], side: st
         raise RobotYamlError("the %s foot's collision box (%s) is tilted %.1f deg against the sole frame %s: a sole "
                              "frame's z is the normal of the foot's ground plane (REP 120); add a level one or name "
                              "it with --%s-sole" % (side, link, tilt, sole, side))
+    # a plate in pieces (heel and toe boxes, or a plate and side strips): every box whose bottom lies
+    # on the largest one's is part of the sole
+    plate = [b for b in boxes if abs(b[1][2] - lo[2]) <= PLATE_PIECE_TOLERANCE]
+    lo, hi = np.min([b[1] for b in plate], axis=0), np.max([b[2] for b in plate], axis=0)
     length, width = float(hi[0] - lo[0]), float(hi[1] - lo[1])
     centre = tuple(float(v) for v in (lo + hi) / 2)
     # the frames on the sole plane, in the sole's frame: the toe and the pressure sensors
