@@ -224,3 +224,69 @@ def test_the_script(tmp_path):
     r = subprocess.run([sys.executable, script, str(bad)], capture_output=True, text=True, timeout=60)
     assert r.returncode == 1 and "make_robot_yaml: " in r.stderr and "no two legs" in r.stderr
     assert r.stdout == ""
+
+
+def test_the_stance_is_between_the_feet_not_their_sole_frames():
+    """A sole frame under the ankle of a foot whose box reaches 1 cm outward: the feet's boxes stand
+    where they stand on a robot with centred soles; the sole frames 2 cm nearer each other."""
+    root = ET.fromstring(read(SMALL_URDF))
+    for name, sy in (("l_ank_roll_link", 1), ("r_ank_roll_link", -1)):
+        link = next(l for l in root.iter("link") if l.get("name") == name)
+        for tag in ("collision", "visual"):
+            o = link.find(tag + "/origin")
+            x, y, z = (float(v) for v in o.get("xyz").split())
+            o.set("xyz", "%g %g %g" % (x, y + sy * 0.01, z))
+    shifted = yaml.safe_load(make_robot_yaml(ET.tostring(root, encoding="unicode")))
+    plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
+    assert shifted["standing"]["foot_distance"] == pytest.approx(plain["standing"]["foot_distance"] - 0.02, abs=2e-4)
+    assert shifted["kick"]["foot_distance"] == shifted["standing"]["foot_distance"]
+
+
+def test_zero_servo_limits_are_an_error():
+    """velocity="0" effort="0", as CAD exporters write them, would give a YAML with every speed 0."""
+    root = ET.fromstring(read(SMALL_URDF))
+    joints = {j.get("name"): j for j in root.iter("joint")}
+    joints["l_hip_yaw"].find("limit").set("velocity", "0")
+    joints["r_knee"].find("limit").set("velocity", "0")
+    joints["r_knee"].find("limit").set("effort", "0")
+    with pytest.raises(RobotYamlError) as e:
+        make_robot_yaml(ET.tostring(root, encoding="unicode"))
+    assert "leg joints whose <limit> gives 0: l_hip_yaw (velocity), r_knee (velocity, effort)" in str(e.value)
+    assert "no-load speed" in str(e.value)
+
+
+def test_a_base_footprint_root_is_not_the_trunk():
+    """A URDF whose root is a base_footprint link on the ground (base_footprint -> base_link, as many
+    descriptions have): base_link is where the legs branch off, not the root (trunk_height was 0), and
+    the kick's own frame between the soles gets another name than the URDF's link."""
+    root = ET.fromstring(read(SMALL_URDF))
+    ET.SubElement(root, "link", name="base_footprint")
+    joint = ET.SubElement(root, "joint", name="base_footprint_joint", type="fixed")
+    ET.SubElement(joint, "parent", link="base_footprint")
+    ET.SubElement(joint, "child", link="base_link")
+    ET.SubElement(joint, "origin", xyz="0 0 0.2885", rpy="0 0 0")
+    made = yaml.safe_load(make_robot_yaml(ET.tostring(root, encoding="unicode")))
+    plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
+    assert made["frames"]["base_link"] == "base_link"
+    assert made["frames"]["base_footprint"] == "kick_footprint"
+    assert made["standing"] == plain["standing"] and made["legs"] == plain["legs"]
+    assert made["kick"]["trunk_height"] == plain["kick"]["trunk_height"]
+
+
+def test_a_foot_plate_in_pieces_is_one_sole():
+    """The small humanoid's foot plate as a heel box and a longer toe box (a CAD model's pieces): the sole
+    is both, not the larger piece."""
+    root = ET.fromstring(read(SMALL_URDF))
+    for name in ("l_ank_roll_link", "r_ank_roll_link"):
+        link = next(l for l in root.iter("link") if l.get("name") == name)
+        c = link.find("collision")
+        lx, ly, lz = (float(v) for v in c.find("geometry/box").get("size").split())
+        x, y, z = (float(v) for v in c.find("origin").get("xyz").split())
+        c.find("geometry/box").set("size", "%g %g %g" % (0.6 * lx, ly, lz))
+        c.find("origin").set("xyz", "%g %g %g" % (x + 0.2 * lx, y, z))
+        heel = ET.SubElement(link, "collision")
+        ET.SubElement(heel, "origin", xyz="%g %g %g" % (x - 0.3 * lx, y, z), rpy="0 0 0")
+        ET.SubElement(ET.SubElement(heel, "geometry"), "box", size="%g %g %g" % (0.4 * lx, ly, lz))
+    pieces = yaml.safe_load(make_robot_yaml(ET.tostring(root, encoding="unicode")))
+    plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
+    assert pieces["sole"] == plain["sole"]

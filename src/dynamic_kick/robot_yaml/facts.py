@@ -6,7 +6,8 @@ frames and sole box, the leg length, the hips' height and distance, the IMU and 
   nearest below the ankle; the toe: such a frame at the front edge on the foot's centre line; the
   pressure sensors: four such frames in the four corners (the kid humanoid's cleats), else a rectangle
   inset in the sole;
-- the sole's size from the foot's largest collision box.
+- the sole's size from the foot's largest collision box and the boxes whose bottoms lie on its bottom
+  (a plate in pieces).
 """
 import math
 from dataclasses import dataclass, field
@@ -19,6 +20,12 @@ from .urdf_tree import Joint, RobotYamlError, UrdfTree
 
 SENSOR_INSET = (0.06, 0.15)  # pressure sensors without frames in the URDF: inset by these fractions of
                            # the sole's length and width from its edges
+PLATE_PIECE_TOLERANCE = 0.003  # m: boxes whose bottoms lie this near the largest box's make one sole with it
+TILT_TOLERANCE_DEG = 1.0   # the foot's box may be tilted this much against the sole frame
+FOOTPRINT = "base_footprint"          # the kick's frame between the soles ...
+FOOTPRINT_RENAMED = "kick_footprint"  # ... where the URDF has a link of that name already
+SOLE_YAW_NOTE_DEG = 5.0    # a sole frame turned this far about z against base_link (legs at zero): a note
+SOLE_YAW_ERROR_DEG = 45.0  # ... this far: its x is not forward, an error
 
 
 @dataclass
@@ -51,6 +58,7 @@ class LegFacts:
 class RobotFacts:
     urdf_name: str
     base_link: str
+    footprint: str                # the kick's frame between the soles (base_footprint unless the URDF has one)
     imu: str
     torso: str
     torso_mass: float
@@ -104,7 +112,8 @@ def _find_legs(tree: UrdfTree, base: str) -> List[Tuple[str, List[Joint]]]:
 
 
 def _collision_boxes(tree: UrdfTree, links: List[str], frame: str):
-    """[(link, min xyz, max xyz, kind)] of the links' collision shapes, axis-aligned in `frame`."""
+    """[(link, min xyz, max xyz, kind, rotation)] of the links' collision shapes, axis-aligned in `frame`
+    (rotation: the shape's axes in `frame`)."""
     out = []
     for name in links:
         T_link = np.linalg.inv(tree.pose(frame)) @ tree.pose(name)
@@ -120,20 +129,22 @@ def _collision_boxes(tree: UrdfTree, links: List[str], frame: str):
                 continue
             corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * half
             pts = (T[:3, :3] @ corners.T).T + T[:3, 3]
-            out.append((name, pts.min(axis=0), pts.max(axis=0), c.kind))
+            out.append((name, pts.min(axis=0), pts.max(axis=0), c.kind, T[:3, :3]))
     return out
 
 
-def _foot(tree: UrdfTree, ankle: Joint, sole: Optional[str], side: str) -> FootFacts:
-    """The sole frame, toe, sensor frames and sole box of the foot below the ankle joint."""
+def _foot(tree: UrdfTree, base: str, ankle: Joint, sole: Optional[str], side: str) -> FootFacts:
+    """The sole frame, toe, sensor frames and sole box of the foot below the ankle joint. "Bottom" and
+    "below" are along base_link's z at the zero pose (the ankle's own frame may be turned any way)."""
     foot_links = tree.fixed_subtree(ankle.child)
     if sole is None:
-        shapes = _collision_boxes(tree, foot_links, ankle.child)
+        shapes = _collision_boxes(tree, foot_links, base)
         if not shapes:
             raise RobotYamlError("the %s foot (%s, below %s) has no collision geometry: the sole's size comes from "
                                  "its collision box" % (side, ", ".join(foot_links), ankle.name))
-        bottom = min(s[1][2] for s in shapes)
-        frames = [(n, tree.pose(n, base=ankle.child)[:3, 3]) for n in foot_links]
+        ankle_at = tree.pose(ankle.child, base=base)[:3, 3]
+        bottom = min(s[1][2] for s in shapes) - ankle_at[2]
+        frames = [(n, tree.pose(n, base=base)[:3, 3] - ankle_at) for n in foot_links]
         lowest = min(p[2] for _n, p in frames)
         if lowest - bottom > 0.005:
             raise RobotYamlError(
@@ -147,7 +158,16 @@ def _foot(tree: UrdfTree, ankle: Joint, sole: Optional[str], side: str) -> FootF
     if not boxes:
         raise RobotYamlError("the %s foot (%s) has no collision <box>: the sole's length and width come from the "
                              "foot's largest box" % (side, ", ".join(foot_links)))
-    link, lo, hi, _kind = max(boxes, key=lambda s: (s[2][0] - s[1][0]) * (s[2][1] - s[1][1]))
+    link, lo, hi, _kind, turn = max(boxes, key=lambda s: (s[2][0] - s[1][0]) * (s[2][1] - s[1][1]))
+    tilt = math.degrees(math.acos(min(1.0, float(np.max(np.abs(turn[2, :]))))))
+    if tilt > TILT_TOLERANCE_DEG:
+        raise RobotYamlError("the %s foot's collision box (%s) is tilted %.1f deg against the sole frame %s: a sole "
+                             "frame's z is the normal of the foot's ground plane (REP 120); add a level one or name "
+                             "it with --%s-sole" % (side, link, tilt, sole, side))
+    # a plate in pieces (heel and toe boxes, or a plate and side strips): every box whose bottom lies
+    # on the largest one's is part of the sole
+    plate = [b for b in boxes if abs(b[1][2] - lo[2]) <= PLATE_PIECE_TOLERANCE]
+    lo, hi = np.min([b[1] for b in plate], axis=0), np.max([b[2] for b in plate], axis=0)
     length, width = float(hi[0] - lo[0]), float(hi[1] - lo[1])
     centre = tuple(float(v) for v in (lo + hi) / 2)
     # the frames on the sole plane, in the sole's frame: the toe and the pressure sensors
@@ -181,6 +201,51 @@ def _foot(tree: UrdfTree, ankle: Joint, sole: Optional[str], side: str) -> FootF
                      sensors_from=sensors_from)
 
 
+def _servo_limits(joints: List[Joint]):
+    """The leg joints' <limit velocity> and effort must be positive (a CAD exporter writes 0 for both):
+    the kick's speeds, the servo checks and the run-up's torque check come from them."""
+    zero = ["%s (%s)" % (j.name, ", ".join(k for k in ("velocity", "effort") if getattr(j, k) <= 0.0))
+            for j in joints if j.velocity <= 0.0 or j.effort <= 0.0]
+    if zero:
+        raise RobotYamlError("leg joints whose <limit> gives 0: %s. The kick's speeds come from the servos' speed "
+                             "and its run-up check from their torque: write your servos' no-load speed (rad/s) "
+                             "and stall torque (N m) there" % ", ".join(zero))
+
+
+def _branch(tree: UrdfTree, base: str, hips: List[Joint]) -> str:
+    """The link below base where the legs' chains part (both hips hang from it or below it)."""
+    paths = [[base] + [j.child for j in tree.path(hip.parent, base)] for hip in hips]
+    common = [a for a, b in zip(*paths) if a == b]
+    return common[-1]
+
+
+def _fixed_to(tree: UrdfTree, link: str, base: str) -> bool:
+    """Whether no movable joint lies between the two links."""
+    a, b = tree.path(link), tree.path(base)
+    return not any(j.movable and (j in a) != (j in b) for j in a + b)
+
+
+def _sole_turn(tree: UrdfTree, base: str, sole: str, side: str) -> List[str]:
+    """The sole frame against base_link with the legs at zero: its x must point forward (an error when it is
+    turned SOLE_YAW_ERROR_DEG or more about the vertical, a note from SOLE_YAW_NOTE_DEG) and its z up (a note:
+    the legs at zero do not stand the foot flat)."""
+    R = tree.pose(sole, base=base)[:3, :3]
+    yaw = math.degrees(math.atan2(R[1, 0], R[0, 0]))
+    tilt = math.degrees(math.acos(max(-1.0, min(1.0, float(R[2, 2])))))
+    if abs(yaw) >= SOLE_YAW_ERROR_DEG or tilt >= 90.0:
+        raise RobotYamlError("the %s sole frame %s is turned %.0f deg about z (tilted %.0f deg) against %s with the "
+                             "legs at zero: a sole frame's x points forward and its z up (REP 120); add such a frame "
+                             "or name it with --%s-sole" % (side, sole, yaw, tilt, base, side))
+    notes = []
+    if abs(yaw) >= SOLE_YAW_NOTE_DEG:
+        notes.append("the %s sole frame %s points %.1f deg off base_link's x with the legs at zero: the standing pose "
+                     "turns the foot straight" % (side, sole, yaw))
+    if tilt >= TILT_TOLERANCE_DEG:
+        notes.append("the %s sole frame %s is tilted %.1f deg against base_link with the legs at zero: the standing "
+                     "pose sets the foot flat" % (side, sole, tilt))
+    return notes
+
+
 def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optional[str] = None,
                 right_sole: Optional[str] = None) -> RobotFacts:
     """Everything the YAML needs that the URDF says, or RobotYamlError naming what is missing."""
@@ -204,9 +269,17 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
         for side in SIDES:   # a sole named on the command line replaces the found one
             if named[side]:
                 found = [(a, _leg_chain(tree, base, named[side]), s) if s == side else (a, c, s) for a, c, s in found]
+    _servo_limits([j for _a, chain, _s in found for j in chain])
+    notes = []
+    if not base_link:
+        branch = _branch(tree, base, [chain[0] for _a, chain, _s in found])
+        if branch != base:
+            notes.append("base_link is %s, where the legs branch off, not the URDF's root %s" % (branch, base))
+            base = branch
     legs = {}
     for _a, chain, side in found:
-        foot = _foot(tree, chain[-1], named[side], side)
+        foot = _foot(tree, base, chain[-1], named[side], side)
+        notes += _sole_turn(tree, base, foot.sole, side)
         axes = []
         for j in chain:
             T = tree.pose(j.child, base=base)
@@ -214,7 +287,6 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
         hip = tree.pose(chain[2].child, base=base)[:3, 3]
         sole = tree.pose(foot.sole, base=base)[:3, 3]
         legs[side] = LegFacts(side, [j.name for j in chain], foot, hip, sole, axes)
-    notes = []
     for side, leg in legs.items():
         if leg.axes != ["z", "x", "y", "y", "y", "x"]:
             notes.append("the %s leg's joint axes are %s at the zero pose, not hip yaw z, roll x, pitch y, knee y, "
@@ -226,8 +298,18 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
     leg_length = float(np.mean([lg.hip[2] - lg.sole[2] for lg in (L, R)]))
     hip_drop = float(-np.mean([L.hip[2], R.hip[2]]))
     hip_distance = float(L.hip[1] - R.hip[1])
-    imu = next((n for n in sorted(tree.links) if "imu" in n.lower()), base)
+    imus = [n for n in sorted(tree.links) if "imu" in n.lower()]
+    imu = next((n for n in imus if _fixed_to(tree, n, base)), base)
+    if imus and imu == base:
+        notes.append("the IMU link%s %s move%s against %s (the kick's IMU feedback is the trunk's): imu is %s"
+                     % ("s" if len(imus) > 1 else "", ", ".join(imus), "" if len(imus) > 1 else "s", base, base))
     torso = max(tree.links.values(), key=lambda l: (l.mass, l.name))
-    return RobotFacts(urdf_name=tree.name, base_link=base, imu=imu, torso=torso.name, torso_mass=torso.mass,
+    footprint = FOOTPRINT
+    if footprint in tree.links:
+        footprint = FOOTPRINT_RENAMED
+        notes.append("the URDF has a link %s: the kick's frame between the soles is %s (base_footprint_publisher "
+                     "publishes it)" % (FOOTPRINT, footprint))
+    return RobotFacts(urdf_name=tree.name, base_link=base, footprint=footprint, imu=imu, torso=torso.name,
+                      torso_mass=torso.mass,
                       urdf_mass=tree.total_mass(), legs=legs, leg_length=leg_length, hip_drop=hip_drop,
                       hip_distance=hip_distance, notes=notes)
