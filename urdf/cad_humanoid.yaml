@@ -77,6 +77,7 @@ kick:
   contact_margin: 0.0473      # 0.22 x the sole length: constant foot speed this far either side of the contact
   min_leg_distance: 0.01      # m the legs' collision geometry keeps apart
   ball_clearance: 0.01        # m the lifted foot keeps from the ball before the kick
+  ground_clearance: 0.0152    # 0.035 x leg length: the swinging foot's plate keeps this far above the ground (a 2 degree error of the leg, at the foot)
   servo_speed_fraction: 0.9   # of each joint's URDF velocity limit the plans may use
   min_contact_speed_fraction: 0.8  # a kick whose foot the servos slow below this at contact is not planned
   joint_limit_margin: 0.05    # rad from the URDF's joint limits
