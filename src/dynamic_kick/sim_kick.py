@@ -35,6 +35,8 @@ class KickOutcome:
     leg_contact_links: List[str] = field(default_factory=list)   # "l_foot/r_foot": which links touched
     frames: List[str] = field(default_factory=list)
     contact_time: Optional[float] = None   # a rolling ball: when its velocity jumped (s after the kick's start)
+    result: str = ""                 # how the goal ended: "succeeded", "aborted", ... ("" not yet)
+    result_reason: str = ""
 
     @property
     def success(self):
@@ -89,6 +91,7 @@ class DynamicKick:
         self.session = KickSession(controller)
         self.ik = HoldingIK(controller.kinematics)
         self.kicks = 0
+        self.ended = None            # the running goal's last event (GoalEvent): how it ended
 
     @property
     def ik_failures(self):
@@ -107,6 +110,7 @@ class DynamicKick:
         self._feed(sensors)
         self.ik.start()
         self.kicks += 1
+        self.ended = None
         event = self.session.submit("kick-%d" % self.kicks, goal, sensors.t)[0]
         if event.status == "rejected":
             raise (GoalUnreachable if event.code == UNREACHABLE else GoalRejected)(event.reason)
@@ -116,7 +120,11 @@ class DynamicKick:
     def joint_goals(self, sensors: Sensors):
         """The leg joint goals for this tick, or None (nothing to send)."""
         self._feed(sensors)
-        cmd = self.session.step(sensors.t).command
+        out = self.session.step(sensors.t)
+        for event in out.events:
+            if event.status != "accepted":
+                self.ended = event
+        cmd = out.command
         return None if cmd is None else self.ik.joint_goals(cmd)
 
 
@@ -209,6 +217,9 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
         if outcome.fell and sim.time > t_start + outcome.duration:
             break
     outcome.ik_failures = getattr(kick, "ik_failures", 0)
+    ended = getattr(kick, "ended", None)
+    if ended is not None:
+        outcome.result, outcome.result_reason = ended.status, ended.reason
     dist = math.hypot(moved[0], moved[1])
     outcome.ball_distance = dist
     outcome.ball_speed = peak_speed
