@@ -99,3 +99,7 @@ kick:
   imu_ankle_gain: 0.6
   imu_ankle_damping: 0.05
   feedback_ramp: 0.05
+  capture_abort: true
+  capture_margin: 0.021
+  capture_time: 0.02
+  capture_filter_hz: 10.0

@@ -45,6 +45,9 @@ class Command:
     stabilizer_mode: str
     done: bool
     fell: bool = False           # the torso tilted past fall_tilt: the kick was given up
+    # the closed loop found the balance lost (capture.py): why; the kick was given up at this step and
+    # the flying foot is being put down (stop_plan hurry)
+    balance_lost: Optional[str] = None
     touchdown: Optional[str] = None   # how lower_foot ended (touchdown.py), once it has
 
 
@@ -68,7 +71,8 @@ class KickController:
             reachability = getattr(kinematics, "check", None)
         self.engine = KickEngine(robot, engine_params, reachability=reachability,
                                  com_model=getattr(kinematics, "com_for_poses", None), servos=servos)
-        self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
+        self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults),
+                                     sole=(robot.sole_length, robot.sole_width))
         self.cleats = robot.cleat_positions()
         self.plan: Optional[KickPlan] = None
         self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
@@ -82,6 +86,7 @@ class KickController:
         self.last_step_t: Optional[float] = None
         self.settle: Optional[Settle] = None         # after the plan's end: balancing on until quiet
         self.log: Optional[list] = None              # a list: every command is appended (balance plots)
+        self.balance_lost: Optional[str] = None      # the running kick was given up: balance lost (why)
 
     @property
     def active(self):
@@ -106,6 +111,7 @@ class KickController:
         self.stabilizer.reset()
         self.last_step_t = None
         self.settle = None
+        self.balance_lost = None
         if self.weight:
             self.touchdown = Touchdown(self.engine.params, self.weight)   # the kick's own parameters
 
@@ -190,7 +196,8 @@ class KickController:
             rates = np.array([w[0], w[1]])
         measured = StabilizerInput(t=s.t, com=com, single_support=sample.phase in SINGLE_SUPPORT_PHASES,
                                    cop=cop, cop_stamp=s.pressure_stamp, trunk_rpy=rpy, trunk_rates=rates,
-                                   trunk_model_rpy=None if rpy is None else trunk_in_sole_roll_pitch(sole))
+                                   trunk_model_rpy=None if rpy is None else trunk_in_sole_roll_pitch(sole),
+                                   flying_y=float(flying[1, 3]))
         fade = 1.0
         if self.settle is not None:
             # the plan has ended: balancing on until the robot is quiet, then the corrections fade out
@@ -216,6 +223,12 @@ class KickController:
         self.last_command = cmd
         if sample.done:
             self.plan = self.last_command = self.settle = None
+        elif self.stabilizer.balance_lost and self.balance_lost is None and self.settle is None:
+            # the ankle and the trunk cannot bring the robot back over its sole: give the kick up and
+            # put the flying foot down at once, where it is (stop_plan hurry); the trunk then goes back
+            self.balance_lost = cmd.balance_lost = "balance lost in %s (%s)" % (sample.phase,
+                                                                              self.stabilizer.balance_lost)
+            self.plan, self.next_plan = stop_plan(self.engine, plan, s.t, hurry=True), None
         return cmd
 
     def _touchdown(self, plan: KickPlan, s: Sensors):

@@ -17,15 +17,15 @@ from .foot_selection import select_kicking_foot
 from .geometry import distance_to_rectangle, footprint_from_soles, inverse, matrix_pose, pose_matrix, wrap_angle
 from .ball import ball_reach
 from .intercept import intercept, is_rolling, wanted_speed
-from .keyframes import KickGeometry, KickKeyframes, balanced_trunk, rest_time
+from .keyframes import KickGeometry, KickKeyframes, balanced_trunk
 from .kick_params import KickParams
 from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachable, KickGoal, KickPlan,
-                        KickSample, dedupe)
+                        KickSample)
 from .reach import LegReach
 from .robot_config import RobotConfig, other_side
 from .feet_search import plan_feet
 from .search import SEARCHES, FootSearch, Start
-from .spline import PoseSpline
+from .stop_plan import stop_plan
 
 __all__ = ["KickEngine", "KickParams", "KickGoal", "KickPlan", "KickSample", "GoalRejected",
            "GoalUnreachable", "PHASES", "REPLANNABLE_PHASES", "stop_plan"]
@@ -241,48 +241,3 @@ class KickEngine:
 
 def _over_support(p):
     return np.array([0.0, 0.0, p.trunk_height, 0.0, p.trunk_pitch, 0.0])
-
-
-def stop_plan(engine: KickEngine, plan: KickPlan, t: float) -> KickPlan:
-    """A plan that brings a running kick to a safe end from time t: the flying foot goes back above its
-    place in the stance, down, and the trunk returns between the feet (used on cancel)."""
-    p = engine.params
-    phase = plan.phase_at(t)
-    side_sign = 1.0 if plan.kicking_foot == "left" else -1.0
-    final_foot = np.array([0.0, side_sign * p.foot_distance, 0.0, 0.0, 0.0, 0.0])
-    trunk_now = plan.trunk.sample(t)
-    foot_now = plan.foot.sample(t)
-    trunk = [(t, trunk_now, plan.trunk.sample(t, 1), plan.trunk.sample(t, 2))]
-    foot = [(t, foot_now, plan.foot.sample(t, 1), plan.foot.sample(t, 2))]
-    phases = []
-    tt = t
-    # the CoM bias holds while the foot comes down, then returns to the standing one
-    bias = [(t, plan.com_bias_at(t))]
-    if phase in ("wait", "trunk_to_support") or foot_now[2] < 1e-3 and phase in ("trunk_back", "done"):
-        pass  # the flying foot is still (or again) on the ground: only the trunk moves back
-    else:
-        raised = final_foot + [0, 0, max(p.foot_rise, foot_now[2]), 0, 0, 0]
-        dist = np.linalg.norm(raised[:3] - foot_now[:3]) + 0.1 * abs(foot_now[5])
-        tt += rest_time(dist, p.foot_speed, p.min_phase_time)
-        phases.append(("move_back", t, tt))
-        foot.append((tt, raised))
-        t1 = tt
-        tt += rest_time(raised[2], p.foot_speed, p.min_phase_time)
-        phases.append(("lower_foot", t1, tt))
-        foot.append((tt, final_foot))
-        trunk.append((tt, np.array(trunk_now)))
-        bias.append((tt, bias[0][1]))
-    # back to the pose the plan ends in: standing, at the standing height (not the kick's)
-    final_trunk = np.array(plan.trunk.sample(plan.end_time), float)
-    t1 = tt
-    tt += rest_time(np.linalg.norm(final_trunk[:2] - trunk_now[:2]), p.trunk_speed, p.min_phase_time)
-    phases.append(("trunk_back", t1, tt))
-    trunk.append((tt, final_trunk))
-    bias.append((tt, plan.com_bias_frames[-1][1] if plan.com_bias_frames else np.zeros(2)))
-    if len(foot) == 1:
-        foot.append((tt, foot_now))
-    return KickPlan(goal=plan.goal, support=plan.support, kicking_foot=plan.kicking_foot,
-                    trunk=PoseSpline(dedupe(trunk)), foot=PoseSpline(dedupe(foot)), phases=phases,
-                    t_contact=plan.t_contact, ball=plan.ball, direction=plan.direction,
-                    kick_ready_point=plan.kick_ready_point, foot_velocity=plan.foot_velocity,
-                    footprint=plan.footprint, com_bias_frames=dedupe(bias), ball_motion=plan.ball_motion)

@@ -67,6 +67,8 @@ class KickPlan:
     com_bias_frames: List[Tuple[float, np.ndarray]] = field(default_factory=list)
     # a rolling ball's predicted motion (ball_motion.BallMotion, base_footprint), None for a lying one
     ball_motion: Optional[object] = None
+    # a safe end in a hurry (the balance lost: stop_plan): the foot meets the ground at its own speed
+    hurried: bool = False
 
     def first_step_delay(self, t) -> float:
         """How much later the plan must start when its first control step comes at t: a plan that

@@ -300,11 +300,22 @@ class KickSession:
         elif not stale and self.said_stale:
             out.notices.append("foot_pressure is fresh again; closed loop")
             self.said_stale = False
+        if cmd.balance_lost and self.ending_reason is None:
+            # the controller gave the kick up and is putting the foot down (the closed loop's balance
+            # watch): the goal ends ABORTED with the reason once the foot is down and the trunk back
+            self.ending_reason = cmd.balance_lost
+            self.canceling = True
+            out.notices.append("%s: the kick is given up, the flying foot put down at once" % cmd.balance_lost)
         if cmd.fell:
+            lost = self.controller.balance_lost
             out.events.append(self._finish(ABORTED, "aborted", "the robot fell during the kick (torso tilted "
-                                                                "more than fall_tilt)"))
+                                                                "more than fall_tilt)%s"
+                                           % ("" if not lost else " after " + lost + " and the foot put down")))
         elif cmd.done:
-            if self.ending_reason is not None:
+            if self.ending_reason is not None and self.ending_reason == self.controller.balance_lost:
+                out.events.append(self._finish(ABORTED, "aborted", "%s: the kick was given up, the foot put "
+                                               "down, the robot stands" % self.ending_reason))
+            elif self.ending_reason is not None:
                 out.events.append(self._finish(ABORTED, "aborted", "%s: the kick was brought to a safe end, "
                                                "the foot is down, the robot stands" % self.ending_reason))
             elif self.canceling:

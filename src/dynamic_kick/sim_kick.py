@@ -37,6 +37,10 @@ class KickOutcome:
     contact_time: Optional[float] = None   # a rolling ball: when its velocity jumped (s after the kick's start)
     result: str = ""                 # how the goal ended: "succeeded", "aborted", ... ("" not yet)
     result_reason: str = ""
+    # m: the largest excess of the closed loop's capture point past the support sole's edge (capture.py)
+    # over the kick's single support; None: not watched (another mode, no IMU)
+    capture_excess: Optional[float] = None
+    capture_side: str = ""
 
     @property
     def success(self):
@@ -220,6 +224,10 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
     ended = getattr(kick, "ended", None)
     if ended is not None:
         outcome.result, outcome.result_reason = ended.status, ended.reason
+    watch = getattr(getattr(getattr(kick, "session", None), "controller", None), "stabilizer", None)
+    watch = getattr(watch, "watch", None)
+    if watch is not None and math.isfinite(watch.max_excess):
+        outcome.capture_excess, outcome.capture_side = float(watch.max_excess), watch.max_side
     dist = math.hypot(moved[0], moved[1])
     outcome.ball_distance = dist
     outcome.ball_speed = peak_speed

@@ -21,6 +21,8 @@ from dataclasses import dataclass, fields
 
 import numpy as np
 
+from .capture import BalanceWatch
+
 MODES = ("none", "open_loop", "closed_loop")
 
 
@@ -57,6 +59,13 @@ class StabilizerParams:
     settle_cop: float = 0.015        # m: both feet's CoP (low-passed) moving less than this in 0.3 s is
                                      # quiet (a standing simulated robot's: 6-10 mm)
     settle_fade: float = 0.2         # s: then the corrections fade out over this long
+    # closed loop, single support: the capture point (CoM + its velocity x sqrt(z/g), the sole's tilt
+    # counted) more than capture_margin past the support sole's edge for capture_time: the balance is
+    # lost, the kick is given up and the flying foot put down at once (capture.py)
+    capture_abort: bool = True
+    capture_margin: float = 0.02     # m past the sole's edge
+    capture_time: float = 0.02       # s it must stay out (a reading's noise is not a fall)
+    capture_filter_hz: float = 10.0  # Hz: the CoM velocity's low-pass
 
     @classmethod
     def from_dict(cls, values):
@@ -130,14 +139,18 @@ class StabilizerInput:
     # (forward kinematics: trunk_in_sole_roll_pitch); None: the ankle strategy takes the lean against
     # the plan for the sole's tilt
     trunk_model_rpy: np.ndarray = None
+    flying_y: float = None          # the flying foot's y in the support sole frame (which side it is on)
 
 
 class Stabilizer:
-    def __init__(self, params: StabilizerParams = None):
+    def __init__(self, params: StabilizerParams = None, sole=None):
+        """sole: (length, width) of the support sole (m): the closed loop watches the capture point
+        against it (capture.py); None: no balance watch."""
         self.params = params or StabilizerParams()
         self.pid_x = PID()
         self.pid_y = PID()
         self.cop_filter = LowPass(self.params.cop_filter_hz)
+        self.watch = None if sole is None else BalanceWatch(self.params, *sole)
         self.set_params(self.params)
         self.reset()
 
@@ -149,6 +162,8 @@ class Stabilizer:
         self.pid_y.kp, self.pid_y.ki, self.pid_y.kd = params.cop_y_p, params.cop_y_i, params.cop_y_d
         self.pid_x.limit = self.pid_y.limit = params.pid_limit
         self.cop_filter.cutoff_hz = params.cop_filter_hz
+        if getattr(self, "watch", None) is not None:
+            self.watch.params = params
 
     def reset(self):
         self.com_offset = np.zeros(2)
@@ -172,6 +187,9 @@ class Stabilizer:
         self.sole_tilt = np.zeros(2)      # the support sole's estimated tilt (roll, pitch), rad
         self._reference_sum, self._reference_n = np.zeros(4), 0
         self._reference_until = None
+        self.balance_lost = None          # why the balance is lost (the watch's reason), or None
+        if self.watch is not None:
+            self.watch.reset()
 
     def _update_reference(self, raw, m: StabilizerInput):
         """The lean the robot stands with: the mean of the IMU's lean against the plan over the kick's
@@ -265,6 +283,11 @@ class Stabilizer:
             # leaning forward (pitch > 0) moves the trunk back; leaning right (roll > 0) moves it left
             imu_correction = self.imu_weight * np.array([-(p.imu_angle_gain * pitch_err + p.imu_rate_gain * rates[1]),
                                                          p.imu_angle_gain * roll_err + p.imu_rate_gain * rates[0]])
+        if self.watch is not None and closed_mode and self.balance_lost is None:
+            watched = imu_active and self.imu_weight > 0.0 and m.trunk_model_rpy is not None
+            self.balance_lost = self.watch.update(
+                m.t, m.single_support, m.com, self.sole_tilt if watched else None, m.trunk_rates,
+                m.trunk_model_rpy, m.flying_y)
         if not closed_mode:
             self.mode_in_use = p.stabilizer
         elif not m.single_support:   # both feet down: the CoP loop waits for single support

@@ -6,7 +6,8 @@ down and lever the robot off its support foot; touching late, the trunk would st
 foot still in the air and tip the robot. So, in lower_foot:
 
 - the last `touchdown_depth` above the ground, the foot comes down at no more than `touchdown_speed`
-  (the plan's clock runs slower there), so it meets the ground softly wherever it meets it;
+  (the plan's clock runs slower there), so it meets the ground softly wherever it meets it (not a
+  hurried plan's: the balance is lost, the foot goes down at once, stop_plan.py);
 - the foot loads (its cells carry `touchdown_load` of the robot's weight in two readings in a row)
   within touchdown_depth of the ground, before the phase's end: it stops where it is (its height is held for the rest of the kick) and
   trunk_back starts at once (the plan moves earlier by what is left of lower_foot);
@@ -81,8 +82,10 @@ class Touchdown:
             self.loaded_readings = self.loaded_readings + 1 if load >= self.threshold and near else 0
         if self.loaded_readings >= TOUCHDOWN_READINGS:
             if t < t1:
-                # down early: the foot stays at this height, trunk_back begins now
-                s.dz, s.touched = float(height), "early"
+                # down early: the foot stays at this height, trunk_back begins now; a hurried plan's
+                # (the balance lost) goes on to the sole's plane: the robot, tilted toward it, is
+                # pushed back up, and the foot stays on the ground as it rights itself
+                s.dz, s.touched = (0.0 if plan.hurried else float(height)), "early"
                 plan.shift(t - t1)
             else:
                 s.touched = "late" if s.waiting else "on time"
@@ -110,6 +113,6 @@ class Touchdown:
         z = plan.foot.splines[2]
         height = z.sample(t) - z.sample(t1)
         speed = abs(z.sample(t, 1))
-        if dt <= 0 or height > p.touchdown_depth or speed <= p.touchdown_speed:
+        if dt <= 0 or plan.hurried or height > p.touchdown_depth or speed <= p.touchdown_speed:
             return
         plan.shift(dt * (1.0 - p.touchdown_speed / speed))

@@ -1,5 +1,6 @@
 """The control step as the kick node and the simulation runs drive it, with a stand-in kinematics."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -9,6 +10,7 @@ from dynamic_kick.engine import KickGoal
 from dynamic_kick.geometry import pose_matrix
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_config import load_robot_yaml
+from dynamic_kick.stabilizer import StabilizerParams
 
 ROBOT = load_robot_yaml()
 HALF = ROBOT.foot_distance / 2
@@ -35,8 +37,9 @@ def tilted(angle):
     return (math.sin(angle / 2), 0.0, 0.0, math.cos(angle / 2))
 
 
-def started(t0=0.0):
-    c = KickController(ROBOT, StandingKinematics())
+def started(t0=0.0, **stabilizer):
+    c = KickController(ROBOT, StandingKinematics(), stabilizer_params=replace(
+        StabilizerParams.from_dict(ROBOT.kick_defaults), **stabilizer))
     c.start(GOAL, Sensors(t=t0, joints={}))
     return c
 
@@ -83,8 +86,10 @@ def test_a_nan_reading_never_reaches_the_command():
 
 def test_the_stabilizer_balances_on_after_the_last_phase_then_hands_back():
     """After trunk_back: 'settle' until the robot is quiet (here a lean that stays: never quiet, so
-    settle_max), the stabilizer's corrections in full, then faded out: the kick ends on the plan's pose."""
-    c = started()
+    settle_max), the stabilizer's corrections in full, then faded out: the kick ends on the plan's pose.
+    (The stand-in's CoM stays between the feet and the lean's rate never ends: the balance watch would
+    give the kick up, so it is off here; test_capture.py has it.)"""
+    c = started(capture_abort=False)
     p = c.stabilizer.params
     lean = tilted(math.radians(4))
     t, cmds, end = 0.0, [], None

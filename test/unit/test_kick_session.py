@@ -12,6 +12,7 @@ from dynamic_kick.kick_session import ABORTED, REJECTED, SUCCESS, UNREACHABLE, K
 from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
 from dynamic_kick.settle import SETTLE_WINDOW
+from dynamic_kick.stabilizer import StabilizerParams
 
 ROBOT = load_robot_yaml()
 DT = 0.002
@@ -26,6 +27,14 @@ def kinematics():
         return Kinematics(ROBOT, f.read())
 
 
+def controller(kinematics):
+    """The kick's controller for a robot that stands still (the standing pose's sensors): its CoM never
+    comes over the support foot, so the closed loop's balance watch (capture.py) is off here; the
+    simulation tests and test_controller's watch it."""
+    return KickController(ROBOT, kinematics, stabilizer_params=replace(
+        StabilizerParams.from_dict(ROBOT.kick_defaults), capture_abort=False))
+
+
 def standing_joints():
     joints = {n: 0.0 for leg in ROBOT.legs.values() for n in leg.joints}
     joints.update(ROBOT.standing_joints)
@@ -33,7 +42,7 @@ def standing_joints():
 
 
 def fed(kinematics, t=0.0, orientation=UPRIGHT):
-    s = KickSession(KickController(ROBOT, kinematics))
+    s = KickSession(controller(kinematics))
     feed(s, t, orientation)
     return s
 
@@ -107,7 +116,7 @@ def test_cancel_brings_the_kick_to_an_end(kinematics):
 
 
 def test_no_goal_before_every_leg_joint_was_seen(kinematics):
-    s = KickSession(KickController(ROBOT, kinematics))
+    s = KickSession(controller(kinematics))
     left = ROBOT.legs["left"].joints
     s.on_joints(left, [0.0] * len(left), 0.0)              # one bus has reported, the other not yet
     events = s.submit("a", GOAL, 0.0)
@@ -116,7 +125,7 @@ def test_no_goal_before_every_leg_joint_was_seen(kinematics):
 
 
 def test_joint_states_from_several_sources_are_merged(kinematics):
-    s = KickSession(KickController(ROBOT, kinematics))
+    s = KickSession(controller(kinematics))
     joints = standing_joints()
     names = list(joints)
     s.on_joints(names[:6], [joints[n] for n in names[:6]], 0.0)
@@ -237,7 +246,7 @@ def test_a_direction_vertical_in_the_base_frame_is_rejected():
 
 # ---------------------------------------------------------------------------- bad and missing sensor data
 def test_no_goal_before_the_imu_was_heard(kinematics):
-    s = KickSession(KickController(ROBOT, kinematics))
+    s = KickSession(controller(kinematics))
     joints = standing_joints()
     s.on_joints(list(joints), list(joints.values()), 0.0)
     events = s.submit("a", GOAL, 0.0)
@@ -418,7 +427,7 @@ def test_a_cancel_in_any_phase_ends_standing(kinematics, sim, phase):
     from dynamic_kick.sim_kick import HoldingIK, sensors_of, stand
     sim.reset(ball_position=(GOAL.ball_x, GOAL.ball_y))
     stand(sim, 0.5)
-    s = KickSession(KickController(ROBOT, kinematics))
+    s = KickSession(controller(kinematics))
     ik = HoldingIK(kinematics)
     ik.start()
 

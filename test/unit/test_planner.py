@@ -12,6 +12,7 @@ from dynamic_kick.engine import GoalUnreachable, KickGoal
 from dynamic_kick.kick_session import KickSession
 from dynamic_kick.planner import PlannerDied, PlannerProcess, prepare
 from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+from dynamic_kick.stabilizer import StabilizerParams
 
 ROBOT = load_robot_yaml()
 DT = 0.002
@@ -29,7 +30,9 @@ def planner():
 
 
 def session(kinematics, planner=None):
-    s = KickSession(KickController(ROBOT, kinematics), planner=planner)
+    # the robot stands still (the standing pose's sensors): no balance watch (see test_kick_session)
+    s = KickSession(KickController(ROBOT, kinematics, stabilizer_params=replace(
+        StabilizerParams.from_dict(ROBOT.kick_defaults), capture_abort=False)), planner=planner)
     feed(s, 0.0)
     return s
 

@@ -93,6 +93,10 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("imu_ankle_gain", 0.6, "fraction of the measured lean the support ankle turns back")
     add("imu_ankle_damping", _num(0.25 * T, 3), "s: 0.25 x the leg's pendulum time sqrt(L/g)")
     add("feedback_ramp", 0.05, "s")
+    add("capture_abort", True, "closed loop: the capture point past the support sole gives the kick up, foot down")
+    add("capture_margin", _num(0.2 * foot.width, 3), "m past the sole's edge: 0.2 x the sole's width %.3f m" % foot.width)
+    add("capture_time", _num(0.1 * T, 3), "s: 0.1 x the leg's pendulum time sqrt(L/g)")
+    add("capture_filter_hz", _num(2.0 / T, 1), "Hz: 2 / the leg's pendulum time")
     return e
 
 

@@ -1,0 +1,96 @@
+"""The closed loop's balance watch: in single support, the capture point leaving the support sole.
+
+The capture point is where the robot would have to step to come to rest (the linear inverted pendulum):
+the centre of mass plus its velocity times sqrt(z / g), z the CoM's height above the sole. While it
+lies over the support sole the ankle and the trunk's shift can still bring the robot to rest; once it
+is well outside, no torque the sole can take at its edge will, and a robot that carries on kicking
+falls. The watch says so: the capture point more than `capture_margin` past the sole's edge for
+`capture_time`. The controller then gives the kick up and puts the flying foot down at once
+(stop_plan.stop_plan(hurry=True)), and the goal ends ABORTED with the reason.
+
+Where the robot is (not where its model thinks it is): the CoM from the measured joint angles in the
+support sole's frame, turned by the sole's estimated tilt (the stabilizer's: the IMU's lean less what
+the joints explain, from the standing start), so a robot tipping over the sole's edge -- a rigid turn
+about it, which the joint angles do not see -- moves its CoM and capture point out. The velocity: the
+joint-based CoM's rate plus the sole's tilt rate (the gyro's roll and pitch rates less the rate the
+joints turn the trunk over the sole) times the CoM's height, low-passed at `capture_filter_hz` (the
+IMU's orientation differentiated would be noise). Plain Python.
+"""
+import math
+from typing import Optional
+
+import numpy as np
+
+from .robot_config import GRAVITY
+
+SIDES = ("front", "back", "flying foot's side", "outer side")
+
+
+class BalanceWatch:
+    def __init__(self, params, sole_length: float, sole_width: float):
+        """params: StabilizerParams (capture_abort, capture_margin, capture_time, capture_filter_hz)."""
+        self.params = params
+        self.half = np.array([sole_length / 2.0, sole_width / 2.0])
+        self.reset()
+
+    def reset(self):
+        self.last_t = None
+        self.last_com = None
+        self.last_model = None
+        self.velocity = None          # the CoM's velocity (x, y), low-passed, m/s
+        self.capture = None           # the capture point (x, y) in the support sole frame, None: not watched
+        self.excess = 0.0             # m the capture point lies past the sole's nearest edge (< 0: inside)
+        self.side = ""
+        self.out_since = None         # when the capture point went past the margin
+        self.max_excess = -math.inf   # the largest excess over the watched steps (for benchmarks)
+        self.max_side = ""            # and on which side it was
+
+    def _stop(self):
+        self.last_t = self.last_com = self.last_model = self.velocity = self.capture = self.out_since = None
+        self.excess, self.side = 0.0, ""
+
+    def update(self, t: float, single_support: bool, com, sole_tilt, rates, model_rpy,
+               flying_y: Optional[float]) -> Optional[str]:
+        """One control step: com (x, y, z) measured in the support sole frame, sole_tilt (roll, pitch)
+        the sole's estimated tilt (rad), rates the torso's (roll, pitch) rates (rad/s), model_rpy the
+        trunk's (roll, pitch) over a flat sole from the joints, flying_y the flying foot's y in the
+        support sole frame (its side). The reason when the balance is lost, else None."""
+        p = self.params
+        if not single_support or sole_tilt is None or rates is None or model_rpy is None:
+            self._stop()
+            return None
+        com = np.asarray(com, float)
+        roll, pitch = float(sole_tilt[0]), float(sole_tilt[1])
+        # the CoM turned by the sole's tilt (the sole's roll, then pitch): where it is over the ground
+        cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+        y_r, z_r = com[1] * cr - com[2] * sr, com[1] * sr + com[2] * cr
+        x, z = com[0] * cp + z_r * sp, -com[0] * sp + z_r * cp
+        position = np.array([x, y_r])
+        model = np.asarray(model_rpy[:2], float)
+        if self.last_t is None:
+            self.velocity = np.zeros(2)
+        else:
+            dt = t - self.last_t
+            if dt > 0:
+                tilt_rate = np.asarray(rates[:2], float) - (model - self.last_model) / dt
+                raw = (com[:2] - self.last_com) / dt + z * np.array([tilt_rate[1], -tilt_rate[0]])
+                alpha = 1.0 - math.exp(-2 * math.pi * p.capture_filter_hz * dt)
+                self.velocity = self.velocity + alpha * (raw - self.velocity)
+        self.last_t, self.last_com, self.last_model = t, com[:2].copy(), model
+        self.capture = position + self.velocity * math.sqrt(max(z, 1e-3) / GRAVITY)
+        cx, cy = self.capture
+        toward = 1.0 if (flying_y or 0.0) >= 0 else -1.0    # +1: the flying foot on the sole's left
+        past = (cx - self.half[0], -cx - self.half[0], toward * cy - self.half[1], -toward * cy - self.half[1])
+        i = int(np.argmax(past))
+        self.excess, self.side = float(past[i]), SIDES[i]
+        if self.excess > self.max_excess:
+            self.max_excess, self.max_side = self.excess, self.side
+        if not p.capture_abort or self.excess <= p.capture_margin:
+            self.out_since = None
+            return None
+        if self.out_since is None:
+            self.out_since = t
+        if t - self.out_since + 1e-9 < p.capture_time:
+            return None
+        return ("the capture point %.0f mm past the support sole's edge on the %s (capture_margin %.0f mm)"
+                % (1000 * self.excess, self.side, 1000 * p.capture_margin))
