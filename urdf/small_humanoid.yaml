@@ -103,3 +103,7 @@ kick:
   imu_ankle_gain: 0.6         # fraction of the measured lean the support ankle turns back
   imu_ankle_damping: 0.04     # s: 0.25 x the leg's pendulum time sqrt(L/g)
   feedback_ramp: 0.05         # s
+  capture_abort: true         # closed loop: the capture point past the support sole gives the kick up, foot down
+  capture_margin: 0.013       # m past the sole's edge: 0.2 x the sole's width 0.066 m
+  capture_time: 0.016         # s: 0.1 x the leg's pendulum time sqrt(L/g)
+  capture_filter_hz: 12.5     # Hz: 2 / the leg's pendulum time

@@ -82,10 +82,8 @@ class Touchdown:
             self.loaded_readings = self.loaded_readings + 1 if load >= self.threshold and near else 0
         if self.loaded_readings >= TOUCHDOWN_READINGS:
             if t < t1:
-                # down early: the foot stays at this height, trunk_back begins now; a hurried plan's
-                # (the balance lost) goes on to the sole's plane: the robot, tilted toward it, is
-                # pushed back up, and the foot stays on the ground as it rights itself
-                s.dz, s.touched = (0.0 if plan.hurried else float(height)), "early"
+                # down early: the foot stays at this height, trunk_back begins now
+                s.dz, s.touched = float(height), "early"
                 plan.shift(t - t1)
             else:
                 s.touched = "late" if s.waiting else "on time"
