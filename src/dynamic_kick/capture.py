@@ -19,8 +19,6 @@ IMU's orientation differentiated would be noise). Plain Python.
 import math
 from typing import Optional
 
-import numpy as np
-
 from .robot_config import GRAVITY
 
 SIDES = ("front", "back", "flying foot's side", "outer side")
@@ -30,7 +28,7 @@ class BalanceWatch:
     def __init__(self, params, sole_length: float, sole_width: float):
         """params: StabilizerParams (capture_abort, capture_margin, capture_time, capture_filter_hz)."""
         self.params = params
-        self.half = np.array([sole_length / 2.0, sole_width / 2.0])
+        self.half = (sole_length / 2.0, sole_width / 2.0)
         self.reset()
 
     def reset(self):
@@ -59,30 +57,37 @@ class BalanceWatch:
         if not single_support or sole_tilt is None or rates is None or model_rpy is None:
             self._stop()
             return None
-        com = np.asarray(com, float)
+        cx0, cy0, cz0 = float(com[0]), float(com[1]), float(com[2])
         roll, pitch = float(sole_tilt[0]), float(sole_tilt[1])
         # the CoM turned by the sole's tilt (the sole's roll, then pitch): where it is over the ground
+        # (plain floats: this runs every control step)
         cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-        y_r, z_r = com[1] * cr - com[2] * sr, com[1] * sr + com[2] * cr
-        x, z = com[0] * cp + z_r * sp, -com[0] * sp + z_r * cp
-        position = np.array([x, y_r])
-        model = np.asarray(model_rpy[:2], float)
+        y, z_r = cy0 * cr - cz0 * sr, cy0 * sr + cz0 * cr
+        x, z = cx0 * cp + z_r * sp, -cx0 * sp + z_r * cp
+        mr, mp = float(model_rpy[0]), float(model_rpy[1])
         if self.last_t is None:
-            self.velocity = np.zeros(2)
+            self.velocity = (0.0, 0.0)
         else:
             dt = t - self.last_t
             if dt > 0:
-                tilt_rate = np.asarray(rates[:2], float) - (model - self.last_model) / dt
-                raw = (com[:2] - self.last_com) / dt + z * np.array([tilt_rate[1], -tilt_rate[0]])
+                # the joint CoM's rate, and the sole's tilt rate (the torso's less the joints' turn of
+                # it) times the CoM's height
+                roll_rate = float(rates[0]) - (mr - self.last_model[0]) / dt
+                pitch_rate = float(rates[1]) - (mp - self.last_model[1]) / dt
+                vx = (cx0 - self.last_com[0]) / dt + z * pitch_rate
+                vy = (cy0 - self.last_com[1]) / dt - z * roll_rate
                 alpha = 1.0 - math.exp(-2 * math.pi * p.capture_filter_hz * dt)
-                self.velocity = self.velocity + alpha * (raw - self.velocity)
-        self.last_t, self.last_com, self.last_model = t, com[:2].copy(), model
-        self.capture = position + self.velocity * math.sqrt(max(z, 1e-3) / GRAVITY)
-        cx, cy = self.capture
+                ox, oy = self.velocity
+                self.velocity = (ox + alpha * (vx - ox), oy + alpha * (vy - oy))
+        self.last_t, self.last_com, self.last_model = t, (cx0, cy0), (mr, mp)
+        k = math.sqrt(max(z, 1e-3) / GRAVITY)
+        cx, cy = x + self.velocity[0] * k, y + self.velocity[1] * k
+        self.capture = (cx, cy)
         toward = 1.0 if (flying_y or 0.0) >= 0 else -1.0    # +1: the flying foot on the sole's left
-        past = (cx - self.half[0], -cx - self.half[0], toward * cy - self.half[1], -toward * cy - self.half[1])
-        i = int(np.argmax(past))
-        self.excess, self.side = float(past[i]), SIDES[i]
+        hx, hy = self.half
+        past = (cx - hx, -cx - hx, toward * cy - hy, -toward * cy - hy)
+        i = max(range(4), key=past.__getitem__)
+        self.excess, self.side = past[i], SIDES[i]
         if self.excess > self.max_excess:
             self.max_excess, self.max_side = self.excess, self.side
         if not p.capture_abort or self.excess <= p.capture_margin:
