@@ -180,3 +180,4 @@ def test_an_upright_robot_kicks_on_and_the_switch_turns_the_watch_off(kinematics
     events, cmds, given_up, _ = kick(kinematics, push_rate=1.0, capture_abort=False)
     # nothing gives it up: it kicks on tipping over (and here, the IMU past fall_tilt, falls)
     assert given_up is None and events[0].status == "aborted" and "fell" in events[0].reason
+
