@@ -19,11 +19,14 @@ legs:
     sole: right_sole  # the frame at the bottom of the foot below leg_right_6_joint
     joints: [leg_right_1_joint, leg_right_2_joint, leg_right_3_joint, leg_right_4_joint, leg_right_5_joint, leg_right_6_joint]  # axes at zero: z x y y y x
 
-# The sole: the foot's collision box (left_foot) and the four pressure sensors at (+-cleat_x, +-cleat_y).
+# The sole: the foot's collision box (left_foot), its centre in the sole frame, and the four pressure sensors
+# at (+-cleat_x, +-cleat_y) from that centre.
 sole:
   length: 0.215  # the box's x extent
   width: 0.125  # the box's y extent
   height: 0.014  # the box's top above the sole plane
+  centre_x: 0.0  # the box's centre ahead of the sole frame ...
+  centre_y: 0.0  # ... and outward of it (the left foot's +y, the right's -y)
   cleat_x: 0.0946  # no sensor frames in the URDF: a rectangle inset 0.06 of the sole's length and 0.15 of its width
   cleat_y: 0.0437
 
@@ -85,7 +88,7 @@ kick:
   kickable_x: [-0.0602, 0.459]  # m: from 0.28 sole lengths behind the sole centre to 1.06 leg lengths ahead
   kickable_y: 0.3464          # m either side: 0.8 x leg length
   stabilizer: closed_loop     # none, open_loop or closed_loop
-  stabilizing_point_x: 0.0    # m: CoM target in the support sole frame
+  stabilizing_point_x: 0.0    # m: CoM target from the support foot plate's centre
   stabilizing_point_y: 0.0    # m
   com_rate: 1.5               # 1/s: open loop, the CoM error decays at this rate
   cop_x_p: 0.02               # CoP PID x: m of trunk per m of CoP error

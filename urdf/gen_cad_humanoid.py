@@ -16,7 +16,8 @@ How it differs from kid_humanoid, small_humanoid and teen_humanoid (what the pac
 - axis signs mixed (left and right legs not alike, nor mirrored like small_humanoid's);
 - offsets along x: the hips sit behind the trunk frame, the knee ahead of the hip-ankle line (the
   straight leg at zero is a zigzag), the foot's box ahead of and outward of the ankle, the sole frame
-  `left_sole` at the box's centre, not under the ankle;
+  `left_sole` at the box's centre, not under the ankle (`build(sole_at_ankle=True)`: under the ankle, the
+  plate reaching ahead and outward of it);
 - names by number as on TALOS/REEM-C: joints `leg_left_1_joint` ... `leg_left_6_joint`, links
   `leg_left_N_link`; an extra fixed link `left_foot` (the foot plate) between the ankle roll link and
   the sole frame; the root `body_link` carries the trunk's mass;
@@ -183,9 +184,11 @@ def box(mass, size, centre, material, rot=I3, collides=True):
                 shapes=[(("box", size), centre, rot, material, collides)])
 
 
-def build(hip_pitch_first=False):
+def build(hip_pitch_first=False, sole_at_ankle=False):
     """hip_pitch_first: the hip's pitch joint before its roll joint (yaw -> pitch -> roll), a variant for the
-    tests (the committed URDF has yaw -> roll -> pitch)."""
+    tests (the committed URDF has yaw -> roll -> pitch); sole_at_ankle: the sole frames under the ankles
+    (REP 120), the plates' centres 22 mm ahead and 12 mm outward of them (the committed URDF has them
+    at the plates' centres)."""
     u = CadUrdf("cad_humanoid")
     # ---- trunk: the root carries its mass ----
     trunk = (0.14, 0.22, 0.24)
@@ -226,7 +229,9 @@ def build(hip_pitch_first=False):
         hip_at = add(yaw_at, (0, 0, HIP_ROLL_Z))
         knee_at = add(hip_at, (KNEE_X, 0, -THIGH))
         ankle_at = add(knee_at, (-KNEE_X, 0, -SHANK))
-        sole_at = add(ankle_at, (FOOT_X, sy * FOOT_Y, -ANKLE_TO_SOLE))
+        # the sole frame under the plate's centre, or (sole_at_ankle, a variant) under the ankle (REP 120)
+        sole_at = add(ankle_at, (0.0 if sole_at_ankle else FOOT_X, 0.0 if sole_at_ankle else sy * FOOT_Y,
+                                 -ANKLE_TO_SOLE))
         # each link's frame: the local z along the joint's axis, turned about it as an exporter would
         frames = [rz(sy * PI2),                             # hip yaw: z up, x to the side
                   mul(ry(PI2), rz(PI2)),                    # hip roll: z forward

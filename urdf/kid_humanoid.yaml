@@ -19,11 +19,14 @@ legs:
     joints: [RHipYaw, RHipRoll, RHipPitch, RKnee, RAnklePitch, RAnkleRoll]
     cleats: [r_cleat_fl, r_cleat_fr, r_cleat_bl, r_cleat_br]
 
-# The sole: the plate's size and where its four cleats sit, (+-cleat_x, +-cleat_y) in the sole frame.
+# The sole: the plate's size, its centre in the sole frame, and where its four cleats sit, (+-cleat_x,
+# +-cleat_y) from that centre.
 sole:
   length: 0.18
   width: 0.106
   height: 0.016     # top of the foot plate above the sole plane
+  centre_x: 0.0     # the plate's centre ahead of the sole frame ...
+  centre_y: 0.0     # ... and outward of it (the left foot's +y, the right's -y)
   cleat_x: 0.085
   cleat_y: 0.045
 

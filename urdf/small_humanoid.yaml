@@ -19,11 +19,14 @@ legs:
     sole: r_foot_contact  # the frame at the bottom of the foot below r_ank_roll
     joints: [r_hip_yaw, r_hip_roll, r_hip_pitch, r_knee, r_ank_pitch, r_ank_roll]  # axes at zero: z x y y y x
 
-# The sole: the foot's collision box (l_ank_roll_link) and the four pressure sensors at (+-cleat_x, +-cleat_y).
+# The sole: the foot's collision box (l_ank_roll_link), its centre in the sole frame, and the four pressure sensors
+# at (+-cleat_x, +-cleat_y) from that centre.
 sole:
   length: 0.12  # the box's x extent
   width: 0.066  # the box's y extent
   height: 0.008  # the box's top above the sole plane
+  centre_x: 0.0  # the box's centre ahead of the sole frame ...
+  centre_y: 0.0  # ... and outward of it (the left foot's +y, the right's -y)
   cleat_x: 0.0528  # no sensor frames in the URDF: a rectangle inset 0.06 of the sole's length and 0.15 of its width
   cleat_y: 0.0231
 
@@ -85,7 +88,7 @@ kick:
   kickable_x: [-0.0336, 0.2655]  # m: from 0.28 sole lengths behind the sole centre to 1.06 leg lengths ahead
   kickable_y: 0.2004          # m either side: 0.8 x leg length
   stabilizer: closed_loop     # none, open_loop or closed_loop
-  stabilizing_point_x: 0.0    # m: CoM target in the support sole frame
+  stabilizing_point_x: 0.0    # m: CoM target from the support foot plate's centre
   stabilizing_point_y: 0.0    # m
   com_rate: 1.5               # 1/s: open loop, the CoM error decays at this rate
   cop_x_p: 0.02               # CoP PID x: m of trunk per m of CoP error

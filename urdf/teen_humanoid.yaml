@@ -27,11 +27,14 @@ legs:
     # pressure sensors, in FootPressure order: front-left, front-right, back-left, back-right
     cleats: [right_fsr_fl, right_fsr_fr, right_fsr_bl, right_fsr_br]
 
-# The sole: the foot's collision box (left_foot) and the four pressure sensors at (+-cleat_x, +-cleat_y).
+# The sole: the foot's collision box (left_foot), its centre in the sole frame, and the four pressure sensors
+# at (+-cleat_x, +-cleat_y) from that centre.
 sole:
   length: 0.27  # the box's x extent
   width: 0.14  # the box's y extent
   height: 0.025  # the box's top above the sole plane
+  centre_x: 0.0  # the box's centre ahead of the sole frame ...
+  centre_y: 0.0  # ... and outward of it (the left foot's +y, the right's -y)
   cleat_x: 0.115  # the mean corner of the frames left_fsr_fl, left_fsr_fr, left_fsr_bl, left_fsr_br
   cleat_y: 0.058
 
@@ -93,7 +96,7 @@ kick:
   kickable_x: [-0.0756, 0.5989]  # m: from 0.28 sole lengths behind the sole centre to 1.06 leg lengths ahead
   kickable_y: 0.452           # m either side: 0.8 x leg length
   stabilizer: closed_loop     # none, open_loop or closed_loop
-  stabilizing_point_x: 0.0    # m: CoM target in the support sole frame
+  stabilizing_point_x: 0.0    # m: CoM target from the support foot plate's centre
   stabilizing_point_y: 0.0    # m
   com_rate: 1.5               # 1/s: open loop, the CoM error decays at this rate
   cop_x_p: 0.02               # CoP PID x: m of trunk per m of CoP error

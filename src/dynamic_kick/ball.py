@@ -7,19 +7,21 @@ import numpy as np
 from .geometry import pose_matrices, pose_matrix
 
 
-def foot_ball_gap(feet, ball, robot, params):
+def foot_ball_gap(feet, ball, robot, params, side):
     """Distance (m) from the ball (a sphere of ball_radius on the ground at ball (x, y)) to the flying
-    foot's plate (sole_length x sole_width, from the sole up to sole_height) at each pose (N, 4, 4)."""
+    foot's plate (side's FootPlate: sole_length x sole_width, from the sole up to sole_height) at each
+    sole pose (N, 4, 4)."""
     feet = np.asarray(feet)
+    plate = robot.plate(side)
     centre = np.array([ball[0], ball[1], params.ball_radius])
-    half = np.array([robot.sole_length / 2, robot.sole_width / 2, robot.sole_height / 2])
+    half = np.array([plate.half_length, plate.half_width, plate.height / 2])
     local = np.einsum("nji,nj->ni", feet[:, :3, :3], centre[None, :] - feet[:, :3, 3])
-    local[:, 2] -= half[2]
+    local -= np.array([plate.x, plate.y, half[2]])
     outside = np.maximum(np.abs(local) - half, 0.0)
     return np.linalg.norm(outside, axis=1) - params.ball_radius
 
 
-def raised_pose(here, rise, ball, robot, params):
+def raised_pose(here, rise, ball, robot, params, side):
     """The foot lifted to `rise` above where it is, moved back along its own axis as far as it takes
     for the straight way up to keep ball_clearance from the ball (a ball just in front of the toe would
     be pushed by the rising foot; a foot standing nearer than that must not come nearer)."""
@@ -31,9 +33,9 @@ def raised_pose(here, rise, ball, robot, params):
     limit = None
     for _ in range(30):
         way = pose_matrices(here[None, :] + u[:, None] * (raised - here)[None, :])
-        gap = foot_ball_gap(way, ball, robot, params)
+        gap = foot_ball_gap(way, ball, robot, params, side)
         if limit is None:
-            start = float(foot_ball_gap(pose_matrix(here)[None], ball, robot, params)[0])
+            start = float(foot_ball_gap(pose_matrix(here)[None], ball, robot, params, side)[0])
             limit = min(params.ball_clearance, start - 0.002)
         if gap.min() >= limit:
             break

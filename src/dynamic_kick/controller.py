@@ -69,7 +69,7 @@ class KickController:
         self.engine = KickEngine(robot, engine_params, reachability=reachability,
                                  com_model=getattr(kinematics, "com_for_poses", None), servos=servos)
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults))
-        self.cleats = robot.cleat_positions()
+        self.cleats = {side: robot.cleat_positions(side) for side in ("left", "right")}
         self.plan: Optional[KickPlan] = None
         self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
         self.starting = False                        # begin() was called, no step since
@@ -182,7 +182,7 @@ class KickController:
         com = self.kinematics.com_in_support(support, s.joints, sole)
         cop = None
         if s.pressure is not None:
-            cop = centre_of_pressure(s.pressure[support], self.cleats)
+            cop = centre_of_pressure(s.pressure[support], self.cleats[support])
         rpy = rates = None
         if s.imu_orientation is not None:
             rpy = np.array(roll_pitch_of_quaternion(*s.imu_orientation))
@@ -235,7 +235,7 @@ class KickController:
             return None
         total, moment = 0.0, np.zeros(2)
         for side, pose in ((plan.support, None), (plan.kicking_foot, flying)):
-            cop = centre_of_pressure(s.pressure[side], self.cleats, min_load=1e-6)
+            cop = centre_of_pressure(s.pressure[side], self.cleats[side], min_load=1e-6)
             if cop is None:
                 continue
             load = sum(max(float(v), 0.0) for v in s.pressure[side])

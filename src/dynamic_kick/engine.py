@@ -66,10 +66,17 @@ class KickEngine:
         (a search pass's: a shorter constant-speed stretch)."""
         return Feasibility(self.robot, params or self.params, self.servos, self.reachability)
 
+    def stabilizing_target(self, support):
+        """The CoM's target (x, y) in the support sole frame: the stabilizing point from the support
+        foot plate's centre."""
+        p = self.params
+        return self.robot.plate(support).centre + np.array([p.stabilizing_point_x, p.stabilizing_point_y])
+
     def balanced_trunk(self, support, trunk, foot, fallback_bias):
         """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing
-        point with the flying foot at `foot`, and the CoM's offset from base_link there."""
-        return balanced_trunk(self.com_model, self.params, support, trunk, foot, fallback_bias)
+        target with the flying foot at `foot`, and the CoM's offset from base_link there."""
+        return balanced_trunk(self.com_model, self.stabilizing_target(support), support, trunk, foot,
+                              fallback_bias)
 
     def ball_reach(self, sole_z):
         """How far from its centre, horizontally, the ball reaches at the height of a foot plate
@@ -113,7 +120,8 @@ class KickEngine:
     def _reject_ball_inside_feet(self, goal, footprint_in_base, left_in_base, right_in_base):
         ball = (footprint_in_base @ np.array([goal.ball_x, goal.ball_y, 0.0, 1.0]))[:2]
         for side, sole in (("left", left_in_base), ("right", right_in_base)):
-            d = distance_to_rectangle(ball, sole, self.robot.sole_length, self.robot.sole_width)
+            d = distance_to_rectangle(ball, sole, self.robot.sole_length, self.robot.sole_width,
+                                      self.robot.plate(side).centre)
             if d < self.ball_reach(0.0) - 0.002:
                 raise GoalRejected("the ball at (%.3f, %.3f) m would overlap the %s foot (its centre %.3f m "
                                    "from the sole's edge): no ball can lie there"

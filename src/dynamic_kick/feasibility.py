@@ -17,6 +17,7 @@ import numpy as np
 
 from .ball import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
+from .robot_config import other_side
 from .servo_checks import STAGES, ServoChecks, Verdict   # noqa: F401 (STAGES, Verdict: this module's API too)
 
 # the phases in which the legs come closest to each other, to the ends of their reach and to the ball,
@@ -24,12 +25,10 @@ from .servo_checks import STAGES, ServoChecks, Verdict   # noqa: F401 (STAGES, V
 RISKY_PHASES = ("windup", "kick", "move_back")
 
 
-def plate_bottom(feet, robot):
-    """The lowest point (m above the support sole's plane) of the foot plate (sole_length x sole_width
-    at the sole) at each flying sole pose (N, 4, 4): its lowest corner."""
-    feet = np.asarray(feet)
-    return (feet[:, 2, 3] - np.abs(feet[:, 2, 0]) * robot.sole_length / 2
-            - np.abs(feet[:, 2, 1]) * robot.sole_width / 2)
+def plate_bottom(feet, robot, side):
+    """The lowest point (m above the support sole's plane) of the side's foot plate (its FootPlate's
+    bottom) at each flying sole pose (N, 4, 4): its lowest corner."""
+    return robot.plate(side).lowest(feet)
 
 
 class Feasibility(ServoChecks):
@@ -41,7 +40,7 @@ class Feasibility(ServoChecks):
         """Every check but the final word of `reachability` when there is an in-process model. The
         servos on the kick phase (through the contact, on the run-up, the leg's torque) are the
         search's stage 2 (ServoChecks.kick_verdict on the same kick phase), so they are not here."""
-        v = self.ball_clearance(plan.ball, samples, until=plan.t_contact - self.params.contact_margin
+        v = self.ball_clearance(plan.ball, samples, plan.kicking_foot, until=plan.t_contact - self.params.contact_margin
                                 / max(plan.foot_velocity, 1e-6))
         if not v.ok:
             return v
@@ -101,11 +100,11 @@ class Feasibility(ServoChecks):
         return Verdict(ok, reason, "" if ok else "final")
 
     # ---------------------------------------------------------------- the ball
-    def ball_clearance(self, ball, samples, feet=None, until=None) -> Verdict:
+    def ball_clearance(self, ball, samples, side, feet=None, until=None) -> Verdict:
         """The lifted flying foot keeps ball_clearance from the ball (a sphere on the ground) until the
         kick phase (with `until`: through the kick's run-up up to that time, where the constant-speed
         stretch to the contact begins); a foot that stands nearer than that when it lifts must not come
-        nearer still. feet: the samples' flying soles (N, 4, 4) when samples are not KickSamples."""
+        nearer still. side: the flying foot; feet: the samples' flying soles (N, 4, 4) when samples are not KickSamples."""
         if feet is None:
             before = []
             for s in samples:
@@ -118,7 +117,7 @@ class Feasibility(ServoChecks):
             before = samples
         if len(feet) == 0:
             return Verdict(True)
-        gap = foot_ball_gap(feet, ball, self.robot, self.params)
+        gap = foot_ball_gap(feet, ball, self.robot, self.params, side)
         limit = min(self.params.ball_clearance, float(gap[0]) - 0.002)
         hit = (feet[:, 2, 3] > 0.002) & (gap < limit)
         if not hit.any():
@@ -140,7 +139,7 @@ class Feasibility(ServoChecks):
         if not swinging:
             return Verdict(True)
         feet = np.array([samples[i].flying_foot for i in swinging])
-        lowest = plate_bottom(feet, self.robot)
+        lowest = plate_bottom(feet, self.robot, other_side(samples[swinging[0]].support))
         low = lowest < self.params.ground_clearance
         if not low.any():
             return Verdict(True)

@@ -42,13 +42,9 @@ def foot_yaw(kick_yaw: float, face: str = "") -> float:
     return kick_yaw - math.copysign(math.pi / 2, kick_yaw)
 
 
-def contact_point_in_foot(kick_yaw: float, sole_length: float, sole_width: float, along: float = 0.0,
-                          face: str = ""):
-    """The point of the flying foot's sole (in its own frame) that touches the ball: on the toe edge for
-    a front kick, on the side edge that faces the kick direction for a side kick. `along` moves it along
-    that edge (a flat edge pushes the ball along its normal wherever it touches), so the foot can keep
-    clear of the support foot."""
-    if (face or preferred_face(kick_yaw)) == "front":
-        return (sole_length / 2.0, along)
-    # kicking to the left (yaw > 0) pushes with the foot's left edge, to the right with its right edge
-    return (along, math.copysign(sole_width / 2.0, kick_yaw))
+def contact_point_in_foot(kick_yaw: float, plate, along: float = 0.0, face: str = ""):
+    """The point of the flying foot's plate (a FootPlate, in its sole frame) that touches the ball: on
+    the toe edge for a front kick, on the side edge that faces the kick direction for a side kick.
+    `along` moves it along that edge (a flat edge pushes the ball along its normal wherever it touches),
+    so the foot can keep clear of the support foot."""
+    return plate.face_point(face or preferred_face(kick_yaw), kick_yaw, along)

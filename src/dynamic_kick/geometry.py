@@ -105,10 +105,10 @@ def rectangles_overlap(a, b):
     return True
 
 
-def distance_to_rectangle(point_xy, T, length, width):
-    """Distance from a point to a rectangle (length along x, width along y) at the pose T (4x4), in
-    the plane; 0 inside."""
+def distance_to_rectangle(point_xy, T, length, width, centre=(0.0, 0.0)):
+    """Distance from a point to a rectangle (length along x, width along y, its centre at `centre` of
+    the frame) at the pose T (4x4), in the plane; 0 inside."""
     local = inverse(T) @ np.array([point_xy[0], point_xy[1], 0.0, 1.0])
-    dx = max(abs(local[0]) - length / 2.0, 0.0)
-    dy = max(abs(local[1]) - width / 2.0, 0.0)
+    dx = max(abs(local[0] - centre[0]) - length / 2.0, 0.0)
+    dy = max(abs(local[1] - centre[1]) - width / 2.0, 0.0)
     return float(np.hypot(dx, dy))

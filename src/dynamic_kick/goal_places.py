@@ -2,10 +2,12 @@
 benchmark grids and the tests ask every robot for the same kicks in its own proportions.
 
 Units (all from the robot's YAML):
-- ahead (x): `reach` = half the sole length + the ball radius: ahead 1.0 is a ball touching the toes of a
+- ahead (x): `reach` = the toe's face ahead of the sole frame (half the sole length, plus the plate's
+  centre ahead of the frame, sole.centre_x) + the ball radius: ahead 1.0 is a ball touching the toes of a
   foot standing at x = 0; ahead 1.25 is a quarter of that further out;
-- aside (y): `half_stance` = half the standing foot distance: aside +1.0 is straight in front of the
-  left foot, -1.0 of the right, 0 between the feet;
+- aside (y): `half_stance` = half the standing foot distance (plus the plate's centre outward of the sole
+  frame, sole.centre_y): aside +1.0 is straight in front of the left foot's plate, -1.0 of the right's,
+  0 between the feet;
 - speed: fractions of the robot's `max_kick_speed`.
 """
 import math
@@ -25,8 +27,8 @@ class GoalPlaces:
     @classmethod
     def of(cls, robot: RobotConfig, params: KickParams = None) -> "GoalPlaces":
         p = params or KickParams.from_dict(robot.kick_defaults)
-        return cls(reach=robot.sole_length / 2 + p.ball_radius, half_stance=robot.foot_distance / 2,
-                   max_kick_speed=p.max_kick_speed)
+        return cls(reach=robot.sole_centre_x + robot.sole_length / 2 + p.ball_radius,
+                   half_stance=robot.foot_distance / 2 + robot.sole_centre_y, max_kick_speed=p.max_kick_speed)
 
     def x(self, ahead: float) -> float:
         return ahead * self.reach

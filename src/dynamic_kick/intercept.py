@@ -95,9 +95,10 @@ def kickable(params, xy) -> bool:
 
 def touches_feet(robot, params, xy) -> bool:
     """The ball at xy (base_footprint) reaches a standing foot (the soles foot_distance apart)."""
-    for side in (1.0, -1.0):
-        dx = max(abs(xy[0]) - robot.sole_length / 2, 0.0)
-        dy = max(abs(xy[1] - side * params.foot_distance / 2) - robot.sole_width / 2, 0.0)
+    for side, y in (("left", 1.0), ("right", -1.0)):
+        plate = robot.plate(side)
+        dx = max(abs(xy[0] - plate.x) - plate.half_length, 0.0)
+        dy = max(abs(xy[1] - y * params.foot_distance / 2 - plate.y) - plate.half_width, 0.0)
         if math.hypot(dx, dy) < params.ball_radius:
             return True
     return False
@@ -153,7 +154,7 @@ def moving_ball_clearance(plan: KickPlan, motion: BallMotion, robot, params) -> 
             continue
         xy = motion.position_at(s.t)
         ball = (plan.footprint @ np.array([xy[0], xy[1], 0.0, 1.0]))[:2]
-        gap = float(foot_ball_gap(s.flying_foot[None], ball, robot, params)[0])
+        gap = float(foot_ball_gap(s.flying_foot[None], ball, robot, params, plan.kicking_foot)[0])
         if gap < params.ball_clearance:
             return ("the rolling ball would touch the lifted foot before the kick (phase %s, %.2f s before the "
                     "contact, %.3f m from it)" % (s.phase, plan.t_contact - s.t, max(gap, 0.0)))

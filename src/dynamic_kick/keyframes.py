@@ -91,8 +91,7 @@ class KickGeometry:
         yaw = fp_yaw + goal.kick_yaw
         d = np.array([math.cos(yaw), math.sin(yaw)])
         sole_yaw = fp_yaw + foot_yaw(goal.kick_yaw, candidate.face)
-        k = contact_point_in_foot(goal.kick_yaw, robot.sole_length, robot.sole_width, candidate.along,
-                                  candidate.face)
+        k = contact_point_in_foot(goal.kick_yaw, robot.plate(candidate.kicking), candidate.along, candidate.face)
         roll, pitch = (candidate.tilt, 0.0) if candidate.face == "front" else (0.0, candidate.tilt)
         offset = rpy_matrix(roll, pitch, sole_yaw) @ np.array([k[0], k[1], 0.0])
         geometry = cls(ball=ball, direction=d, sole_yaw=sole_yaw, roll=roll, pitch=pitch, contact_offset=offset,
@@ -133,12 +132,12 @@ class KickGeometry:
                                     p.kick_height)}
 
 
-def balanced_trunk(com_model, params, support, trunk, foot, fallback_bias):
-    """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing point with
-    the flying foot at `foot`, and the CoM's offset from base_link there. com_model(support, trunk4x4,
-    foot4x4) -> CoM in the support frame or None; without a model the bias stays fallback_bias."""
-    p = params
-    target = np.array([p.stabilizing_point_x, p.stabilizing_point_y])
+def balanced_trunk(com_model, target, support, trunk, foot, fallback_bias):
+    """The trunk pose (6-vector) moved horizontally so that the CoM lies over target (x, y in the support
+    sole frame: KickEngine.stabilizing_target) with the flying foot at `foot`, and the CoM's offset from
+    base_link there. com_model(support, trunk4x4, foot4x4) -> CoM in the support frame or None; without a
+    model the bias stays fallback_bias."""
+    target = np.asarray(target, float)
     trunk = np.array(trunk, float)
     bias = np.asarray(fallback_bias, float)
     trunk[:2] = target - bias
@@ -211,7 +210,8 @@ class KickKeyframes:
 
     def _raise_foot(self, phase):
         here = np.asarray(self.foot[-1][1], float)
-        self._move_foot(phase, [raised_pose(here, self.candidate.rise, self.g.ball, self.robot, self.params)])
+        self._move_foot(phase, [raised_pose(here, self.candidate.rise, self.g.ball, self.robot, self.params,
+                                                 self.candidate.kicking)])
 
     def _windup(self, phase):
         ready = self.kick["ready"].copy()

@@ -38,7 +38,7 @@ class PathStage:
         poses = g.kick_poses(c.windup, p, c.approach)
         points = [here]
         if s.first_phase <= 1:
-            points.append(raised_pose(here, c.rise, g.ball, self.robot, p))
+            points.append(raised_pose(here, c.rise, g.ball, self.robot, p, c.kicking))
         windup = windup_waypoints(c.via, points[-1], poses["ready"], c.rise)
         points += windup
         first = 1 if moving else 0
@@ -46,7 +46,7 @@ class PathStage:
             points.append(poses["contact_in"])    # a turned run-up comes in from the side: on its way too
         feet = [a + (b - a) * x for a, b in zip(points[first:], points[first + 1:]) for x in PATH_STEPS]
         if feet:
-            v = self.check.ball_clearance(g.ball, feet, pose_matrices(feet))
+            v = self.check.ball_clearance(g.ball, feet, c.kicking, pose_matrices(feet))
             if not v.ok:
                 return v, c
         if self.check.servos is None or moving or not screen:

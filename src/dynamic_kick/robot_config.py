@@ -9,6 +9,8 @@ from typing import Dict, List
 
 import yaml
 
+from .foot_plate import FootPlate
+
 GRAVITY = 9.81   # m/s^2
 
 PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.realpath(__file__))))
@@ -49,6 +51,8 @@ class RobotConfig:
     standing_joints: Dict[str, float]
     kick_defaults: Dict[str, object] = field(default_factory=dict)
     torso: str = ""         # the trunk's heaviest link (the simulation pushes it); "" = the URDF's heaviest
+    sole_centre_x: float = 0.0   # the foot plate's centre in the sole frame: ahead ...
+    sole_centre_y: float = 0.0   # ... and outward (+y of the left sole, -y of the right); foot_plate.py
 
     @property
     def leg_joints(self) -> List[str]:
@@ -61,10 +65,14 @@ class RobotConfig:
         raise ValueError("%r is not a sole frame of this robot (%s, %s)"
                          % (frame, self.legs["left"].sole, self.legs["right"].sole))
 
-    def cleat_positions(self):
-        """Cleat (x, y) in the sole frame, in FootPressure order: FL, FR, BL, BR."""
-        x, y = self.cleat_x, self.cleat_y
-        return [(x, y), (x, -y), (-x, y), (-x, -y)]
+    def plate(self, side: str):
+        """That foot's plate (its collision box) in its sole frame: a foot_plate.FootPlate."""
+        return FootPlate.of(self, side)
+
+    def cleat_positions(self, side: str):
+        """That foot's cleat (x, y) in its sole frame, in FootPressure order: FL, FR, BL, BR (at
+        (+-cleat_x, +-cleat_y) from the plate's centre)."""
+        return self.plate(side).inset(self.cleat_x, self.cleat_y)
 
 
 def load_robot_config(data) -> RobotConfig:
@@ -92,6 +100,8 @@ def load_robot_config(data) -> RobotConfig:
             standing_joints={k: float(v) for k, v in data["standing"].get("joints", {}).items()},
             kick_defaults=dict(data.get("kick", {})),
             torso=data["frames"].get("torso", ""),
+            sole_centre_x=float(data["sole"].get("centre_x", 0.0)),
+            sole_centre_y=float(data["sole"].get("centre_y", 0.0)),
         )
     except KeyError as e:
         raise ValueError("robot YAML is missing the key %s" % e) from None

@@ -140,7 +140,7 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             if self._trunk_model is not None:
                 base, gain, raised = self._trunk_model
                 expected = base[:2] + gain @ (np.asarray(foot[:2]) - raised[:2])
-                bias = np.array([p.stabilizing_point_x, p.stabilizing_point_y]) - expected
+                bias = self.engine.stabilizing_target(self.support) - expected
             self._balanced[key] = self.engine.balanced_trunk(self.support, over_support, foot, bias)
         return self._balanced[key]
 

@@ -75,11 +75,12 @@ class SensorMixin:
                 # the contacts in the sole frame: R^T (c - origin) for each, as rows
                 xy = ((np.array([c[5] for c in contacts]) - np.array(origin)) @ quat_to_matrix(orientation))[:, :2].tolist()
                 row = f[foot]
+                px, py = self.robot_config.plate(side).centre.tolist()   # the sensors' rectangle's centre
                 for c, (x, y) in zip(contacts, xy):
                     load = c[9]
                     # shared bilinearly among the four sensors (see _sensor_weights)
-                    u = min(max((x + cx) / (2 * cx), 0.0), 1.0)
-                    v = min(max((y + cy) / (2 * cy), 0.0), 1.0)
+                    u = min(max((x - px + cx) / (2 * cx), 0.0), 1.0)
+                    v = min(max((y - py + cy) / (2 * cy), 0.0), 1.0)
                     row[0] += load * (u * v)
                     row[1] += load * (u * (1 - v))
                     row[2] += load * ((1 - u) * v)
@@ -91,13 +92,14 @@ class SensorMixin:
             self._cache_step = self._steps
         return self._cache_f
 
-    def _sensor_weights(self, x, y):
-        """A load at (x, y) of the sole shared among the four sensors (FL, FR, BL, BR at (+-cleat_x,
-        +-cleat_y)) bilinearly, as a foot plate resting on four strain gauges shares it; a load outside
-        their rectangle goes to its nearest edge. (_pressure inlines it.)"""
+    def _sensor_weights(self, x, y, side):
+        """A load at (x, y) of that sole shared among the four sensors (FL, FR, BL, BR at (+-cleat_x,
+        +-cleat_y) from the plate's centre) bilinearly, as a foot plate resting on four strain gauges
+        shares it; a load outside their rectangle goes to its nearest edge. (_pressure inlines it.)"""
         cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
-        u = min(max((x + cx) / (2 * cx), 0.0), 1.0)      # 1 at the front sensors
-        v = min(max((y + cy) / (2 * cy), 0.0), 1.0)      # 1 at the left sensors
+        px, py = self.robot_config.plate(side).centre.tolist()
+        u = min(max((x - px + cx) / (2 * cx), 0.0), 1.0)      # 1 at the front sensors
+        v = min(max((y - py + cy) / (2 * cy), 0.0), 1.0)      # 1 at the left sensors
         return np.array([u * v, u * (1 - v), (1 - u) * v, (1 - u) * (1 - v)])
 
     def foot_pressure(self):
@@ -107,7 +109,7 @@ class SensorMixin:
 
     def cop(self, side):
         """Centre of pressure (x, y) in that sole frame, or None when the foot carries < 5 N."""
-        xy = centre_of_pressure(self._pressure()[0 if side == "left" else 1], self._model.cleat_xy)
+        xy = centre_of_pressure(self._pressure()[0 if side == "left" else 1], self._model.cleat_xy[side])
         return None if xy is None else (float(xy[0]), float(xy[1]))
 
     def imu(self):

@@ -106,7 +106,7 @@ class RobotModel:
     reverse; foot_of_link: every link below a leg's last joint (the ankle roll) -> 0 left, 1 right
     (whichever touches the ground loads that foot's pressure sensors); leg_links: side -> the links from
     the hip down; imu_idx, torso_idx, sole_idx (side -> index; imu_offset, sole_offset: the frame in
-    that link where it was merged into it, else None); cleat_xy: the YAML's sensor positions."""
+    that link where it was merged into it, else None); cleat_xy: side -> the YAML's sensor positions."""
 
     def __init__(self, p, body, cfg, torso_link, merged=None):
         names, idx, limits, effort, vlim = [], [], {}, {}, {}
@@ -142,7 +142,7 @@ class RobotModel:
         self.sole_idx, self.sole_offset = {}, {}
         for side in ("left", "right"):
             self.sole_idx[side], self.sole_offset[side] = self.carrier(cfg.legs[side].sole)
-        self.cleat_xy = np.array(cfg.cleat_positions())
+        self.cleat_xy = {side: np.array(cfg.cleat_positions(side)) for side in ("left", "right")}
         self.link_name = {v: k for k, v in link_index.items()}
         self.leg_links = {side: _subtree(parent, self.name_to_idx[cfg.legs[side].joints[0]])
                           for side in ("left", "right")}

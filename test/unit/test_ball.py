@@ -18,23 +18,23 @@ def test_gap_to_the_plate_is_the_sphere_distance():
     ball = (ROBOT.sole_length / 2 + R + 0.03, 0.0)
     z_top = ROBOT.sole_height
     expected = np.hypot(0.03 + R, R - z_top) - R     # to the toe's top edge
-    assert foot_ball_gap(foot[None], ball, ROBOT, P)[0] == pytest.approx(expected, abs=1e-9)
+    assert foot_ball_gap(foot[None], ball, ROBOT, P, "left")[0] == pytest.approx(expected, abs=1e-9)
     # above the ball's top: the vertical gap
     over = pose_matrix([0.0, 0.0, 2 * R + 0.02, 0, 0, 0])
-    assert foot_ball_gap(over[None], (0.0, 0.0), ROBOT, P)[0] == pytest.approx(0.02, abs=1e-9)
+    assert foot_ball_gap(over[None], (0.0, 0.0), ROBOT, P, "left")[0] == pytest.approx(0.02, abs=1e-9)
 
 
 def test_a_foot_next_to_the_ball_rises_without_touching_it():
     here = np.array([0.0, 0.0, 0.0, 0, 0, 0])
     ball = (ROBOT.sole_length / 2 + 0.045, 0.0)     # just off the toe: legal, almost touching
-    gap0 = foot_ball_gap(pose_matrix(here)[None], ball, ROBOT, P)[0]
-    raised = raised_pose(here, P.foot_rise, ball, ROBOT, P)
+    gap0 = foot_ball_gap(pose_matrix(here)[None], ball, ROBOT, P, "left")[0]
+    raised = raised_pose(here, P.foot_rise, ball, ROBOT, P, "left")
     assert raised[2] == pytest.approx(P.foot_rise) and raised[0] < 0.0     # lifted and moved back
     way = pose_matrices(here[None] + np.linspace(0, 1, 50)[:, None] * (raised - here)[None])
-    gaps = foot_ball_gap(way, ball, ROBOT, P)
+    gaps = foot_ball_gap(way, ball, ROBOT, P, "left")
     assert gaps.min() >= min(P.ball_clearance, gap0 - 0.002) - 1e-6
     # straight up it would have come nearer
     up = here.copy()
     up[2] = P.foot_rise
     straight = pose_matrices(here[None] + np.linspace(0, 1, 50)[:, None] * (up - here)[None])
-    assert foot_ball_gap(straight, ball, ROBOT, P).min() < gap0 - 0.002
+    assert foot_ball_gap(straight, ball, ROBOT, P, "left").min() < gap0 - 0.002

@@ -81,7 +81,7 @@ def test_a_long_foot_tilts_no_further_than_the_ground_allows():
     side = ground_tilt("side", long_foot, PARAMS)
     assert side == pytest.approx(PARAMS.max_foot_tilt / 2)
     tilted = pose_matrix([0.1, 0.1, PARAMS.kick_height, 0.0, side, 0.0])[None]
-    assert plate_bottom(tilted, long_foot)[0] == pytest.approx(PARAMS.ground_clearance, abs=1e-9)
+    assert plate_bottom(tilted, long_foot, "left")[0] == pytest.approx(PARAMS.ground_clearance, abs=1e-9)
     assert ground_tilt("front", long_foot, PARAMS) >= PARAMS.max_foot_tilt
     goal = KickGoal(0.2, 0.0, math.radians(90), 1.0)
     side_kicks = [c for c in kicks(goal, "right", long_foot, PARAMS, [PARAMS.windup_distance]) if c.face == "side"]

@@ -57,9 +57,15 @@ def test_foot_yaw_45_degree_rule():
 
 
 def test_contact_point_front_or_side():
-    assert contact_point_in_foot(0.2, 0.18, 0.1) == (0.09, 0.0)
-    assert contact_point_in_foot(math.radians(80), 0.18, 0.1) == (0.0, 0.05)
-    assert contact_point_in_foot(math.radians(-80), 0.18, 0.1) == (0.0, -0.05)
+    from dynamic_kick.foot_plate import FootPlate
+    centred = FootPlate(0.0, 0.0, 0.09, 0.05, 0.02)
+    assert contact_point_in_foot(0.2, centred) == (0.09, 0.0)
+    assert contact_point_in_foot(math.radians(80), centred) == (0.0, 0.05)
+    assert contact_point_in_foot(math.radians(-80), centred) == (0.0, -0.05)
+    ahead = FootPlate(0.02, -0.01, 0.09, 0.05, 0.02)     # the plate's centre off the sole frame
+    assert contact_point_in_foot(0.2, ahead, 0.01) == pytest.approx((0.11, 0.0))
+    assert contact_point_in_foot(math.radians(80), ahead) == pytest.approx((0.02, 0.04))
+    assert contact_point_in_foot(math.radians(-80), ahead) == pytest.approx((0.02, -0.06))
 
 
 def test_kick_ready_point_is_eq2():
@@ -146,7 +152,8 @@ def assert_kickable(e, kin, plan, goal):
     check = kin.validate(samples, e.params.min_leg_distance)
     assert check.ok, check.reason
     before = [s for s in samples if s.t < plan.phase_times("kick")[0]]
-    gap = foot_ball_gap(np.array([s.flying_foot for s in before]), plan.ball, ROBOT, e.params)
+    gap = foot_ball_gap(np.array([s.flying_foot for s in before]), plan.ball, ROBOT, e.params,
+                        plan.kicking_foot)
     lifted = np.array([s.flying_foot[2, 3] > 0.002 for s in before])
     assert gap[lifted].min() > 0.0
 

@@ -35,7 +35,7 @@ BALL = np.array([0.20, 0.08])     # right sole frame: ahead of the left foot's p
 def test_ball_is_a_sphere(foot, touches):
     f = Feasibility(ROBOT, params())
     start = sample([0.0, 0.16, 0.0, 0, 0, 0])
-    v = f.ball_clearance(BALL, [start, sample(foot)])
+    v = f.ball_clearance(BALL, [start, sample(foot)], "left")
     assert v.ok != touches
     if touches:
         assert v.kind == "ball" and "ball" in v.reason and "windup" in v.reason

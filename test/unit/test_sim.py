@@ -216,8 +216,8 @@ def _combined_cop_x(sim, steps=500):
     for _ in range(steps):
         sim.step()
     f = np.array(sim.foot_pressure())          # (2, 4), cleats FL FR BL BR
-    x = np.array([p[0] for p in ROBOT.cleat_positions()])
-    return float((f @ x).sum() / f.sum())
+    x = np.array([[p[0] for p in ROBOT.cleat_positions(side)] for side in ("left", "right")])
+    return float((f * x).sum() / f.sum())
 
 
 def test_push_and_mass_offset():

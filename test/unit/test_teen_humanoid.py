@@ -182,5 +182,5 @@ def test_side_kicks_from_between_the_feet_keep_the_tilted_foot_off_the_ground(de
             continue
         planned += 1
         feet = np.array([s.flying_foot for s in plan.samples() if s.phase in RISKY_PHASES])
-        assert plate_bottom(feet, ROBOT.config).min() >= clearance - 1e-9, (ahead, aside, speed, deg)
+        assert plate_bottom(feet, ROBOT.config, plan.kicking_foot).min() >= clearance - 1e-9, (ahead, aside, speed, deg)
     assert planned >= 1

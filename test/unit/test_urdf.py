@@ -80,7 +80,7 @@ def test_cleats_match_yaml():
     for side in ("left", "right"):
         leg = robot.legs[side]
         assert leg.sole in LINKS and leg.toe in LINKS
-        for cleat, (x, y) in zip(leg.cleats, robot.cleat_positions()):
+        for cleat, (x, y) in zip(leg.cleats, robot.cleat_positions(side)):
             j = next(j for j in JOINTS.values() if j.find("child").get("link") == cleat)
             assert j.find("parent").get("link") == leg.sole
             xyz = [float(v) for v in j.find("origin").get("xyz").split()]

@@ -181,8 +181,9 @@ def _foot(tree: UrdfTree, base: str, ankle: Joint, sole: Optional[str], side: st
             plane.append((n, p))
     toe = next((n for n, p in plane if abs(p[1]) < 0.1 * width and abs(p[0] - (centre[0] + length / 2)) < 0.1 * length),
                "")
-    corners = {}
+    corners = {}    # the sensors about the box's centre (the sole frame may lie off it)
     for n, p in plane:
+        p = p - np.array(centre)
         if abs(p[0]) > 0.2 * length and abs(p[1]) > 0.2 * width:
             corners.setdefault(("F" if p[0] > 0 else "B") + ("L" if p[1] > 0 else "R"), []).append((n, p))
     if sorted(corners) == ["BL", "BR", "FL", "FR"] and all(len(v) == 1 for v in corners.values()):
@@ -291,9 +292,10 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
         if leg.axes != ["z", "x", "y", "y", "y", "x"]:
             notes.append("the %s leg's joint axes are %s at the zero pose, not hip yaw z, roll x, pitch y, knee y, "
                          "ankle pitch y, roll x: check the joint order" % (side, " ".join(leg.axes)))
-        if abs(leg.foot.box_centre[0]) > 0.005 or abs(leg.foot.box_centre[1]) > 0.005:
-            notes.append("the %s sole's box is centred at (%.3f, %.3f) m of the sole frame, not under it; the YAML's "
-                         "sole is centred on the sole frame" % ((side,) + leg.foot.box_centre[:2]))
+    lc, rc = legs["left"].foot.box_centre, legs["right"].foot.box_centre
+    if abs(lc[0] - rc[0]) > 0.005 or abs(lc[1] + rc[1]) > 0.005:
+        notes.append("the feet's boxes are not mirror images about their sole frames (centred at (%.3f, %.3f) and "
+                     "(%.3f, %.3f) m): sole.centre_x/y are the mean of the two" % (lc[0], lc[1], rc[0], rc[1]))
     L, R = legs["left"], legs["right"]
     leg_length = float(np.mean([lg.hip[2] - lg.sole[2] for lg in (L, R)]))
     hip_drop = float(-np.mean([L.hip[2], R.hip[2]]))

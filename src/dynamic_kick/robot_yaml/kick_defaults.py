@@ -78,7 +78,7 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
         "leg lengths ahead")
     add("kickable_y", _num(0.8 * L), "m either side: 0.8 x leg length")
     add("stabilizer", "closed_loop", "none, open_loop or closed_loop")
-    add("stabilizing_point_x", 0.0, "m: CoM target in the support sole frame")
+    add("stabilizing_point_x", 0.0, "m: CoM target from the support foot plate's centre")
     add("stabilizing_point_y", 0.0, "m")
     add("com_rate", 1.5, "1/s: open loop, the CoM error decays at this rate")
     for axis in ("x", "y"):

@@ -9,6 +9,7 @@ import numpy as np
 from ..robot_config import Leg, RobotConfig
 from .facts import RobotFacts
 from .urdf_tree import RobotYamlError
+from .values import num
 
 STANDING_CROUCH = 0.92     # standing: hip pitch axis this fraction of the leg length above the soles
 KICK_CROUCH = 0.84         # kicking: lower, the support knee bent more (reach for the flying foot)
@@ -19,6 +20,13 @@ def soles_off_the_boxes(facts: RobotFacts) -> float:
     """m by which the feet's boxes lie further apart than the sole frames (a sole frame under the ankle of
     a foot that reaches outward)."""
     return facts.legs["left"].foot.box_centre[1] - facts.legs["right"].foot.box_centre[1]
+
+
+def plate_centre(facts: RobotFacts):
+    """(ahead, outward) m of the feet's boxes' centre in their sole frames (the YAML's sole.centre_x,
+    centre_y): the mean of the two feet, the right foot's y mirrored."""
+    lc, rc = facts.legs["left"].foot.box_centre, facts.legs["right"].foot.box_centre
+    return (lc[0] + rc[0]) / 2, (lc[1] - rc[1]) / 2
 
 
 def standing_stance(facts: RobotFacts) -> float:
@@ -45,10 +53,12 @@ def standing_config(facts: RobotFacts, stance: float, trunk_height: float) -> Ro
     legs = {s: Leg(side=s, sole=lg.foot.sole, toe=lg.foot.toe, joints=list(lg.joints), cleats=list(lg.foot.sensors))
             for s, lg in facts.legs.items()}
     foot = facts.legs["left"].foot
+    cx, cy = (num(v) for v in plate_centre(facts))
     return RobotConfig(base_link=facts.base_link, base_footprint=facts.footprint, imu_frame=facts.imu, legs=legs,
                        sole_length=foot.length, sole_width=foot.width, sole_height=foot.height,
                        cleat_x=foot.sensor_x, cleat_y=foot.sensor_y, trunk_height=trunk_height,
-                       foot_distance=stance, standing_joints={}, torso=facts.torso)
+                       foot_distance=stance, standing_joints={}, torso=facts.torso, sole_centre_x=cx,
+                       sole_centre_y=cy)
 
 
 def standing_pose(facts: RobotFacts, urdf_xml: str, stance: float, trunk_height: float):

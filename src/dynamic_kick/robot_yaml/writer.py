@@ -8,7 +8,7 @@ from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import Entry, kick_entries, known_kick_keys
 from .stance import (STANDING_CROUCH, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
-                     soles_off_the_boxes, standing_stance, standing_trunk_height)
+                     plate_centre, soles_off_the_boxes, standing_stance, standing_trunk_height)
 from .urdf_tree import UrdfTree
 from .values import num as _num, text as _text
 
@@ -85,13 +85,17 @@ def _legs(f: RobotFacts, named_soles: Dict[str, Optional[str]]) -> List[str]:
 
 def _sole(f: RobotFacts) -> List[str]:
     foot = f.legs["left"].foot
+    cx, cy = plate_centre(f)
     return [
-        "# The sole: the foot's collision box (%s) and the four pressure sensors at (+-cleat_x, +-cleat_y)."
+        "# The sole: the foot's collision box (%s), its centre in the sole frame, and the four pressure sensors"
         % foot.box_link,
+        "# at (+-cleat_x, +-cleat_y) from that centre.",
         "sole:",
         "  length: %s  # the box's x extent" % _text(_num(foot.length)),
         "  width: %s  # the box's y extent" % _text(_num(foot.width)),
         "  height: %s  # the box's top above the sole plane" % _text(_num(foot.height)),
+        "  centre_x: %s  # the box's centre ahead of the sole frame ..." % _text(_num(cx)),
+        "  centre_y: %s  # ... and outward of it (the left foot's +y, the right's -y)" % _text(_num(cy)),
         "  cleat_x: %s  # %s" % (_text(_num(foot.sensor_x)), foot.sensors_from),
         "  cleat_y: %s" % _text(_num(foot.sensor_y))]
 

@@ -47,8 +47,8 @@ def plan_markers(plan, frame, stamp, robot, contact_radius=0.07):
                        for t in np.linspace(plan.start_time, plan.end_time, 120)]
         out.markers.append(line)
     poly = _marker(frame, stamp, 5, Marker.LINE_STRIP, (1.0, 1.0, 0.0, 1.0), (0.003, 0, 0))
-    hl, hw = robot.sole_length / 2, robot.sole_width / 2
-    poly.points = [Point(x, y, 0.001) for x, y in ((hl, hw), (hl, -hw), (-hl, -hw), (-hl, hw), (hl, hw))]
+    fl, fr, bl, br = robot.plate(plan.support).corners()       # the support foot's plate, in its sole frame
+    poly.points = [Point(x, y, 0.001) for x, y in (fl, fr, br, bl, fl)]
     out.markers.append(poly)
     text = _marker(frame, stamp, 6, Marker.TEXT_VIEW_FACING, (1, 1, 1, 1), (0, 0, 0.03))
     text.pose.position = point_msg([plan.ball[0], plan.ball[1], 0.2])
