@@ -25,7 +25,9 @@ class FootPlate:
     @classmethod
     def of(cls, robot, side: str) -> "FootPlate":
         """The plate of that foot ("left" or "right") of a RobotConfig."""
-        return cls(robot.sole_centre_x, OUTWARD[side] * robot.sole_centre_y, robot.sole_length / 2,
+        # + 0.0: a centred right plate's y is 0.0, not -0.0 (the plans of centred robots stay bit for bit
+        # what they were: a -0.0 took other rounding paths downstream)
+        return cls(robot.sole_centre_x, OUTWARD[side] * robot.sole_centre_y + 0.0, robot.sole_length / 2,
                    robot.sole_width / 2, robot.sole_height)
 
     @property
