@@ -25,8 +25,8 @@ class FootPlate:
     @classmethod
     def of(cls, robot, side: str) -> "FootPlate":
         """The plate of that foot ("left" or "right") of a RobotConfig."""
-        # + 0.0: a centred right plate's y is 0.0, not -0.0 (the plans of centred robots stay bit for bit
-        # what they were: a -0.0 took other rounding paths downstream)
+        # + 0.0: a centred right plate's y is 0.0, not -0.0 (a -0.0 moved the centred robots' plans in
+        # their last bits)
         return cls(robot.sole_centre_x, OUTWARD[side] * robot.sole_centre_y + 0.0, robot.sole_length / 2,
                    robot.sole_width / 2, robot.sole_height)
 
@@ -36,8 +36,7 @@ class FootPlate:
 
     def corners(self):
         """The bottom's corners (x, y), FL FR BL BR (FootPressure's order)."""
-        return [(self.x + self.half_length, self.y + self.half_width), (self.x + self.half_length, self.y - self.half_width),
-                (self.x - self.half_length, self.y + self.half_width), (self.x - self.half_length, self.y - self.half_width)]
+        return self.inset(self.half_length, self.half_width)
 
     def inset(self, x: float, y: float):
         """Points at (+-x, +-y) from the plate's centre, FL FR BL BR (the pressure sensors at cleat_x, cleat_y)."""
@@ -49,11 +48,6 @@ class FootPlate:
         if face == "front":
             return (self.x + self.half_length, self.y + along)
         return (self.x + along, self.y + math.copysign(self.half_width, kick_yaw))
-
-    def outside_xy(self, local):
-        """How far points (N, 2+) in the sole frame lie outside the plate's rectangle along x and y (N, 2)."""
-        local = np.asarray(local, float)
-        return np.maximum(np.abs(local[:, :2] - self.centre) - np.array([self.half_length, self.half_width]), 0.0)
 
     def lowest(self, feet):
         """The lowest point's height of the plate's bottom at each sole pose (N, 4, 4): its lowest corner."""
