@@ -25,10 +25,12 @@ SIDES = ("front", "back", "flying foot's side", "outer side")
 
 
 class BalanceWatch:
-    def __init__(self, params, sole_length: float, sole_width: float):
-        """params: StabilizerParams (capture_abort, capture_margin, capture_time, capture_filter_hz)."""
+    def __init__(self, params, plates):
+        """params: StabilizerParams (capture_abort, capture_margin, capture_time, capture_filter_hz);
+        plates: {"left", "right": foot_plate.FootPlate}, each foot's plate in its sole frame (its centre
+        need not be the sole frame's origin)."""
         self.params = params
-        self.half = (sole_length / 2.0, sole_width / 2.0)
+        self.plates = plates
         self.reset()
 
     def reset(self):
@@ -84,8 +86,10 @@ class BalanceWatch:
         cx, cy = x + self.velocity[0] * k, y + self.velocity[1] * k
         self.capture = (cx, cy)
         toward = 1.0 if (flying_y or 0.0) >= 0 else -1.0    # +1: the flying foot on the sole's left
-        hx, hy = self.half
-        past = (cx - hx, -cx - hx, toward * cy - hy, -toward * cy - hy)
+        plate = self.plates["right" if toward > 0 else "left"]   # the support foot's
+        hx, hy = plate.half_length, plate.half_width
+        px, py = cx - plate.x, cy - plate.y
+        past = (px - hx, -px - hx, toward * py - hy, -toward * py - hy)
         i = max(range(4), key=past.__getitem__)
         self.excess, self.side = past[i], SIDES[i]
         if self.excess > self.max_excess:

@@ -143,14 +143,15 @@ class StabilizerInput:
 
 
 class Stabilizer:
-    def __init__(self, params: StabilizerParams = None, sole=None):
-        """sole: (length, width) of the support sole (m): the closed loop watches the capture point
-        against it (capture.py); None: no balance watch."""
+    def __init__(self, params: StabilizerParams = None, plates=None):
+        """plates: {"left", "right": foot_plate.FootPlate}, the feet's plates in their sole frames: the
+        closed loop watches the capture point against the support foot's (capture.py); None: no balance
+        watch."""
         self.params = params or StabilizerParams()
         self.pid_x = PID()
         self.pid_y = PID()
         self.cop_filter = LowPass(self.params.cop_filter_hz)
-        self.watch = None if sole is None else BalanceWatch(self.params, *sole)
+        self.watch = None if plates is None else BalanceWatch(self.params, plates)
         self.set_params(self.params)
         self.reset()
 

@@ -24,7 +24,7 @@ GOAL = KickGoal(ROBOT.sole_length / 2 + 0.11, -ROBOT.foot_distance / 2, 0.0, 1.0
 
 def watch_run(coms, tilts=None, rates=None, single=True, flying_y=-ROBOT.foot_distance, **params):
     """The watch's answers over a run of CoMs (x, y, z), sole tilts and torso rates, one per DT."""
-    w = BalanceWatch(replace(PARAMS, **params), L, W)
+    w = BalanceWatch(replace(PARAMS, **params), {side: ROBOT.plate(side) for side in ("left", "right")})
     out = []
     for k, com in enumerate(coms):
         tilt = (0.0, 0.0) if tilts is None else tilts[k]
@@ -181,3 +181,14 @@ def test_an_upright_robot_kicks_on_and_the_switch_turns_the_watch_off(kinematics
     # nothing gives it up: it kicks on tipping over (and here, the IMU past fall_tilt, falls)
     assert given_up is None and events[0].status == "aborted" and "fell" in events[0].reason
 
+
+
+def test_the_edges_are_the_support_plates_not_the_sole_frames():
+    """A plate reaching 30 mm ahead of its sole frame (a REP 120 sole under the ankle): a capture point
+    20 mm past where a centred plate's toe would be lies 10 mm inside the real one."""
+    x = L / 2 + 0.02
+    centred, _ = watch_run([(x, 0.0, Z)] * 5)
+    plates = {side: replace(ROBOT.plate(side), x=0.03) for side in ("left", "right")}
+    w = BalanceWatch(PARAMS, plates)
+    w.update(0.0, True, (x, 0.0, Z), (0.0, 0.0), (0.0, 0.0), (0.0, 0.0), -ROBOT.foot_distance)
+    assert centred.excess == pytest.approx(0.02, abs=1e-6) and w.excess == pytest.approx(-0.01, abs=1e-6)
