@@ -1,7 +1,13 @@
 """Checks every robot of the package passes in simulation (the robots' own test modules call them)."""
 import math
+import os
+import subprocess
+import sys
 
 import numpy as np
+import pytest
+
+from dynamic_kick.robot_config import PACKAGE_ROOT
 
 
 def assert_stands_with_its_weight_on_the_feet(sim, config, mass):
@@ -55,3 +61,30 @@ def assert_kicked_as_asked(result, goal):
     assert r["direction_error"] <= 15.0, r["direction_error"]
     assert abs(r["ball_speed"] / goal[3] - 1.0) <= 0.2, r["ball_speed"]
     assert r["leg_contacts"] == 0, r["leg_contact_links"]
+
+
+def assert_generator_output_is_committed(generator):
+    """urdf/<generator> --check: the committed URDF is the generator's output."""
+    r = subprocess.run([sys.executable, os.path.join(PACKAGE_ROOT, "urdf", generator), "--check"],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+
+
+def assert_check_urdf_passes(urdf, root):
+    """ROS's check_urdf parses the URDF and finds its root link."""
+    r = subprocess.run(["check_urdf", urdf], capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert "Successfully Parsed XML" in r.stdout
+    assert "root Link: %s" % root in r.stdout
+
+
+def sim_fixture(urdf, config):
+    """A module-scoped pytest fixture: the robot's simulation (IMU noise off), closed after the module."""
+    @pytest.fixture(scope="module")
+    def sim():
+        pytest.importorskip("pybullet")
+        from dynamic_kick.sim import KidSim
+        s = KidSim(urdf, robot=config, imu_noise=False)
+        yield s
+        s.close()
+    return sim

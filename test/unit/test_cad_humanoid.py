@@ -5,7 +5,6 @@ generator's and as unlike the other robots as it claims, its YAML is make_robot_
 its goals plan, it stands and a simulated kick with each foot goes where it was sent."""
 import math
 import os
-import subprocess
 import sys
 import xml.etree.ElementTree as ET
 
@@ -16,6 +15,7 @@ import yaml
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import PACKAGE_ROOT
+import robot_checks
 from robot_checks import assert_masses_agree, assert_stands_with_its_weight_on_the_feet, in_process
 
 URDF = os.path.join(PACKAGE_ROOT, "urdf", "cad_humanoid.urdf")
@@ -30,15 +30,11 @@ def urdf_mass():
 
 
 def test_generator_output_is_committed():
-    r = subprocess.run([sys.executable, os.path.join(PACKAGE_ROOT, "urdf", "gen_cad_humanoid.py"), "--check"],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
+    robot_checks.assert_generator_output_is_committed("gen_cad_humanoid.py")
 
 
 def test_check_urdf_passes():
-    r = subprocess.run(["check_urdf", URDF], capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert "root Link: body_link" in r.stdout
+    robot_checks.assert_check_urdf_passes(URDF, "body_link")
 
 
 def test_written_as_a_cad_exporter_writes_it():
@@ -88,13 +84,7 @@ def test_goals_plan(kinematics):
             assert plan.kicking_foot == ("right" if aside < 0 else "left")
 
 
-@pytest.fixture(scope="module")
-def sim():
-    pytest.importorskip("pybullet")
-    from dynamic_kick.sim import KidSim
-    s = KidSim(URDF, robot=ROBOT.config, imu_noise=False)
-    yield s
-    s.close()
+sim = robot_checks.sim_fixture(URDF, ROBOT.config)
 
 
 def test_masses_agree(sim):

@@ -4,8 +4,6 @@ and the IK library's, it stands with its weight on its feet, and an in-process s
 ball forward with the robot up and the legs apart."""
 import math
 import os
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -13,6 +11,7 @@ import pytest
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import PACKAGE_ROOT
+import robot_checks
 from robot_checks import assert_masses_agree, assert_stands_with_its_weight_on_the_feet
 
 URDF = os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.urdf")
@@ -25,15 +24,11 @@ def urdf_mass():
 
 
 def test_generator_output_is_committed():
-    r = subprocess.run([sys.executable, os.path.join(PACKAGE_ROOT, "urdf", "gen_small_humanoid.py"), "--check"],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
+    robot_checks.assert_generator_output_is_committed("gen_small_humanoid.py")
 
 
 def test_check_urdf_passes():
-    r = subprocess.run(["check_urdf", URDF], capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert "root Link: base_link" in r.stdout
+    robot_checks.assert_check_urdf_passes(URDF, "base_link")
 
 
 def test_urdf_is_another_robot():
@@ -53,13 +48,7 @@ def test_urdf_is_another_robot():
         assert links["%s_foot_contact" % side].find("collision") is None
 
 
-@pytest.fixture(scope="module")
-def sim():
-    pytest.importorskip("pybullet")
-    from dynamic_kick.sim import KidSim
-    s = KidSim(URDF, robot=ROBOT.config, imu_noise=False)
-    yield s
-    s.close()
+sim = robot_checks.sim_fixture(URDF, ROBOT.config)
 
 
 def test_masses_agree(sim):

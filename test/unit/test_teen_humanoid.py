@@ -5,8 +5,6 @@ the simulation's, the URDF's and the IK library's masses agree, it stands with i
 its YAML is make_robot_yaml's output but for the lines its header lists, and an in-process kick with
 each foot kicks the ball where it was sent with the robot up and the legs apart."""
 import os
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -16,6 +14,7 @@ import yaml
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import PACKAGE_ROOT
+import robot_checks
 from robot_checks import assert_masses_agree, assert_stands_with_its_weight_on_the_feet
 
 URDF = os.path.join(PACKAGE_ROOT, "urdf", "teen_humanoid.urdf")
@@ -41,15 +40,11 @@ def leg_servos(robot, path):
 
 
 def test_generator_output_is_committed():
-    r = subprocess.run([sys.executable, os.path.join(PACKAGE_ROOT, "urdf", "gen_teen_humanoid.py"), "--check"],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
+    robot_checks.assert_generator_output_is_committed("gen_teen_humanoid.py")
 
 
 def test_check_urdf_passes():
-    r = subprocess.run(["check_urdf", URDF], capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert "root Link: pelvis" in r.stdout
+    robot_checks.assert_check_urdf_passes(URDF, "pelvis")
 
 
 def height(robot):
@@ -125,13 +120,7 @@ def test_yaml_is_make_robot_yaml_but_for_the_tuned_lines():
     assert differ == tuned, "tuned by hand: %s; the header lists %s" % (sorted(differ), sorted(tuned))
 
 
-@pytest.fixture(scope="module")
-def sim():
-    pytest.importorskip("pybullet")
-    from dynamic_kick.sim import KidSim
-    s = KidSim(URDF, robot=ROBOT.config, imu_noise=False)
-    yield s
-    s.close()
+sim = robot_checks.sim_fixture(URDF, ROBOT.config)
 
 
 def test_masses_agree(sim):

@@ -1,13 +1,11 @@
 """The generated kid_humanoid.urdf: parses, physically consistent inertias, mass, joints, cleats."""
-import os
-import subprocess
-import sys
 import xml.etree.ElementTree as ET
 
 import numpy as np
 import pytest
 
-from dynamic_kick.robot_config import DEFAULT_URDF, PACKAGE_ROOT, load_robot_yaml
+from dynamic_kick.robot_config import DEFAULT_URDF, load_robot_yaml
+import robot_checks
 
 ROOT = ET.parse(DEFAULT_URDF).getroot()
 LINKS = {l.get("name"): l for l in ROOT.iter("link")}
@@ -15,16 +13,11 @@ JOINTS = {j.get("name"): j for j in ROOT.iter("joint")}
 
 
 def test_generator_output_is_committed():
-    r = subprocess.run([sys.executable, os.path.join(PACKAGE_ROOT, "urdf", "gen_urdf.py"), "--check"],
-                       capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
+    robot_checks.assert_generator_output_is_committed("gen_urdf.py")
 
 
 def test_check_urdf_passes():
-    r = subprocess.run(["check_urdf", DEFAULT_URDF], capture_output=True, text=True)
-    assert r.returncode == 0, r.stdout + r.stderr
-    assert "Successfully Parsed XML" in r.stdout
-    assert "root Link: base_link" in r.stdout
+    robot_checks.assert_check_urdf_passes(DEFAULT_URDF, "base_link")
 
 
 def _inertia(link):
