@@ -125,18 +125,20 @@ def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approa
     out = []
     for face in faces(goal.kick_yaw, params.max_foot_turn):
         along = contact_offsets(face, kicking, robot.sole_length, robot.sole_width, offsets)
-        face_tilts = tilts(params, tilt_count, ground_tilt(face, robot, params))
+        face_tilts = tilts(params, tilt_count, ground_tilt(face, kicking, robot, params))
         out += [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face, approach=u)
                 for u in approaches(params, approach_count) for w in windups
                 for a in along for t in face_tilts]
     return out
 
 
-def ground_tilt(face, robot, params) -> float:
+def ground_tilt(face, kicking, robot, params) -> float:
     """The largest tilt about the face's normal that keeps the plate's lower edge ground_clearance above
     the ground at kick_height (a toe kick tilts about the foot's length, lowering a side by half the
-    sole's width; a side kick about its width, lowering the toe or the heel by half its length)."""
-    half = robot.sole_width / 2 if face == "front" else robot.sole_length / 2
+    plate's width; a side kick about its width, lowering the toe or the heel by half its length; a
+    plate off its sole frame, foot_plate.py, lowers its far end by that much more)."""
+    plate = robot.plate(kicking)
+    half = plate.half_width + abs(plate.y) if face == "front" else plate.half_length + abs(plate.x)
     room = (params.kick_height - params.ground_clearance) / max(half, 1e-9)
     return math.asin(min(max(room, 0.0), 1.0))
 

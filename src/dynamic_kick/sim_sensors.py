@@ -75,7 +75,7 @@ class SensorMixin:
                 # the contacts in the sole frame: R^T (c - origin) for each, as rows
                 xy = ((np.array([c[5] for c in contacts]) - np.array(origin)) @ quat_to_matrix(orientation))[:, :2].tolist()
                 row = f[foot]
-                px, py = self.robot_config.plate(side).centre.tolist()   # the sensors' rectangle's centre
+                px, py = model.plate_centre[side]        # the sensors' rectangle's centre
                 for c, (x, y) in zip(contacts, xy):
                     load = c[9]
                     # shared bilinearly among the four sensors (see _sensor_weights)
@@ -97,7 +97,7 @@ class SensorMixin:
         +-cleat_y) from the plate's centre) bilinearly, as a foot plate resting on four strain gauges
         shares it; a load outside their rectangle goes to its nearest edge. (_pressure inlines it.)"""
         cx, cy = self.robot_config.cleat_x, self.robot_config.cleat_y
-        px, py = self.robot_config.plate(side).centre.tolist()
+        px, py = self._model.plate_centre[side]
         u = min(max((x - px + cx) / (2 * cx), 0.0), 1.0)      # 1 at the front sensors
         v = min(max((y - py + cy) / (2 * cy), 0.0), 1.0)      # 1 at the left sensors
         return np.array([u * v, u * (1 - v), (1 - u) * v, (1 - u) * (1 - v)])

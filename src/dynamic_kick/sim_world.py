@@ -143,6 +143,8 @@ class RobotModel:
         for side in ("left", "right"):
             self.sole_idx[side], self.sole_offset[side] = self.carrier(cfg.legs[side].sole)
         self.cleat_xy = {side: np.array(cfg.cleat_positions(side)) for side in ("left", "right")}
+        # the sensors' rectangle's centre (the plate's) in each sole frame, once: the pressure runs every tick
+        self.plate_centre = {side: tuple(cfg.plate(side).centre.tolist()) for side in ("left", "right")}
         self.link_name = {v: k for k, v in link_index.items()}
         self.leg_links = {side: _subtree(parent, self.name_to_idx[cfg.legs[side].joints[0]])
                           for side in ("left", "right")}

@@ -78,11 +78,19 @@ def test_a_long_foot_tilts_no_further_than_the_ground_allows():
     from dynamic_kick.feasibility import plate_bottom
     room = PARAMS.kick_height - PARAMS.ground_clearance
     long_foot = with_(ROBOT, sole_length=2.0 * room / math.sin(PARAMS.max_foot_tilt / 2))
-    side = ground_tilt("side", long_foot, PARAMS)
+    side = ground_tilt("side", "right", long_foot, PARAMS)
     assert side == pytest.approx(PARAMS.max_foot_tilt / 2)
     tilted = pose_matrix([0.1, 0.1, PARAMS.kick_height, 0.0, side, 0.0])[None]
     assert plate_bottom(tilted, long_foot, "left")[0] == pytest.approx(PARAMS.ground_clearance, abs=1e-9)
-    assert ground_tilt("front", long_foot, PARAMS) >= PARAMS.max_foot_tilt
+    assert ground_tilt("front", "right", long_foot, PARAMS) >= PARAMS.max_foot_tilt
     goal = KickGoal(0.2, 0.0, math.radians(90), 1.0)
     side_kicks = [c for c in kicks(goal, "right", long_foot, PARAMS, [PARAMS.windup_distance]) if c.face == "side"]
     assert side_kicks and max(abs(c.tilt) for c in side_kicks) == pytest.approx(side)
+    # the plate reaching 20 mm ahead of its sole frame (a sole frame under the ankle): its toe or heel,
+    # tilted either way, still keeps ground_clearance at the tighter limit
+    ahead = with_(long_foot, sole_centre_x=0.02)
+    limit = ground_tilt("side", "right", ahead, PARAMS)
+    assert limit < side
+    for sign in (1.0, -1.0):
+        tilted = pose_matrix([0.1, 0.1, PARAMS.kick_height, 0.0, sign * limit, 0.0])[None]
+        assert plate_bottom(tilted, ahead, "right")[0] >= PARAMS.ground_clearance - 1e-9
