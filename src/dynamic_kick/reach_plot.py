@@ -30,6 +30,12 @@ def foot_parts(reason: str):
     return [p.strip() for p in re.split(r";\s*(?=(?:left|right) foot:)", reason) if p.strip()]
 
 
+def limit_counts(rows):
+    """Counter of LIMITS letters over every UNREACHABLE goal's foot reasons (each foot's closest miss)."""
+    return collections.Counter(limit_of(p) for r in rows if r["status"] == "unreachable"
+                               for p in foot_parts(r["reason"]))
+
+
 def cells(rows):
     """{direction deg: {(x, y): (planned, goals, Counter of limit letters)}} over the goals that were not
     rejected (a ball overlapping a foot). rows: reach_benchmark --json's [{goal, status, reason}]."""

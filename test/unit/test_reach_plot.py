@@ -3,7 +3,7 @@ reach_plot.LIMITS), the cells count the planned share per ball place and directi
 drawn."""
 import math
 
-from dynamic_kick.reach_plot import LIMITS, cells, draw, limit_of
+from dynamic_kick.reach_plot import LIMITS, cells, draw, limit_counts, limit_of
 
 
 def row(x, y, deg, status, reason=""):
@@ -32,6 +32,7 @@ def test_cells_count_the_planned_share_and_the_limits(tmp_path):
     planned, total, limits = c[45][(0.2, 0.1)]
     assert (planned, total) == (1, 3) and limits == {"S": 2, "C": 2}
     assert (0.2, -0.1) not in c[45] and c[-45][(0.2, 0.1)][:2] == (1, 1)
+    assert limit_counts(rows) == {"S": 2, "C": 2}
     path = tmp_path / "map.png"
     draw(rows, str(path), "test")
     assert path.stat().st_size > 1000
