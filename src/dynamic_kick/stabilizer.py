@@ -163,7 +163,7 @@ class Stabilizer:
         self.pid_y.kp, self.pid_y.ki, self.pid_y.kd = params.cop_y_p, params.cop_y_i, params.cop_y_d
         self.pid_x.limit = self.pid_y.limit = params.pid_limit
         self.cop_filter.cutoff_hz = params.cop_filter_hz
-        if getattr(self, "watch", None) is not None:
+        if self.watch is not None:
             self.watch.params = params
 
     def reset(self):
