@@ -27,8 +27,16 @@ def samples(commands) -> dict:
     return dict(t=t, com=com, cop=cop, target=target, phases=phases, support=cmds[0].support)
 
 
-def plot(kicks: Sequence[Tuple[str, dict]], sole_length: float, sole_width: float, path: str):
-    """One column per kick (title, samples): x and y over time, then the paths over the sole."""
+def top_view_rectangle(plate):
+    """(corner, width, height) in mm of a foot_plate.FootPlate in the top view (x forward up, y to the
+    left drawn to the left): the corner is the plate's back right one."""
+    return ((-1000 * (plate.y + plate.half_width), 1000 * (plate.x - plate.half_length)),
+            2000 * plate.half_width, 2000 * plate.half_length)
+
+
+def plot(kicks: Sequence[Tuple[str, dict]], robot, path: str):
+    """One column per kick (title, samples): x and y over time, then the paths over the support foot's
+    plate (robot: a RobotConfig; the plate may lie off the sole frame, sole.centre_x/y)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -50,9 +58,9 @@ def plot(kicks: Sequence[Tuple[str, dict]], sole_length: float, sole_width: floa
                 ax.set_title(title, pad=24)
                 ax.legend(fontsize=7, loc="lower left")
         ax = axes[2][col]
-        half_l, half_w = 500 * sole_length, 500 * sole_width
-        ax.add_patch(matplotlib.patches.Rectangle((-half_w, -half_l), 2 * half_w, 2 * half_l, color="gold",
-                                                  alpha=0.35, label="support sole"))
+        corner, width, height = top_view_rectangle(robot.plate(s["support"]))
+        ax.add_patch(matplotlib.patches.Rectangle(corner, width, height, color="gold", alpha=0.35,
+                                                  label="support sole"))
         # top view, forward up: x up, y to the left
         ax.plot(-1000 * s["com"][:, 1], 1000 * s["com"][:, 0], color="tab:cyan", label="CoM")
         ax.plot(-1000 * s["cop"][:, 1], 1000 * s["cop"][:, 0], color="tab:pink", lw=0.6, label="CoP")
