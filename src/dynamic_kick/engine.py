@@ -152,6 +152,17 @@ class KickEngine:
         return self._plan_lying(goal, left_in_base, right_in_base, t0, com_bias, foot)
 
     def _plan_lying(self, goal, left_in_base, right_in_base, t0, com_bias, foot):
+        starts = self.starts(goal, left_in_base, right_in_base, t0, com_bias, foot)
+        # the preferred foot first; the feet take turns, so that one that cannot kick does not spend
+        # the time the other needs; the search's passes one after the other (search.PASSES)
+        plan, searches = plan_feet(self, goal, starts, self.search)
+        if plan is not None:
+            return plan
+        raise GoalUnreachable("; ".join("%s foot: %s" % (f.kicking, f.reason()) for f in searches))
+
+    def starts(self, goal, left_in_base, right_in_base, t0=0.0, com_bias=(0.0, 0.0), foot=None):
+        """{kicking foot: Start} of a kick from standing, the preferred foot (Eq. (1)) first (or only
+        `foot`); a ball overlapping a foot is GoalRejected."""
         com_bias = np.asarray(com_bias, float)
         footprint_in_base = footprint_from_soles(left_in_base, right_in_base)
         self._reject_ball_inside_feet(goal, footprint_in_base, left_in_base, right_in_base)
@@ -167,12 +178,7 @@ class KickEngine:
                           foot=[(t0, matrix_pose(to_support @ flying_in_base))],
                           first_phase=0, com_bias=com_bias, bias_now=None)
             starts[kicking] = start
-        # the preferred foot first; the feet take turns, so that one that cannot kick does not spend
-        # the time the other needs; the search's passes one after the other (search.PASSES)
-        plan, searches = plan_feet(self, goal, starts, self.search)
-        if plan is not None:
-            return plan
-        raise GoalUnreachable("; ".join("%s foot: %s" % (f.kicking, f.reason()) for f in searches))
+        return starts
 
     def replan(self, goal: KickGoal, plan: KickPlan, t: float) -> KickPlan:
         """Re-aim a running kick at a new goal from its state at time t (same support foot). While the
