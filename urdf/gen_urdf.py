@@ -77,6 +77,8 @@ def geom_xml(g):
         return '<cylinder radius="%s" length="%s"/>' % (f(g[1]), f(g[2]))
     if kind == "sphere":
         return '<sphere radius="%s"/>' % f(g[1])
+    if kind == "mesh":
+        return '<mesh filename="%s"/>' % g[1]
     raise ValueError(kind)
 
 
