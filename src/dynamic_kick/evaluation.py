@@ -36,6 +36,7 @@ from .robot_config import DEFAULT_ANIMATION, DEFAULT_URDF, DEFAULT_YAML, load_ro
 from .sim import KidSim
 from .sim_kick import run_kick
 from .stabilizer import StabilizerParams
+from .urdf_text import read_urdf
 
 
 def task(kick, goal, **kw):
@@ -51,7 +52,7 @@ class Worker:
     def __init__(self, robot_yaml=DEFAULT_YAML, urdf=DEFAULT_URDF, animation=DEFAULT_ANIMATION):
         self.robot = load_robot_yaml(robot_yaml)
         self.urdf = urdf
-        self.kinematics = Kinematics(self.robot, open(urdf).read())
+        self.kinematics = Kinematics(self.robot, read_urdf(urdf))
         self.animation = Animation.load(animation) if os.path.exists(animation) else None
         self.sims = {}
 

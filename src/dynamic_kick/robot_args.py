@@ -5,6 +5,7 @@ import os
 from dataclasses import dataclass
 
 from .robot_config import DEFAULT_URDF, DEFAULT_YAML, RobotConfig, load_robot_yaml
+from .urdf_text import read_urdf
 
 
 def add_robot_arguments(parser: argparse.ArgumentParser):
@@ -47,9 +48,7 @@ class Robot:
 
 def load_robot(urdf: str = DEFAULT_URDF, robot_yaml: str = DEFAULT_YAML) -> Robot:
     urdf, robot_yaml = os.path.abspath(urdf), os.path.abspath(robot_yaml)
-    with open(urdf) as f:
-        xml = f.read()
-    return Robot(load_robot_yaml(robot_yaml), urdf, robot_yaml, xml)
+    return Robot(load_robot_yaml(robot_yaml), urdf, robot_yaml, read_urdf(urdf))
 
 
 def robot_from_args(args) -> Robot:

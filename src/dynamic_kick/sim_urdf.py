@@ -8,6 +8,8 @@ import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from .urdf_text import absolute_mesh_paths
+
 ROOT_MASS = 1e-3          # kg: the massless URDF root gets this (pybullet would make it 1 kg)
 
 
@@ -53,6 +55,7 @@ def prepare_urdf(urdf_path, torso_link, torso_mass_offset=None, faults=None, mer
     Returns (path, the merged frames: link name -> (the link carrying it, its 4x4 pose there))."""
     tree = ET.parse(urdf_path)
     root = tree.getroot()
+    absolute_mesh_paths(root, os.path.dirname(os.path.abspath(urdf_path)))   # the copy lives elsewhere
     base = _root_link(root)
     if base.find("inertial") is None:
         base.insert(0, _inertial_xml(ROOT_MASS))

@@ -9,6 +9,7 @@ from .facts import RobotFacts, robot_facts
 from .kick_defaults import Entry, kick_entries, known_kick_keys
 from .stance import (STANDING_CROUCH, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
                      plate_centre, soles_off_the_boxes, standing_stance, standing_trunk_height)
+from ..urdf_text import read_urdf
 from .urdf_tree import UrdfTree
 from .values import num as _num, text as _text
 
@@ -32,8 +33,7 @@ def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str]
 
 
 def make_robot_yaml_file(urdf_path: str, **kw) -> str:
-    with open(urdf_path) as fh:
-        return make_robot_yaml(fh.read(), urdf_name=kw.pop("urdf_name", os.path.basename(urdf_path)), **kw)
+    return make_robot_yaml(read_urdf(urdf_path), urdf_name=kw.pop("urdf_name", os.path.basename(urdf_path)), **kw)
 
 
 def _header(f: RobotFacts, urdf_name: str, ik_mass: float) -> List[str]:

@@ -1,0 +1,59 @@
+"""Random humanoids (urdf/gen_random_humanoid.py) the package has never seen: each test holds a general
+cause that a seed of the generator revealed (the seed named), on that robot generated afresh, with its
+YAML from make_robot_yaml untouched."""
+import os
+import sys
+
+import pytest
+import yaml
+
+from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_config
+from dynamic_kick.robot_yaml import make_robot_yaml_file
+
+sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
+import gen_random_humanoid  # noqa: E402
+
+
+def generate(seed, out):
+    """(URDF path, the maker's YAML text) of the seed's robot written to `out`."""
+    urdf, _draw = gen_random_humanoid.build(seed, os.path.join(str(out), "meshes_%d" % seed))
+    path = os.path.join(str(out), "random_%d.urdf" % seed)
+    with open(path, "w") as fh:
+        fh.write(urdf.xml("gen_random_humanoid.py, seed %d" % seed, "test"))
+    return path, make_robot_yaml_file(path)
+
+
+def test_generator_draws_what_it_says():
+    """Seeds differ in what the docstring promises: names, feet, meshes, sole frames, proportions."""
+    draws = [gen_random_humanoid.Draw(s) for s in range(1, 41)]
+    for key in ("names", "foot_kind", "sole_at", "shapes", "mesh_paths", "signs", "imu"):
+        assert len({getattr(d, key) for d in draws}) >= 2, key
+    heights = [d.height for d in draws]
+    assert min(heights) < 0.6 and max(heights) > 1.1
+    assert all(0.4 <= h <= 1.3 for h in heights)
+    assert all(2 * d.hip_y <= 0.45 * d.leg + 1e-9 and 2 * d.hip_y - d.foot_width >= 0.006 - 1e-9 for d in draws)
+
+
+def test_relative_mesh_paths_load_in_the_ik_and_the_simulation(tmp_path, capfd):
+    """Seed 4: leg collision meshes named relative to the URDF (meshes_4/part_1.stl). The IK library gets
+    the URDF as text and skipped them (the legs' collision check blind to the thighs and shanks), and
+    the simulation's copy in a temp directory made pybullet fail ("Cannot load URDF file")."""
+    pytest.importorskip("pybullet")
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.sim import KidSim
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(4, tmp_path)
+    with open(urdf) as fh:
+        assert 'filename="meshes_4/' in fh.read()
+    config = load_robot_config(yaml.safe_load(text))
+    capfd.readouterr()
+    Kinematics(config, read_urdf(urdf))
+    assert "skipped" not in capfd.readouterr().err
+    sim = KidSim(urdf, robot=config, imu_noise=False)
+    try:
+        sim.reset()
+        for _ in range(200):
+            sim.step()
+        assert sim.torso_tilt() < 0.05
+    finally:
+        sim.close()
