@@ -3,6 +3,7 @@
 # cfg/DynamicKick.cfg); every value says where it came from.
 # Measured: leg length (hip pitch axis to sole, straight) 0.4330 m, base_link 0.1050 m above the hip pitch
 # axes, hips 0.1440 m apart, mass 9.613 kg (URDF; the IK library's CoM model: 9.613 kg).
+# NOTE: max_kick_speed 1.41 m/s, not the rule's 1.53, at which a straight kick is refused: ball (0.166, -0.116) m at 1.53 m/s: right foot: the servos would move the foot at only 72% of the 1.53 m/s the kick needs through the contact (leg_right_3_joint is at its speed limit) (closest: windup 0.13 m, contact 53 mm off the toe's middle, tilted -0.20 rad, foot up to 0.06 m, straight); left foot: the legs cannot reach the planned pose in phase windup: sample 0: support foot (right) outside j
 frames:
   base_link: body_link             # the URDF's root
   base_footprint: base_footprint  # published by base_footprint_publisher, not in the URDF
@@ -69,7 +70,7 @@ kick:
   min_phase_time: 0.084       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.210 s
   settle_time: 0.21           # s: the leg's pendulum time sqrt(L/g)
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
-  max_kick_speed: 1.53        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
+  max_kick_speed: 1.41        # m/s: the fastest straight kick in front of each foot that plans (1.25 x the servos' foot speed at the kick pose, 1.53 m/s, does not: see the NOTE)
   max_foot_speed: 2.014       # m/s: 1.65 x 1.220 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (leg_right_3_joint limits it)
   ball_deceleration: 0.3      # m/s^2 a rolling ball slows down on the field (the simulation's grass; measure it on yours)
   ball_roll_gain: 0.46        # a kicked ball rolls on at ball_roll_gain x its kick speed + ball_roll_offset (the kid humanoid's kicks in the simulation; measure yours: kick_benchmark --rolling's rolled/asked)

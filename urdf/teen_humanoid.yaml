@@ -77,7 +77,7 @@ kick:
   min_phase_time: 0.096       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.240 s
   settle_time: 0.24           # s: the leg's pendulum time sqrt(L/g)
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
-  max_kick_speed: 1.29        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
+  max_kick_speed: 1.29        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); the straight kicks in front of each foot plan at it
   max_foot_speed: 1.705       # m/s: 1.65 x 1.033 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (right_hip_pitch limits it)
   ball_deceleration: 0.3      # m/s^2 a rolling ball slows down on the field (the simulation's grass; measure it on yours)
   ball_roll_gain: 0.46        # a kicked ball rolls on at ball_roll_gain x its kick speed + ball_roll_offset (the kid humanoid's kicks in the simulation; measure yours: kick_benchmark --rolling's rolled/asked)

@@ -84,6 +84,21 @@ def test_goals_plan(kinematics):
             assert plan.kicking_foot == ("right" if aside < 0 else "left")
 
 
+def test_fast_straight_kicks_plan(kinematics):
+    """Planning only: at 14/15 of max_kick_speed (the benchmarks' fast kicks) a straight kick at every ball
+    of the grid in front of the feet plans, near (a sixteenth of a reach clear of the toes) to far, the
+    ball inside, in front of and outside each foot. The maker's old rule (1.25 x the servos' foot speed,
+    1.53 m/s) left the near ones UNREACHABLE: the hip pitch servos drove the foot at 77-80 % of the speed."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    places = GoalPlaces.of(ROBOT.config)
+    controller = KickController(ROBOT.config, kinematics)
+    sensors = Sensors(t=0.0, joints=dict(ROBOT.config.standing_joints))
+    for ahead in (0.9375, 1.25, 1.5625):
+        for aside in (-1.875, -1.125, -0.625, 0.625, 1.125, 1.875):
+            controller.plan_kick(KickGoal(*places.goal(ahead, aside, 0.0, 14 / 15)), sensors)
+
+
 sim = robot_checks.sim_fixture(URDF, ROBOT.config)
 
 

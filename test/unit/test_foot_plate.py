@@ -43,6 +43,9 @@ def test_the_maker_measures_the_plate_off_the_sole_frame(cad_at_ankle):
     assert robot.sole_centre_x == pytest.approx(gen_cad_humanoid.FOOT_X, abs=1e-4)
     assert robot.sole_centre_y == pytest.approx(gen_cad_humanoid.FOOT_Y, abs=1e-4)
     assert "NOTE: the left sole's box" not in text and "mirror images" not in text
+    # the kickable area's back edge counts from the plate's centre too, not from the sole frame
+    kickable_x = yaml.safe_load(text)["kick"]["kickable_x"]
+    assert kickable_x[0] == pytest.approx(gen_cad_humanoid.FOOT_X - 0.28 * robot.sole_length, abs=1e-4)
     for name in ("kid", "small", "teen", "cad"):    # the package's robots: centred
         r = load_robot_yaml(os.path.join(PACKAGE_ROOT, "urdf", name + "_humanoid.yaml"))
         assert (r.sole_centre_x, r.sole_centre_y) == (0.0, 0.0), name

@@ -57,3 +57,34 @@ def test_relative_mesh_paths_load_in_the_ik_and_the_simulation(tmp_path, capfd):
         assert sim.torso_tilt() < 0.05
     finally:
         sim.close()
+
+
+def test_a_small_robot_folding_beyond_its_ankle_gets_a_yaml_that_kicks(tmp_path):
+    """Seed 3 (0.61 m, leg 0.30 m): lifting the flying sole to the ball's equator right beside the support
+    foot needs more ankle pitch than its range, and the maker refused the robot ("the IK cannot reach the
+    kick pose"). The kick pose is tried further ahead, where the foot meets the ball anyway; the YAML's
+    straight kicks plan at 14/15 of its max_kick_speed (planning only)."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.goal_places import GoalPlaces
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(3, tmp_path)
+    assert "the sole 0.028 m ahead: the IK reaches it there" in text
+    robot = load_robot_config(yaml.safe_load(text))
+    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
+    places = GoalPlaces.of(robot)
+    for aside in (-1.125, 1.125):
+        plan = controller.plan_kick(KickGoal(*places.goal(1.25, aside, 0.0, 14 / 15)),
+                                    Sensors(t=0.0, joints=dict(robot.standing_joints)))
+        assert plan.kicking_foot == ("right" if aside < 0 else "left")
+
+
+def test_a_robot_that_plans_no_straight_kick_is_told_why(tmp_path):
+    """Seed 5 (hips 0.375 leg lengths apart, the hip roll 0.37 rad inward): standing on one foot with the
+    trunk upright needs more hip roll than its range, so no kick plans. The maker's YAML says so in a
+    NOTE naming the joint, instead of advertising a top speed nothing reaches."""
+    _urdf, text = generate(5, tmp_path)
+    note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
+    assert "HipRoll would need" in note
+    assert "no straight kick plans at any speed with this YAML" in text

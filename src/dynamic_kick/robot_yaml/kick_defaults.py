@@ -2,11 +2,11 @@
 (leg length, sole size, stance, ball radius, the servos' speed at the foot), each with its source."""
 import math
 from dataclasses import dataclass, fields
-from typing import List
+from typing import List, Optional, Tuple
 
 from ..robot_config import GRAVITY
 from .facts import RobotFacts
-from .stance import KICK_CROUCH, SERVO_SPEED_FRACTION, kick_height, kick_trunk_height
+from .stance import KICK_CROUCH, SERVO_SPEED_FRACTION, kick_height, kick_trunk_height, plate_centre
 from .values import num as _num
 
 
@@ -17,9 +17,11 @@ class Entry:
     comment: str
 
 
-def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: float, servo_joint: str) -> List[Entry]:
+def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: float, servo_joint: str,
+                 pose_ahead: float = 0.0, top_speed: Optional[Tuple[float, str]] = None) -> List[Entry]:
     """The kick section: every engine and stabilizer default, scaled from the robot, with its source.
-    v_servo: servo_foot_speed's m/s, limited by servo_joint."""
+    v_servo: servo_foot_speed's m/s, limited by servo_joint, with the flying sole pose_ahead m ahead;
+    top_speed: (max_kick_speed, its comment) instead of the rule's (kick_speed.top_straight_speed)."""
     L, foot = facts.leg_length, facts.legs["left"].foot
     S = foot.length
     T = math.sqrt(L / GRAVITY)     # the leg's pendulum time: the robot's natural time scale
@@ -50,11 +52,15 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("min_phase_time", _num(0.4 * T, 3), "s: 0.4 x the leg's pendulum time sqrt(L/g) = %.3f s" % T)
     add("settle_time", _num(1.0 * T, 3), "s: the leg's pendulum time sqrt(L/g)")
     add("kick_speed_gain", 1.0, "ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)")
-    add("max_kick_speed", _num(1.25 * v_servo, 2), "m/s: 1.25 x the servos' foot speed at the kick pose (the kick "
-        "also turns the foot and moves the trunk); measure it with kick_benchmark")
+    if top_speed is None:
+        add("max_kick_speed", _num(1.25 * v_servo, 2), "m/s: 1.25 x the servos' foot speed at the kick pose (the "
+            "kick also turns the foot and moves the trunk); the straight kicks in front of each foot plan at it")
+    else:
+        add("max_kick_speed", *top_speed)
     add("max_foot_speed", _num(1.65 * v_servo, 3), "m/s: 1.65 x %.3f m/s, the flying foot's forward speed at the kick "
-        "pose with no joint above %g of its URDF <limit velocity> (%s limits it)"
-        % (v_servo, SERVO_SPEED_FRACTION, servo_joint))
+        "pose%s with no joint above %g of its URDF <limit velocity> (%s limits it)"
+        % (v_servo, " (the sole %.3f m ahead: the IK reaches it there)" % pose_ahead if pose_ahead else "",
+           SERVO_SPEED_FRACTION, servo_joint))
     add("ball_deceleration", 0.3, "m/s^2 a rolling ball slows down on the field (the simulation's grass; measure "
         "it on yours)")
     add("ball_roll_gain", 0.46, "a kicked ball rolls on at ball_roll_gain x its kick speed + ball_roll_offset (the "
@@ -74,8 +80,9 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("min_contact_speed_fraction", 0.8, "a kick whose foot the servos slow below this at contact is not planned")
     add("joint_limit_margin", 0.05, "rad from the URDF's joint limits")
     add("fall_tilt", 0.6, "rad of torso tilt: the kick is given up as fallen")
-    add("kickable_x", [_num(-0.28 * S), _num(1.06 * L)], "m: from 0.28 sole lengths behind the sole centre to 1.06 "
-        "leg lengths ahead")
+    cx = plate_centre(facts)[0]     # the ball's x counts from base_footprint, between the sole frames
+    add("kickable_x", [_num(cx - 0.28 * S), _num(1.06 * L)], "m: from 0.28 sole lengths behind the sole centre%s to "
+        "1.06 leg lengths ahead" % (" (%.3f m ahead of the sole frames)" % cx if abs(cx) >= 5e-4 else ""))
     add("kickable_y", _num(0.8 * L), "m either side: 0.8 x leg length")
     add("stabilizer", "closed_loop", "none, open_loop or closed_loop")
     add("stabilizing_point_x", 0.0, "m: CoM target from the support foot plate's centre")

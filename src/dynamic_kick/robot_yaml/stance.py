@@ -78,10 +78,17 @@ def standing_pose(facts: RobotFacts, urdf_xml: str, stance: float, trunk_height:
     return joints, np.array(com) - np.array([0.0, 0.0, -trunk_height]), mass
 
 
+KICK_POSE_AHEAD = (0.0, 0.25, 0.5)   # sole lengths: where the kick pose's flying sole is tried, in turn
+
+
 def servo_foot_speed(facts: RobotFacts, urdf_xml: str, stance: float, trunk_height: float, kick_height: float):
-    """(m/s, joint): how fast the servos move the flying foot forward at the kick pose -- support foot
-    flat under an upright trunk at trunk_height, the flying sole level beside it (stance) at kick_height --
-    with no joint above SERVO_SPEED_FRACTION of its URDF velocity limit; and the joint that limits it."""
+    """(m/s, joint, m ahead): how fast the servos move the flying foot forward at the kick pose -- support
+    foot flat under an upright trunk at trunk_height, the flying sole level beside it (stance) at
+    kick_height -- with no joint above SERVO_SPEED_FRACTION of its URDF velocity limit; the joint that
+    limits it; and how far ahead of the support sole the flying sole is. That is 0 unless the IK cannot
+    reach it there: a small robot's leg may have to fold beyond its ankle's range to lift the foot to a
+    big ball's equator right beside the other, and the foot meets the ball ahead anyway
+    (KICK_POSE_AHEAD)."""
     from ..kinematics import IKError, Kinematics
     kin = Kinematics(standing_config(facts, stance, trunk_height), urdf_xml)
     limits = dict(zip(kin.joint_names, kin.speed_limits))
@@ -92,12 +99,17 @@ def servo_foot_speed(facts: RobotFacts, urdf_xml: str, stance: float, trunk_heig
         flying = np.eye(4)
         flying[:3, 3] = (x, -stance, kick_height)
         return kin.solve("left", trunk, flying)
-    h = 1e-4
-    try:
-        a, b = flying_joints(-h), flying_joints(h)
-    except IKError as e:
+    h, first_error = 1e-4, None
+    for ahead in (f * facts.legs["left"].foot.length for f in KICK_POSE_AHEAD):
+        try:
+            a, b = flying_joints(ahead - h), flying_joints(ahead + h)
+            break
+        except IKError as e:
+            first_error = first_error or e
+    else:
         raise RobotYamlError("the IK cannot reach the kick pose (trunk %.3f m up, flying sole %.3f m up, %.3f m "
-                             "aside): %s" % (trunk_height, kick_height, stance, e)) from None
+                             "aside, up to %.2f sole lengths ahead): %s"
+                             % (trunk_height, kick_height, stance, KICK_POSE_AHEAD[-1], first_error)) from None
     best, joint = math.inf, ""
     for name in facts.legs["right"].joints:
         rate = abs(b[name] - a[name]) / (2 * h)          # rad per m of foot travel
@@ -106,4 +118,4 @@ def servo_foot_speed(facts: RobotFacts, urdf_xml: str, stance: float, trunk_heig
     if not math.isfinite(best):
         raise RobotYamlError("the right leg's joints have no <limit velocity=...>: the servos' speed scales the "
                              "kick's speeds")
-    return best, joint
+    return best, joint, ahead

@@ -1,18 +1,21 @@
 """The robot YAML's text, every value commented with where it came from: the frames, the legs, the sole,
 the standing pose and the kick defaults, put together from the URDF's facts, the IK's poses and the
 kick defaults table."""
+import math
 import os
 from typing import Dict, List, Optional
 
 from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import Entry, kick_entries, known_kick_keys
+from .kick_speed import LOWEST_FRACTION, top_straight_speed
 from .stance import (STANDING_CROUCH, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
                      plate_centre, soles_off_the_boxes, standing_stance, standing_trunk_height)
 from ..urdf_text import read_urdf
 from .urdf_tree import UrdfTree
 from .values import num as _num, text as _text
 
+REASON_CHARS = 400         # of the planner's reason in a NOTE
 DEFAULT_BALL_RADIUS = 0.07  # m: RoboCup KidSize ball (size 1 FIFA ball's radius is about 0.07 m too)
 
 
@@ -23,20 +26,36 @@ def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str]
     f = robot_facts(urdf_xml, base_link, left_sole, right_sole)
     stance, trunk_height = standing_stance(f), standing_trunk_height(f)
     joints, com, ik_mass = standing_pose(f, urdf_xml, stance, trunk_height)
-    v_servo, servo_joint = servo_foot_speed(f, urdf_xml, stance, kick_trunk_height(f),
-                                            kick_height(f, ball_radius))
-    out = (_header(f, urdf_name, ik_mass) + _frames(f, UrdfTree(urdf_xml).root) + [""]
-           + _legs(f, {"left": left_sole, "right": right_sole}) + [""] + _sole(f) + [""]
-           + _standing(f, stance, trunk_height, joints, com) + [""]
-           + _kick(kick_entries(f, stance, ball_radius, v_servo, servo_joint)))
-    return "\n".join(out) + "\n"
+    v_servo, servo_joint, ahead = servo_foot_speed(f, urdf_xml, stance, kick_trunk_height(f),
+                                                   kick_height(f, ball_radius))
+
+    def text(top_speed=None, notes=()):
+        out = (_header(f, urdf_name, ik_mass, notes) + _frames(f, UrdfTree(urdf_xml).root) + [""]
+               + _legs(f, {"left": left_sole, "right": right_sole}) + [""] + _sole(f) + [""]
+               + _standing(f, stance, trunk_height, joints, com) + [""]
+               + _kick(kick_entries(f, stance, ball_radius, v_servo, servo_joint, ahead, top_speed)))
+        return "\n".join(out) + "\n"
+    rule = _num(1.25 * v_servo, 2)
+    speed, refusal = top_straight_speed(lambda v: text((v, "")), urdf_xml, rule)
+    if refusal is None:
+        return text()
+    if speed == rule:       # not even a slow straight kick plans: the robot cannot kick as the YAML stands
+        return text((rule, "m/s: 1.25 x the servos' foot speed at the kick pose; no straight kick plans at any "
+                           "speed with this YAML: see the NOTE"),
+                    ["no straight kick in front of a foot plans, not even at %.0f %% of max_kick_speed; "
+                           "%s" % (100 * LOWEST_FRACTION, refusal[:REASON_CHARS])])
+    top = math.floor(speed * 100) / 100
+    return text((top, "m/s: the fastest straight kick in front of each foot that plans (1.25 x the servos' foot "
+                      "speed at the kick pose, %.2f m/s, does not: see the NOTE)" % rule),
+                ["max_kick_speed %.2f m/s, not the rule's %.2f, at which a straight kick is refused: %s"
+                 % (top, rule, refusal[:REASON_CHARS])])
 
 
 def make_robot_yaml_file(urdf_path: str, **kw) -> str:
     return make_robot_yaml(read_urdf(urdf_path), urdf_name=kw.pop("urdf_name", os.path.basename(urdf_path)), **kw)
 
 
-def _header(f: RobotFacts, urdf_name: str, ik_mass: float) -> List[str]:
+def _header(f: RobotFacts, urdf_name: str, ik_mass: float, notes=()) -> List[str]:
     return [
         "# The robot %r of %s: frames, leg joints, sole, standing pose and kick defaults."
         % (f.urdf_name, urdf_name or "its URDF"),
@@ -46,7 +65,7 @@ def _header(f: RobotFacts, urdf_name: str, ik_mass: float) -> List[str]:
         "# Measured: leg length (hip pitch axis to sole, straight) %.4f m, base_link %.4f m above the hip pitch"
         % (f.leg_length, f.hip_drop),
         "# axes, hips %.4f m apart, mass %.3f kg (URDF; the IK library's CoM model: %.3f kg)."
-        % (f.hip_distance, f.urdf_mass, ik_mass)] + ["# NOTE: " + note for note in f.notes]
+        % (f.hip_distance, f.urdf_mass, ik_mass)] + ["# NOTE: " + note for note in f.notes + list(notes)]
 
 
 def _frames(f: RobotFacts, urdf_root: str) -> List[str]:
