@@ -156,7 +156,10 @@ def build(seed, mesh_dir=None):
     trunk_m = upper - head_m - 2 * arm_m
     trunk_h = max(0.1, (H - base_h) * 0.72)
     trunk = (0.6 * d.foot_length, max(2 * d.hip_y + 0.04, 0.9 * d.foot_width * 2), trunk_h)
-    trunk_c = (0, 0, trunk_h / 2 - 0.5 * d.hip_z)     # its bottom above the hip yaw joints
+    thick = min(0.3 * d.thigh, 2 * d.hip_y - 0.02, 0.8 * d.foot_width)     # the leg links' thickness
+    # the trunk's box ends above the thighs' swing (a box around the hip pitch axes would stop the thigh:
+    # a real pelvis is shaped around them; the planner checks the legs against each other only)
+    trunk_c = (0, 0, trunk_h / 2 - hip_drop + thick / 2 + 0.01)
     root = {"wolfgang": "base_link", "op3": "body_link", "talos": "base_link", "darwin": "MP_BODY",
             "words": "pelvis"}[d.names]
     if d.root_mass:
@@ -187,7 +190,6 @@ def build(seed, mesh_dir=None):
 
     jname, lname = NAMES[d.names]
     leg_m = M * (1 - d.upper_share) / 2
-    thick = min(0.3 * d.thigh, 2 * d.hip_y - 0.02, 0.8 * d.foot_width)
     L = d.limits
     for si, (side, sy) in enumerate((("left", 1), ("right", -1))):
         yaw_at = (0, sy * d.hip_y, -d.hip_z)
@@ -208,6 +210,9 @@ def build(seed, mesh_dir=None):
                  "mixed": d.sign_draw[si]}[d.signs]
         small, big = d.servo_small, d.servo_big
         servos = [small, small, big, big, small, small]
+        order = [0, 2, 1, 3, 4, 5] if d.hip_pitch_first else list(range(6))   # names and servos follow the axes
+        if d.hip_pitch_first:
+            servos[1], servos[2] = servos[2], servos[1]
         tube = (lambda m, length, c, mat: dict(mass=m, com=c, inertia=cyl_inertia(m, thick / 2, length),
                                                shapes=[(("cylinder", thick / 2, length), c, I3, mat, True)]))
 
@@ -227,12 +232,12 @@ def build(seed, mesh_dir=None):
                   box(0.02 * leg_m, (0.03, 0.03, 0.03), (0, 0, -0.01), "dark", collides=False)]
         turns = d.turns[si] if d.turned else [I3] * 7
         parent = body
-        links = [lname(side, k) for k in range(6)]
+        links = [lname(side, order[k]) for k in range(6)]
         for k in range(6):
             u.link(links[k], points[k], turns[k], **bodies[k])
             s = signs[k]
             lo, hi = limits[k]
-            u.joint(jname(side, k), parent, links[k], tuple(s * a for a in axes[k]),
+            u.joint(jname(side, order[k]), parent, links[k], tuple(s * a for a in axes[k]),
                     (lo, hi) if s > 0 else (-hi, -lo), servos[k])
             parent = links[k]
         # the foot plate, a fixed link below the ankle roll, and the sole frame
