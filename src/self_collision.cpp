@@ -33,6 +33,7 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kJoints = LegIK::kLegJoints;
+constexpr int kTrunk = 2;  // Model::links and Geometry::side: the links fixed to base_link
 
 Isometry3d toEigen(const urdf::Pose& p) {
   Isometry3d T = Isometry3d::Identity();
@@ -179,7 +180,8 @@ struct LegSelfCollision::Model {
   struct Geometry {
     std::shared_ptr<fcl::CollisionGeometryd> shape;
     bool mesh = false;
-    int side = 0, frame = 0;     // rides on the child link of leg joint `frame` of leg `side`
+    int side = 0, frame = 0;     // rides on the child link of leg joint `frame` of leg `side`; side
+                                 // kTrunk: fixed to base_link (offset from base_link)
     int link = 0;                // index into links[side]
     Isometry3d offset;           // from that child link's frame to the geometry's frame
     Vector3d box_center, box_half;  // axis-aligned box around the shape, in the geometry's frame
@@ -199,12 +201,16 @@ struct LegSelfCollision::Model {
   Vector3d axis[2][kJoints];
   std::vector<Geometry> geometries;
   std::map<std::string, LinkFrame> link_frames;  // every link of both subtrees
-  std::vector<std::string> links[2];
+  std::vector<std::string> links[3];                // left leg, right leg, trunk (kTrunk)
   std::vector<Pair> pairs;
   std::vector<ExcludedPair> excluded;
   LegAngles standing{};
   fcl::DistanceRequestd request;
   int checked_link_pairs = 0;
+
+  const std::string& linkName(int geometry) const {
+    return links[geometries[geometry].side][geometries[geometry].link];
+  }
 
   // Joint frames (child link of each leg joint) in base_link.
   void jointFrames(const LegAngles& q, Isometry3d F[2][kJoints]) const {
@@ -246,7 +252,7 @@ void place(const LegSelfCollision::Model& m, const LegAngles& q, LegSelfCollisio
   m.jointFrames(q, F);
   for (size_t i = 0; i < m.geometries.size(); ++i) {
     const auto& g = m.geometries[i];
-    ws.poses[i] = F[g.side][g.frame] * g.offset;
+    ws.poses[i] = g.side == kTrunk ? g.offset : F[g.side][g.frame] * g.offset;
     ws.centers[i] = ws.poses[i] * g.box_center;
     ws.halves[i] = ws.poses[i].linear().cwiseAbs() * g.box_half;
   }
@@ -277,6 +283,68 @@ LegSelfCollision::LegSelfCollision(const std::string& urdf_xml, const LegIKConfi
   const auto standingOf = [&](const std::string& joint) {
     const auto it = options.standing_joints.find(joint);
     return it == options.standing_joints.end() ? 0.0 : it->second;
+  };
+
+  // The link's collision shapes as geometries riding on leg joint `frame` of side `s` (kTrunk: on
+  // base_link), `offset` from that frame to the link's; whether any was loaded.
+  const auto addGeometries = [&](const urdf::Link& link, int s, int frame, const Isometry3d& offset) {
+  bool any = false;
+  for (const auto& c : link.collision_array) {
+      if (!c || !c->geometry) continue;
+      Model::Geometry g;
+      g.side = s;
+      g.frame = frame;
+      g.link = static_cast<int>(m.links[s].size());
+      g.offset = offset * toEigen(c->origin);
+      g.box_center = Vector3d::Zero();
+      const auto& geom = *c->geometry;
+      if (geom.type == urdf::Geometry::BOX) {
+        const auto& b = static_cast<const urdf::Box&>(geom);
+        g.shape = std::make_shared<fcl::Boxd>(b.dim.x, b.dim.y, b.dim.z);
+        g.box_half = 0.5 * Vector3d(b.dim.x, b.dim.y, b.dim.z);
+      } else if (geom.type == urdf::Geometry::CYLINDER) {  // along z in both URDF and FCL
+        const auto& cy = static_cast<const urdf::Cylinder&>(geom);
+        g.shape = std::make_shared<fcl::Cylinderd>(cy.radius, cy.length);
+        g.box_half = Vector3d(cy.radius, cy.radius, 0.5 * cy.length);
+      } else if (geom.type == urdf::Geometry::SPHERE) {
+        const auto& sp = static_cast<const urdf::Sphere&>(geom);
+        g.shape = std::make_shared<fcl::Sphered>(sp.radius);
+        g.box_half = Vector3d::Constant(sp.radius);
+      } else if (geom.type == urdf::Geometry::MESH) {
+        const auto& me = static_cast<const urdf::Mesh&>(geom);
+        std::string error;
+        const std::string path = resolveMesh(me.filename, error);
+        std::vector<fcl::Vector3d> vertices;
+        std::vector<fcl::Triangle> triangles;
+        if (!path.empty() && !isStl(path)) error = "only STL meshes are loaded";
+        if (error.empty()) readStl(path, Vector3d(me.scale.x, me.scale.y, me.scale.z), vertices, triangles, error);
+        if (!error.empty()) {
+          std::fprintf(stderr,
+                       "LegSelfCollision: warning: link '%s': collision mesh '%s' skipped (%s); the leg "
+                       "self-collision check does not see this geometry\n",
+                       link.name.c_str(), me.filename.c_str(), error.c_str());
+          continue;
+        }
+        auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
+        bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
+        bvh->addSubModel(vertices, triangles);
+        bvh->endModel();
+        Vector3d lo = vertices[0], hi = vertices[0];
+        for (const auto& v : vertices) {
+          lo = lo.cwiseMin(v);
+          hi = hi.cwiseMax(v);
+        }
+        g.shape = bvh;
+        g.mesh = true;
+        g.box_center = 0.5 * (lo + hi);
+        g.box_half = 0.5 * (hi - lo);
+      } else {
+        continue;
+      }
+      m.geometries.push_back(g);
+      any = true;
+    }
+    return any;
   };
 
   std::set<std::string> seen;  // links of the left subtree, to catch legs that share links
@@ -341,63 +409,7 @@ LegSelfCollision::LegSelfCollision(const std::string& urdf_xml, const LegIKConfi
       lf.offset = T;
       m.link_frames[link->name] = lf;
 
-      bool any = false;
-      for (const auto& c : link->collision_array) {
-        if (!c || !c->geometry) continue;
-        Model::Geometry g;
-        g.side = s;
-        g.frame = lf.frame;
-        g.link = static_cast<int>(m.links[s].size());
-        g.offset = lf.offset * toEigen(c->origin);
-        g.box_center = Vector3d::Zero();
-        const auto& geom = *c->geometry;
-        if (geom.type == urdf::Geometry::BOX) {
-          const auto& b = static_cast<const urdf::Box&>(geom);
-          g.shape = std::make_shared<fcl::Boxd>(b.dim.x, b.dim.y, b.dim.z);
-          g.box_half = 0.5 * Vector3d(b.dim.x, b.dim.y, b.dim.z);
-        } else if (geom.type == urdf::Geometry::CYLINDER) {  // along z in both URDF and FCL
-          const auto& cy = static_cast<const urdf::Cylinder&>(geom);
-          g.shape = std::make_shared<fcl::Cylinderd>(cy.radius, cy.length);
-          g.box_half = Vector3d(cy.radius, cy.radius, 0.5 * cy.length);
-        } else if (geom.type == urdf::Geometry::SPHERE) {
-          const auto& sp = static_cast<const urdf::Sphere&>(geom);
-          g.shape = std::make_shared<fcl::Sphered>(sp.radius);
-          g.box_half = Vector3d::Constant(sp.radius);
-        } else if (geom.type == urdf::Geometry::MESH) {
-          const auto& me = static_cast<const urdf::Mesh&>(geom);
-          std::string error;
-          const std::string path = resolveMesh(me.filename, error);
-          std::vector<fcl::Vector3d> vertices;
-          std::vector<fcl::Triangle> triangles;
-          if (!path.empty() && !isStl(path)) error = "only STL meshes are loaded";
-          if (error.empty()) readStl(path, Vector3d(me.scale.x, me.scale.y, me.scale.z), vertices, triangles, error);
-          if (!error.empty()) {
-            std::fprintf(stderr,
-                         "LegSelfCollision: warning: link '%s': collision mesh '%s' skipped (%s); the leg "
-                         "self-collision check does not see this geometry\n",
-                         link->name.c_str(), me.filename.c_str(), error.c_str());
-            continue;
-          }
-          auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-          bvh->beginModel(static_cast<int>(triangles.size()), static_cast<int>(vertices.size()));
-          bvh->addSubModel(vertices, triangles);
-          bvh->endModel();
-          Vector3d lo = vertices[0], hi = vertices[0];
-          for (const auto& v : vertices) {
-            lo = lo.cwiseMin(v);
-            hi = hi.cwiseMax(v);
-          }
-          g.shape = bvh;
-          g.mesh = true;
-          g.box_center = 0.5 * (lo + hi);
-          g.box_half = 0.5 * (hi - lo);
-        } else {
-          continue;
-        }
-        m.geometries.push_back(g);
-        any = true;
-      }
-      if (any) m.links[s].push_back(link->name);
+      if (addGeometries(*link, s, lf.frame, lf.offset)) m.links[s].push_back(link->name);
     }
     if (m.links[s].empty())
       std::fprintf(stderr,
@@ -405,37 +417,59 @@ LegSelfCollision::LegSelfCollision(const std::string& urdf_xml, const LegIKConfi
                    "self-collision check sees nothing\n", side, names[0].c_str());
   }
 
-  // Pairs: every (left link, right link) pair, less the adjacent ones and those near in the standing
-  // pose. Exact distances here (every geometry pair, no bounds): this runs once.
-  Workspace ws(m);
-  place(m, m.standing, ws);
-  for (size_t li = 0; li < m.links[0].size(); ++li) {
-    for (size_t ri = 0; ri < m.links[1].size(); ++ri) {
-      std::vector<Model::Pair> link_pairs;
-      double d = std::numeric_limits<double>::infinity();
-      for (size_t a = 0; a < m.geometries.size(); ++a) {
-        if (m.geometries[a].side != 0 || m.geometries[a].link != static_cast<int>(li)) continue;
-        for (size_t b = 0; b < m.geometries.size(); ++b) {
-          if (m.geometries[b].side != 1 || m.geometries[b].link != static_cast<int>(ri)) continue;
-          link_pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
-          d = std::min(d, m.pairDistance(link_pairs.back(), ws.poses));
-        }
-      }
-      ExcludedPair e{m.links[0][li], m.links[1][ri], "", d};
-      if (adjacent(e.left_link, e.right_link)) {
-        e.reason = "adjacent";
-      } else if (d < options.exclusion_distance || d <= 0) {
-        char buf[96];
-        std::snprintf(buf, sizeof(buf), "within %.3f m when standing (%.4f m)", options.exclusion_distance, d);
-        e.reason = buf;
-      } else {
-        m.pairs.insert(m.pairs.end(), link_pairs.begin(), link_pairs.end());
-        ++m.checked_link_pairs;
-        continue;
-      }
-      m.excluded.push_back(e);
+  // The trunk: the links fixed to base_link (above and below it through fixed joints), outside the legs.
+  std::vector<std::pair<urdf::LinkConstSharedPtr, Isometry3d>> trunk{{m.urdf.getLink(config.base_link),
+                                                                      Isometry3d::Identity()}};
+  for (auto l = trunk[0].first; l->parent_joint && !movable(*l->parent_joint);) {
+    const Isometry3d T = trunk.back().second * toEigen(l->parent_joint->parent_to_joint_origin_transform).inverse();
+    l = m.urdf.getLink(l->parent_joint->parent_link_name);
+    trunk.push_back({l, T});
+  }
+  for (size_t i = 0; i < trunk.size(); ++i) {
+    for (const auto& j : trunk[i].first->child_joints) {
+      const auto child = m.urdf.getLink(j->child_link_name);
+      const bool known = std::any_of(trunk.begin(), trunk.end(), [&](const auto& t) { return t.first == child; });
+      if (!movable(*j) && !known && !m.link_frames.count(child->name))
+        trunk.push_back({child, trunk[i].second * toEigen(j->parent_to_joint_origin_transform)});
     }
   }
+  for (const auto& [link, T] : trunk)
+    if (addGeometries(*link, kTrunk, 0, T)) m.links[kTrunk].push_back(link->name);
+
+  // Pairs: every (left link, right link) and (leg link, trunk link) pair, less the adjacent ones and
+  // those near in the standing pose. Exact distances here (every geometry pair, no bounds): this runs once.
+  Workspace ws(m);
+  place(m, m.standing, ws);
+  const auto pairLinks = [&](int sa, size_t ia, int sb, size_t ib) {
+    std::vector<Model::Pair> link_pairs;
+    double d = std::numeric_limits<double>::infinity();
+    for (size_t a = 0; a < m.geometries.size(); ++a) {
+      if (m.geometries[a].side != sa || m.geometries[a].link != static_cast<int>(ia)) continue;
+      for (size_t b = 0; b < m.geometries.size(); ++b) {
+        if (m.geometries[b].side != sb || m.geometries[b].link != static_cast<int>(ib)) continue;
+        link_pairs.push_back({static_cast<int>(a), static_cast<int>(b)});
+        d = std::min(d, m.pairDistance(link_pairs.back(), ws.poses));
+      }
+    }
+    ExcludedPair e{m.links[sa][ia], m.links[sb][ib], "", d};
+    if (adjacent(e.left_link, e.right_link)) {
+      e.reason = "adjacent";
+    } else if (d < options.exclusion_distance || d <= 0) {
+      char buf[96];
+      std::snprintf(buf, sizeof(buf), "within %.3f m when standing (%.4f m)", options.exclusion_distance, d);
+      e.reason = buf;
+    } else {
+      m.pairs.insert(m.pairs.end(), link_pairs.begin(), link_pairs.end());
+      ++m.checked_link_pairs;
+      return;
+    }
+    m.excluded.push_back(e);
+  };
+  for (size_t li = 0; li < m.links[0].size(); ++li)
+    for (size_t ri = 0; ri < m.links[1].size(); ++ri) pairLinks(0, li, 1, ri);
+  for (int s = 0; s < 2; ++s)
+    for (size_t li = 0; li < m.links[s].size(); ++li)
+      for (size_t ti = 0; ti < m.links[kTrunk].size(); ++ti) pairLinks(s, li, kTrunk, ti);
 }
 
 LegSelfCollision::~LegSelfCollision() = default;
@@ -499,8 +533,8 @@ LegDistance LegSelfCollision::distance(const LegAngles& q, Workspace& ws) const 
     }
   }
   if (best_pair >= 0) {
-    best.left_link = m.links[0][m.geometries[m.pairs[best_pair].left].link];
-    best.right_link = m.links[1][m.geometries[m.pairs[best_pair].right].link];
+    best.left_link = m.linkName(m.pairs[best_pair].left);
+    best.right_link = m.linkName(m.pairs[best_pair].right);
   }
   return best;
 }
@@ -531,13 +565,14 @@ bool LegSelfCollision::closerThan(const LegAngles& q, double min_distance, LegDi
     }
   }
   if (closest_pair >= 0) {
-    closest.left_link = m.links[0][m.geometries[m.pairs[closest_pair].left].link];
-    closest.right_link = m.links[1][m.geometries[m.pairs[closest_pair].right].link];
+    closest.left_link = m.linkName(m.pairs[closest_pair].left);
+    closest.right_link = m.linkName(m.pairs[closest_pair].right);
   }
   return collides;
 }
 
 const std::vector<std::string>& LegSelfCollision::links(Side side) const { return model_->links[int(side)]; }
+const std::vector<std::string>& LegSelfCollision::trunkLinks() const { return model_->links[kTrunk]; }
 const std::vector<ExcludedPair>& LegSelfCollision::excludedPairs() const { return model_->excluded; }
 int LegSelfCollision::checkedPairs() const { return model_->checked_link_pairs; }
 const LegAngles& LegSelfCollision::standingAngles() const { return model_->standing; }

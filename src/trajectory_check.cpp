@@ -2,6 +2,7 @@
 // See include/dynamic_kick/trajectory_check.h.
 #include "dynamic_kick/trajectory_check.h"
 
+#include <algorithm>
 #include <cstdio>
 
 namespace dynamic_kick {
@@ -34,14 +35,17 @@ std::string where(const std::vector<TrajectorySample>& samples, size_t i) {
   return buf;
 }
 
-std::string collisionReason(const LegDistance& d, double min_leg_distance) {
+std::string collisionReason(const LegDistance& d, double min_leg_distance, const LegSelfCollision& model) {
+  const auto& trunk = model.trunkLinks();
+  const bool with_trunk = std::find(trunk.begin(), trunk.end(), d.right_link) != trunk.end();
+  const char* what = with_trunk ? "a leg and the trunk" : "the legs";
   char buf[256];
   if (d.distance < 0)
-    std::snprintf(buf, sizeof(buf), "the legs would intersect by %.3f m (%s and %s; min_leg_distance %.3f m)",
+    std::snprintf(buf, sizeof(buf), "%s would intersect by %.3f m (%s and %s; min_leg_distance %.3f m)", what,
                   -d.distance, d.left_link.c_str(), d.right_link.c_str(), min_leg_distance);
   else
-    std::snprintf(buf, sizeof(buf), "the legs would come within %.3f m of each other (%s and %s; min_leg_distance %.3f m)",
-                  d.distance, d.left_link.c_str(), d.right_link.c_str(), min_leg_distance);
+    std::snprintf(buf, sizeof(buf), "%s would come within %.3f m of each other (%s and %s; min_leg_distance %.3f m)",
+                  what, d.distance, d.left_link.c_str(), d.right_link.c_str(), min_leg_distance);
   return buf;
 }
 
@@ -66,7 +70,7 @@ void LegTrajectoryChecker::check(const std::vector<TrajectorySample>& samples, d
       if (min_leg_distance < 0 || !collision_->closerThan(q, min_leg_distance, closest, *state.collision)) continue;
       out.failure = TrajectoryFailure::Collision;
       out.collision = closest;
-      out.reason = where(samples, i) + collisionReason(closest, min_leg_distance);
+      out.reason = where(samples, i) + collisionReason(closest, min_leg_distance, *collision_);
     }
     out.ok = false;
     out.first_bad = static_cast<int>(i);

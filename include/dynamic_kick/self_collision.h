@@ -8,8 +8,11 @@
 // naming the link. (urdfdom 1.0 has no capsule type: its parser drops a <capsule> collision element
 // with an error on the console, so this model never sees one.)
 //
-// Every (left-leg link, right-leg link) pair is checked except the excluded ones, computed from the
-// URDF like MoveIt's disabled collision pairs:
+// The trunk: base_link and the links fixed to it (through fixed joints up and down the tree, the legs
+// left out); a thigh swung forward or out can meet it as it can meet the other leg.
+//
+// Every (left-leg link, right-leg link) and (leg link, trunk link) pair is checked except the excluded
+// ones, computed from the URDF like MoveIt's disabled collision pairs:
 //   - adjacent pairs: joined by a path of joints of which at most one moves (fixed joints make one
 //     rigid body). Two legs of one tree meet only above their first (movable) leg joints, so this
 //     rule cannot fire between the legs of an ordinary humanoid; it is kept so that the rule is the
@@ -44,7 +47,8 @@ struct LegDistance {
   /// m between the closest geometries; negative when they intersect (the penetration depth for
   /// primitives, 0 for meshes); +inf when no pair was measured (no pair, or every pair far enough).
   double distance = std::numeric_limits<double>::infinity();
-  std::string left_link, right_link;  // empty when no pair was measured
+  std::string left_link, right_link;  // empty when no pair was measured; a leg against the trunk: the
+                                      // leg's link, then the trunk's
 };
 
 /// A (left-leg link, right-leg link) pair that is not checked, and why.
@@ -94,8 +98,10 @@ class LegSelfCollision {
 
   /// Links with (loaded) collision geometry, per leg, depth first from the hip.
   const std::vector<std::string>& links(Side side) const;
+  /// Links with (loaded) collision geometry fixed to base_link: the trunk.
+  const std::vector<std::string>& trunkLinks() const;
   const std::vector<ExcludedPair>& excludedPairs() const;
-  /// Number of (left link, right link) pairs that are checked.
+  /// Number of (left link, right link) and (leg link, trunk link) pairs that are checked.
   int checkedPairs() const;
   /// The adjacency rule of the exclusions, for any two links of the URDF (throws on unknown links).
   bool adjacent(const std::string& link_a, const std::string& link_b) const;

@@ -51,7 +51,7 @@ LegSelfCollision::Options kidOptions() {
 std::string bipedUrdf(const std::string& foot_geometry = "", const std::string& extra = "") {
   std::ostringstream u;
   u << "<?xml version=\"1.0\"?><robot name=\"walker\"><link name=\"pelvis\">"
-       "<collision><origin xyz=\"0 0 0.1\"/><geometry><box size=\"0.15 0.3 0.2\"/></geometry></collision></link>";
+       "<collision><origin xyz=\"0 0 0.2\"/><geometry><box size=\"0.15 0.3 0.2\"/></geometry></collision></link>";
   const auto joint = [&](const std::string& name, const std::string& type, const std::string& parent,
                          const std::string& child, const std::string& xyz, const std::string& axis) {
     u << "<joint name=\"" << name << "\" type=\"" << type << "\"><parent link=\"" << parent << "\"/><child link=\""
@@ -183,7 +183,7 @@ TEST(KidSelfCollision, LinksOfEachLegFromTheUrdf) {
   printExcluded("kid_humanoid", c);
   // The legs meet only at base_link (two hip joints apart) and stand 5 cm apart: nothing excluded.
   EXPECT_TRUE(c.excludedPairs().empty());
-  EXPECT_EQ(c.checkedPairs(), 49);
+  EXPECT_EQ(c.checkedPairs(), 49 + 14);   // and each leg link against the torso
 }
 
 TEST(KidSelfCollision, ForwardKinematicsAgreesWithLegIK) {
@@ -282,7 +282,7 @@ TEST(OtherBiped, WorksFromItsUrdfAlone) {
   EXPECT_FALSE(contains(c.links(Side::Left), "pelvis"));
   printExcluded("walker", c);
   EXPECT_TRUE(c.excludedPairs().empty());
-  EXPECT_EQ(c.checkedPairs(), 16);
+  EXPECT_EQ(c.checkedPairs(), 16 + 8);   // and each leg link against the pelvis
   // straight legs: the feet (0.12 m wide, 0.2 m apart) are nearest
   const LegDistance d = c.distance(LegAngles{});
   EXPECT_NEAR(d.distance, 0.08, 1e-6);
@@ -322,6 +322,31 @@ TEST(OtherBiped, AdjacencyRule) {
   EXPECT_THROW(c.adjacent("left_toe_cap", "nose"), std::invalid_argument);
 }
 
+TEST(OtherBiped, LegAgainstTheTrunk) {
+  // A belly box fixed to the pelvis, ahead of and below the hips: clear of the legs standing, in the
+  // way of a thigh swung forward (a trunk the planner did not see: the simulated thigh stopped on it).
+  const std::string belly =
+      "<joint name=\"belly_joint\" type=\"fixed\"><parent link=\"pelvis\"/><child link=\"belly\"/>"
+      "<origin xyz=\"0.12 0 -0.15\"/></joint><link name=\"belly\"><collision><geometry><box size=\"0.04 0.3 "
+      "0.1\"/></geometry></collision></link>";
+  const LegSelfCollision c(bipedUrdf("", belly), bipedConfig());
+  printExcluded("walker + belly", c);
+  EXPECT_EQ(c.trunkLinks(), (std::vector<std::string>{"pelvis", "belly"}));
+  EXPECT_TRUE(c.excludedPairs().empty());
+  EXPECT_EQ(c.checkedPairs(), 16 + 2 * 8);   // left x right, and each leg link against each trunk link
+  LegDistance closest;
+  auto ws = c.makeWorkspace();
+  EXPECT_FALSE(c.closerThan(LegAngles{}, 0.01, closest, *ws));
+  LegAngles swung{};
+  swung[2] = -1.2;   // the left hip pitch: the thigh forward
+  EXPECT_TRUE(c.closerThan(swung, 0.01, closest, *ws));
+  EXPECT_EQ(closest.left_link, "left_thigh");
+  EXPECT_EQ(closest.right_link, "belly");
+  const LegDistance d = c.distance(swung);
+  EXPECT_LT(d.distance, 0.0);
+  EXPECT_EQ(d.right_link, "belly");
+}
+
 TEST(OtherBiped, PairTouchingWhenStandingIsExcluded) {
   // A guard fixed to the left foot reaching over to the right foot, touching it when standing.
   const std::string guard =
@@ -337,7 +362,7 @@ TEST(OtherBiped, PairTouchingWhenStandingIsExcluded) {
   EXPECT_EQ(e.right_link, "right_foot_link");
   EXPECT_LT(e.standing_distance, 0.01);
   EXPECT_NE(e.reason.find("when standing"), std::string::npos) << e.reason;
-  EXPECT_EQ(c.checkedPairs(), 5 * 4 - 1);
+  EXPECT_EQ(c.checkedPairs(), 5 * 4 - 1 + 9);   // and the 9 leg links against the pelvis
   // the guard's other pairs are still checked: standing is clear (the excluded pair is not measured)
   LegDistance closest;
   auto ws = c.makeWorkspace();
@@ -350,7 +375,7 @@ TEST(OtherBiped, PairTouchingWhenStandingIsExcluded) {
   printExcluded("walker + guard, exclusion 0.085 m", c2);
   EXPECT_EQ(c2.excludedPairs().size(), 3u);
   for (const ExcludedPair& x : c2.excludedPairs()) EXPECT_LT(x.standing_distance, 0.085);
-  EXPECT_EQ(c2.checkedPairs() + static_cast<int>(c2.excludedPairs().size()), 20);
+  EXPECT_EQ(c2.checkedPairs() + static_cast<int>(c2.excludedPairs().size()), 20 + 9);
 }
 
 TEST(OtherBiped, StandingPoseFromTheOptions) {
@@ -426,7 +451,7 @@ TEST(OtherBiped, StlMeshIsLoadedMissingMeshIsSkipped) {
                                  std::string(DYNAMIC_KICK_URDF), std::string("meshes/relative.stl")}) {
     const LegSelfCollision c(bipedUrdf("<geometry><mesh filename=\"" + uri + "\"/></geometry>"), bipedConfig());
     EXPECT_FALSE(contains(c.links(Side::Left), "left_foot_link")) << uri;
-    EXPECT_EQ(c.checkedPairs(), 12) << uri;
+    EXPECT_EQ(c.checkedPairs(), 12 + 7) << uri;   // and the other 7 leg links against the pelvis
   }
 }
 

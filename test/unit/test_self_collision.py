@@ -139,3 +139,26 @@ def test_check_request_carries_min_leg_distance():
     assert check_request(crossing(), sole_of).min_leg_distance == 0.01
     req = check_request(crossing(), sole_of, min_leg_distance=0.02)
     assert req.min_leg_distance == 0.02 and len(req.trunk) == 12 * 20
+
+
+def test_a_leg_against_the_trunk_is_checked():
+    """A box fixed to the trunk ahead of the hips (a pelvis shell, a belly; random humanoid seed 8 had its
+    trunk box round the hip axes) is clear of the standing legs and in the way of a thigh swung forward.
+    The checks saw only the legs against each other: the planner sent the thigh through it and the
+    simulated thigh stopped there, the ball missed. Now the pair is checked and named."""
+    belly = ('<joint name="belly_joint" type="fixed"><parent link="torso"/><child link="belly"/>'
+             '<origin xyz="0.09 0 -0.09"/></joint><link name="belly"><collision><geometry>'
+             '<box size="0.03 0.3 0.04"/></geometry></collision></link>')
+    kin = Kinematics(ROBOT, URDF.replace("</robot>", belly + "</robot>"))
+    ik = kin._planning_ik
+    assert "belly" not in " ".join(ik.collision_links("left") + ik.collision_links("right"))
+    q = dict(ROBOT.standing_joints)
+    d, _left, _right = ik.leg_distance(q)
+    assert d > 0.01                              # standing: clear, so the pair is not excluded
+    q["LHipPitch"] = -1.0                        # the left thigh swung forward into the belly
+    d, left, right = ik.leg_distance(q)
+    assert d < 0 and (left, right) == ("l_upper_leg", "belly")
+    trunk = pose_matrix([0.0, -0.055, 0.40, 0, 0, 0])
+    v = kin.validate([Sample(0.0, "kick", "right", trunk, pose_matrix([0.06, 0.11, 0.12, 0, 0, 0]))])
+    assert not v.ok and v.kind == "collision" and v.links == ("l_upper_leg", "belly")
+    assert "a leg and the trunk would intersect" in v.reason
