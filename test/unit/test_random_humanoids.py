@@ -88,3 +88,27 @@ def test_a_robot_that_plans_no_straight_kick_is_told_why(tmp_path):
     note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
     assert "HipRoll would need" in note
     assert "no straight kick plans at any speed with this YAML" in text
+
+
+def test_a_wide_hipped_robot_stands_its_feet_under_the_hips(tmp_path):
+    """Seed 6 (1.11 m, hips 0.35 leg lengths apart, 42 % of the mass in the legs): with the rule's stance
+    (hip distance + half the sole width) the flying leg a stance out moves the centre of mass so far that
+    the support leg runs out of hip and ankle roll, and no kick planned (0 of the quick grid's 84). The
+    maker stands the feet under the hips instead and says so; straight kicks in front of each foot plan
+    (planning only)."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.goal_places import GoalPlaces
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(6, tmp_path)
+    assert "# NOTE: the stance is the hip distance (the feet under the hips)" in text
+    robot = load_robot_config(yaml.safe_load(text))
+    assert robot.foot_distance < 0.19
+    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
+    places = GoalPlaces.of(robot)
+    for ahead in (0.9375, 1.25):
+        for aside in (-1.125, 1.125):
+            plan = controller.plan_kick(KickGoal(*places.goal(ahead, aside, 0.0, 14 / 15)),
+                                        Sensors(t=0.0, joints=dict(robot.standing_joints)))
+            assert plan.kicking_foot == ("right" if aside < 0 else "left")

@@ -36,6 +36,12 @@ def standing_stance(facts: RobotFacts) -> float:
     return max(facts.hip_distance + foot.width / 2, 1.25 * foot.width) - soles_off_the_boxes(facts)
 
 
+def hip_stance(facts: RobotFacts) -> float:
+    """m between the sole frames with the feet's boxes under the hips (at least 1.25 widths apart): the
+    maker's narrower stance where standing_stance's plans no straight kick (writer.make_robot_yaml)."""
+    return max(facts.hip_distance, 1.25 * facts.legs["left"].foot.width) - soles_off_the_boxes(facts)
+
+
 def standing_trunk_height(facts: RobotFacts) -> float:
     return facts.hip_drop + STANDING_CROUCH * facts.leg_length
 

@@ -9,7 +9,7 @@ from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import Entry, kick_entries, known_kick_keys
 from .kick_speed import LOWEST_FRACTION, top_straight_speed
-from .stance import (STANDING_CROUCH, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
+from .stance import (STANDING_CROUCH, hip_stance, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
                      plate_centre, soles_off_the_boxes, standing_stance, standing_trunk_height)
 from ..urdf_text import read_urdf
 from .urdf_tree import UrdfTree
@@ -22,33 +22,50 @@ DEFAULT_BALL_RADIUS = 0.07  # m: RoboCup KidSize ball (size 1 FIFA ball's radius
 def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str] = None,
                     left_sole: Optional[str] = None, right_sole: Optional[str] = None,
                     ball_radius: float = DEFAULT_BALL_RADIUS) -> str:
-    """The robot YAML's text, every value commented with where it came from."""
+    """The robot YAML's text, every value commented with where it came from. Where no straight kick plans
+    with the stance of the rule (hip distance + half the sole width) and the feet under the hips make a
+    narrower one, the YAML has that stance (a NOTE says why): a wide-hipped robot's flying leg, a
+    stance out, moves the centre of mass so far that the support leg runs out of hip and ankle roll."""
     f = robot_facts(urdf_xml, base_link, left_sole, right_sole)
-    stance, trunk_height = standing_stance(f), standing_trunk_height(f)
+    names = {"left": left_sole, "right": right_sole}
+    text, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, standing_stance(f))
+    narrow = hip_stance(f)
+    if kickable or narrow > standing_stance(f) - 1e-3:
+        return text
+    narrowed, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, narrow, [
+        "the stance is the hip distance (the feet under the hips): with the rule's %.4f m (hip distance + half "
+        "the sole width) no straight kick plans" % standing_stance(f)])
+    return narrowed if kickable else text
+
+
+def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_radius: float, stance: float,
+                    notes: List[str] = ()):
+    """(the YAML's text with this standing stance, whether a straight kick plans with it)."""
+    trunk_height = standing_trunk_height(f)
     joints, com, ik_mass = standing_pose(f, urdf_xml, stance, trunk_height)
     v_servo, servo_joint, ahead = servo_foot_speed(f, urdf_xml, stance, kick_trunk_height(f),
                                                    kick_height(f, ball_radius))
 
-    def text(top_speed=None, notes=()):
-        out = (_header(f, urdf_name, ik_mass, notes) + _frames(f, UrdfTree(urdf_xml).root) + [""]
-               + _legs(f, {"left": left_sole, "right": right_sole}) + [""] + _sole(f) + [""]
+    def text(top_speed=None, more_notes=()):
+        out = (_header(f, urdf_name, ik_mass, list(notes) + list(more_notes)) + _frames(f, UrdfTree(urdf_xml).root)
+               + [""] + _legs(f, names) + [""] + _sole(f) + [""]
                + _standing(f, stance, trunk_height, joints, com) + [""]
                + _kick(kick_entries(f, stance, ball_radius, v_servo, servo_joint, ahead, top_speed)))
         return "\n".join(out) + "\n"
     rule = _num(1.25 * v_servo, 2)
     speed, refusal = top_straight_speed(lambda v: text((v, "")), urdf_xml, rule)
     if refusal is None:
-        return text()
+        return text(), True
     if speed == rule:       # not even a slow straight kick plans: the robot cannot kick as the YAML stands
         return text((rule, "m/s: 1.25 x the servos' foot speed at the kick pose; no straight kick plans at any "
                            "speed with this YAML: see the NOTE"),
                     ["no straight kick in front of a foot plans, not even at %.0f %% of max_kick_speed; "
-                           "%s" % (100 * LOWEST_FRACTION, refusal[:REASON_CHARS])])
+                     "%s" % (100 * LOWEST_FRACTION, refusal[:REASON_CHARS])]), False
     top = math.floor(speed * 100) / 100
     return text((top, "m/s: the fastest straight kick in front of each foot that plans (1.25 x the servos' foot "
                       "speed at the kick pose, %.2f m/s, does not: see the NOTE)" % rule),
                 ["max_kick_speed %.2f m/s, not the rule's %.2f, at which a straight kick is refused: %s"
-                 % (top, rule, refusal[:REASON_CHARS])])
+                 % (top, rule, refusal[:REASON_CHARS])]), True
 
 
 def make_robot_yaml_file(urdf_path: str, **kw) -> str:
@@ -129,7 +146,10 @@ def _standing(f: RobotFacts, stance: float, trunk_height: float, joints: Dict[st
         "  trunk_height: %s  # hips %.2f x leg length above the soles (%.4f + %.2f x %.4f m)" % (
             _text(_num(trunk_height)), STANDING_CROUCH, f.hip_drop, STANDING_CROUCH, L),
         "  foot_distance: %s  # %s%s" % (_text(_num(stance)), "hip distance %.4f + half the sole width %.4f m" % (
-            f.hip_distance, foot.width / 2) if stance + off > 1.25 * foot.width else "1.25 x the sole width (the feet apart)",
+            f.hip_distance, foot.width / 2) if abs(stance - standing_stance(f)) < 1e-9 and stance + off > 1.25 * foot.width
+            else "the hip distance %.4f m (the feet under the hips: see the NOTE)" % f.hip_distance
+            if abs(stance - hip_stance(f)) < 1e-9 and stance + off > 1.25 * foot.width
+            else "1.25 x the sole width (the feet apart)",
             "" if abs(off) < 5e-4 else " between the feet's boxes, %.4f m less between the sole frames" % off),
         "  joints:"]
     for name in f.legs["left"].joints + f.legs["right"].joints:
