@@ -322,13 +322,18 @@ TEST(OtherBiped, AdjacencyRule) {
   EXPECT_THROW(c.adjacent("left_toe_cap", "nose"), std::invalid_argument);
 }
 
+// A link with one collision box, fixed to `parent` at `xyz`: URDF text to add to bipedUrdf's.
+std::string fixedBox(const std::string& parent, const std::string& name, const std::string& xyz,
+                     const std::string& size) {
+  return "<joint name=\"" + name + "_joint\" type=\"fixed\"><parent link=\"" + parent + "\"/><child link=\"" +
+         name + "\"/><origin xyz=\"" + xyz + "\"/></joint><link name=\"" + name +
+         "\"><collision><geometry><box size=\"" + size + "\"/></geometry></collision></link>";
+}
+
 TEST(OtherBiped, LegAgainstTheTrunk) {
   // A belly box fixed to the pelvis, ahead of and below the hips: clear of the legs standing, in the
   // way of a thigh swung forward (a trunk the planner did not see: the simulated thigh stopped on it).
-  const std::string belly =
-      "<joint name=\"belly_joint\" type=\"fixed\"><parent link=\"pelvis\"/><child link=\"belly\"/>"
-      "<origin xyz=\"0.12 0 -0.15\"/></joint><link name=\"belly\"><collision><geometry><box size=\"0.04 0.3 "
-      "0.1\"/></geometry></collision></link>";
+  const std::string belly = fixedBox("pelvis", "belly", "0.12 0 -0.15", "0.04 0.3 0.1");
   const LegSelfCollision c(bipedUrdf("", belly), bipedConfig());
   printExcluded("walker + belly", c);
   EXPECT_EQ(c.trunkLinks(), (std::vector<std::string>{"pelvis", "belly"}));
@@ -349,10 +354,7 @@ TEST(OtherBiped, LegAgainstTheTrunk) {
 
 TEST(OtherBiped, PairTouchingWhenStandingIsExcluded) {
   // A guard fixed to the left foot reaching over to the right foot, touching it when standing.
-  const std::string guard =
-      "<joint name=\"guard_joint\" type=\"fixed\"><parent link=\"left_foot_link\"/><child link=\"left_guard\"/>"
-      "<origin xyz=\"0 -0.1 -0.03\"/></joint><link name=\"left_guard\"><collision><geometry><box size=\"0.05 0.081 "
-      "0.01\"/></geometry></collision></link>";
+  const std::string guard = fixedBox("left_foot_link", "left_guard", "0 -0.1 -0.03", "0.05 0.081 0.01");
   const LegSelfCollision c(bipedUrdf("", guard), bipedConfig());
   printExcluded("walker + guard", c);
   EXPECT_TRUE(contains(c.links(Side::Left), "left_guard"));
