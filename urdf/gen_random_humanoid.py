@@ -157,9 +157,10 @@ def build(seed, mesh_dir=None):
     trunk_h = max(0.1, (H - base_h) * 0.72)
     trunk = (0.6 * d.foot_length, max(2 * d.hip_y + 0.04, 0.9 * d.foot_width * 2), trunk_h)
     thick = min(0.3 * d.thigh, 2 * d.hip_y - 0.02, 0.8 * d.foot_width)     # the leg links' thickness
-    # the trunk's box ends above the thighs' swing (a box around the hip pitch axes would stop the thigh:
-    # a real pelvis is shaped around them; the planner checks the legs against each other only)
-    trunk_c = (0, 0, trunk_h / 2 - hip_drop + thick / 2 + 0.01)
+    # the trunk's box ends 2 cm above the thighs' swing (the reach of the thigh box's top corners about the
+    # hip pitch axis): a box round the hip axes would stop the thigh (a real pelvis is shaped round them)
+    swing = math.hypot(0.15 * d.thigh, thick / 2)
+    trunk_c = (0, 0, trunk_h / 2 - hip_drop + swing + 0.02)
     root = {"wolfgang": "base_link", "op3": "body_link", "talos": "base_link", "darwin": "MP_BODY",
             "words": "pelvis"}[d.names]
     if d.root_mass:
