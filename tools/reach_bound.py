@@ -30,6 +30,7 @@ from dynamic_kick.kick_plan import KickSample
 from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
 from dynamic_kick.search import FootSearch
+from dynamic_kick.urdf_text import read_urdf
 
 VARIANTS = ({}, {"crouch": True}, {"pelvis_turn": 1}, {"pelvis_turn": -1},
             {"crouch": True, "pelvis_turn": 1}, {"crouch": True, "pelvis_turn": -1})
@@ -62,7 +63,7 @@ def main():
     ap.add_argument("--min-leg-distance", type=float, default=0.0)
     a = ap.parse_args()
     robot = load_robot_yaml(a.robot_yaml)
-    controller = KickController(robot, Kinematics(robot, open(a.urdf).read()))
+    controller = KickController(robot, Kinematics(robot, read_urdf(a.urdf)))
     engine = controller.engine
     engine.params = replace(engine.params, min_leg_distance=a.min_leg_distance)
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))

@@ -1,0 +1,114 @@
+"""Random humanoids (urdf/gen_random_humanoid.py) the package has never seen: each test holds a general
+cause that a seed of the generator revealed (the seed named), on that robot generated afresh, with its
+YAML from make_robot_yaml untouched."""
+import os
+import sys
+
+import pytest
+import yaml
+
+from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_config
+from dynamic_kick.robot_yaml import make_robot_yaml_file
+
+sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
+import gen_random_humanoid  # noqa: E402
+
+
+def generate(seed, out):
+    """(URDF path, the maker's YAML text) of the seed's robot written to `out`."""
+    urdf, _draw = gen_random_humanoid.build(seed, os.path.join(str(out), "meshes_%d" % seed))
+    path = os.path.join(str(out), "random_%d.urdf" % seed)
+    with open(path, "w") as fh:
+        fh.write(urdf.xml("gen_random_humanoid.py, seed %d" % seed, "test"))
+    return path, make_robot_yaml_file(path)
+
+
+def test_generator_draws_what_it_says():
+    """Seeds differ in what the docstring promises: names, feet, meshes, sole frames, proportions."""
+    draws = [gen_random_humanoid.Draw(s) for s in range(1, 41)]
+    for key in ("names", "foot_kind", "sole_at", "shapes", "mesh_paths", "signs", "imu"):
+        assert len({getattr(d, key) for d in draws}) >= 2, key
+    heights = [d.height for d in draws]
+    assert min(heights) < 0.6 and max(heights) > 1.1
+    assert all(0.4 <= h <= 1.3 for h in heights)
+    assert all(2 * d.hip_y <= 0.45 * d.leg + 1e-9 and 2 * d.hip_y - d.foot_width >= 0.006 - 1e-9 for d in draws)
+
+
+def test_relative_mesh_paths_load_in_the_ik_and_the_simulation(tmp_path, capfd):
+    """Seed 4: leg collision meshes named relative to the URDF (meshes_4/part_1.stl). The IK library gets
+    the URDF as text and skipped them (the legs' collision check blind to the thighs and shanks), and
+    the simulation's copy in a temp directory made pybullet fail ("Cannot load URDF file")."""
+    pytest.importorskip("pybullet")
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.sim import KidSim
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(4, tmp_path)
+    with open(urdf) as fh:
+        assert 'filename="meshes_4/' in fh.read()
+    config = load_robot_config(yaml.safe_load(text))
+    capfd.readouterr()
+    Kinematics(config, read_urdf(urdf))
+    assert "skipped" not in capfd.readouterr().err
+    sim = KidSim(urdf, robot=config, imu_noise=False)
+    try:
+        sim.reset()
+        for _ in range(200):
+            sim.step()
+        assert sim.torso_tilt() < 0.05
+    finally:
+        sim.close()
+
+
+def test_a_small_robot_folding_beyond_its_ankle_gets_a_yaml_that_kicks(tmp_path):
+    """Seed 3 (0.61 m, leg 0.30 m): lifting the flying sole to the ball's equator right beside the support
+    foot needs more ankle pitch than its range, and the maker refused the robot ("the IK cannot reach the
+    kick pose"). The kick pose is tried further ahead, where the foot meets the ball anyway; the YAML's
+    straight kicks plan at 14/15 of its max_kick_speed (planning only)."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.goal_places import GoalPlaces
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(3, tmp_path)
+    assert "the sole 0.028 m ahead: the IK reaches it there" in text
+    robot = load_robot_config(yaml.safe_load(text))
+    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
+    places = GoalPlaces.of(robot)
+    for aside in (-1.125, 1.125):
+        plan = controller.plan_kick(KickGoal(*places.goal(1.25, aside, 0.0, 14 / 15)),
+                                    Sensors(t=0.0, joints=dict(robot.standing_joints)))
+        assert plan.kicking_foot == ("right" if aside < 0 else "left")
+
+
+def test_a_robot_that_plans_no_straight_kick_is_told_why(tmp_path):
+    """Seed 5 (hips 0.375 leg lengths apart, the hip roll 0.37 rad inward): standing on one foot with the
+    trunk upright needs more hip roll than its range, so no kick plans. The maker's YAML says so in a
+    NOTE naming the joint, instead of advertising a top speed nothing reaches."""
+    _urdf, text = generate(5, tmp_path)
+    note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
+    assert "HipRoll would need" in note
+    assert "no straight kick plans at any speed with this YAML" in text
+
+
+def test_a_wide_hipped_robot_stands_its_feet_under_the_hips(tmp_path):
+    """Seed 6 (1.11 m, hips 0.35 leg lengths apart, 42 % of the mass in the legs): with the rule's stance
+    (hip distance + half the sole width) the flying leg a stance out moves the centre of mass so far that
+    the support leg runs out of hip and ankle roll, and no kick planned (0 of the quick grid's 84). The
+    maker stands the feet under the hips instead and says so; straight kicks in front of each foot plan
+    (planning only)."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.goal_places import GoalPlaces
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(6, tmp_path)
+    assert "# NOTE: the stance is the hip distance (the feet under the hips)" in text
+    robot = load_robot_config(yaml.safe_load(text))
+    assert robot.foot_distance < 0.19
+    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
+    places = GoalPlaces.of(robot)
+    for ahead in (0.9375, 1.25):
+        for aside in (-1.125, 1.125):
+            plan = controller.plan_kick(KickGoal(*places.goal(ahead, aside, 0.0, 14 / 15)),
+                                        Sensors(t=0.0, joints=dict(robot.standing_joints)))
+            assert plan.kicking_foot == ("right" if aside < 0 else "left")
