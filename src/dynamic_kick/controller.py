@@ -16,6 +16,7 @@ from .pressure import centre_of_pressure
 from .robot_config import GRAVITY, RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams, trunk_in_sole_roll_pitch
 from .settle import Settle
+from .support_yaw import SupportYaw
 from .touchdown import Touchdown
 
 SINGLE_SUPPORT_PHASES = ("raise_foot", "windup", "kick", "move_back", "lower_foot")
@@ -49,6 +50,7 @@ class Command:
     # the flying foot is being put down (stop_plan hurry)
     balance_lost: Optional[str] = None
     touchdown: Optional[str] = None   # how lower_foot ended (touchdown.py), once it has
+    support_yaw: float = 0.0     # rad the flying foot was turned back by (the support sole's turn)
 
 
 def roll_pitch_of_quaternion(x, y, z, w):
@@ -74,6 +76,9 @@ class KickController:
         self.stabilizer = Stabilizer(stabilizer_params or StabilizerParams.from_dict(robot.kick_defaults),
                                      plates={side: robot.plate(side) for side in ("left", "right")})
         self.cleats = {side: robot.cleat_positions(side) for side in ("left", "right")}
+        # the support foot turning on the ground: the flying foot held on its direction in the world;
+        # per kick (begin), pivoting on the support plate's centre while no CoP is measured
+        self.support_yaw: Optional[SupportYaw] = None
         self.plan: Optional[KickPlan] = None
         self.next_plan: Optional[KickPlan] = None   # a replanned kick, taking over at its start time
         self.starting = False                        # begin() was called, no step since
@@ -114,6 +119,8 @@ class KickController:
         self.balance_lost = None
         if self.weight:
             self.touchdown = Touchdown(self.engine.params, self.weight)   # the kick's own parameters
+        plate = self.robot.plate(plan.support)
+        self.support_yaw = SupportYaw(self.stabilizer.params, (plate.x, plate.y))
 
     def start(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
         """Plan a kick and start it."""
@@ -204,6 +211,9 @@ class KickController:
             fade = self.settle.update(s.t, rates, self._both_feet_cop(s, plan, flying))
             sample.phase, sample.done = "settle", self.settle.done(s.t)
         trunk = self.stabilizer.update(sample.trunk, measured, fade=fade, com_bias=plan.com_bias_at(s.t))
+        turn = self._support_turn(plan, sample.phase, s, sole, cop)
+        if turn:
+            flying = self.support_yaw.held(flying)
         if not np.all(np.isfinite(trunk)):
             # a reading the sensor checks let through made the correction NaN: the plan's trunk, and
             # the stabilizer starts over (a NaN pose would freeze the leg at the IK)
@@ -212,7 +222,8 @@ class KickController:
         cmd = Command(t=s.t, phase=sample.phase, support=support, trunk=trunk,
                       flying_foot=flying, planned_trunk=sample.trunk, com=com, cop=cop,
                       stabilizer_target=self.stabilizer.target, stabilizer_mode=self.stabilizer.mode_in_use,
-                      done=sample.done, touchdown=touch.touched if touch is not None else None)
+                      done=sample.done, touchdown=touch.touched if touch is not None else None,
+                      support_yaw=turn)
         if self.log is not None:
             self.log.append(cmd)
         if s.imu_orientation is not None and tilt_of_quaternion(*s.imu_orientation) > self.engine.params.fall_tilt:
@@ -230,6 +241,15 @@ class KickController:
                                                                               self.stabilizer.balance_lost)
             self.plan, self.next_plan = stop_plan(self.engine, plan, s.t, hurry=True), None
         return cmd
+
+    def _support_turn(self, plan: KickPlan, phase: str, s: Sensors, sole: np.ndarray, cop) -> float:
+        """The support sole's turn on the ground to take back from the flying foot (support_yaw.py)."""
+        if self.support_yaw is None:
+            return 0.0
+        self.support_yaw.params = self.stabilizer.params    # tuned live: at once
+        span = plan.phase_times(phase)
+        progress = 0.0 if span is None or span[1] <= span[0] else (s.t - span[0]) / (span[1] - span[0])
+        return self.support_yaw.update(s.t, phase, progress, s.imu_orientation, sole, cop, s.imu_angular_velocity)
 
     def _touchdown(self, plan: KickPlan, s: Sensors):
         """lower_foot's end from the flying foot's load (touchdown.py); may move the plan."""

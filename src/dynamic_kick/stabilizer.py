@@ -66,6 +66,13 @@ class StabilizerParams:
     capture_margin: float = 0.02     # m past the sole's edge
     capture_time: float = 0.02       # s it must stay out (a reading's noise is not a fall)
     capture_filter_hz: float = 10.0  # Hz: the CoM velocity's low-pass
+    # the support foot turning on the ground (support_yaw.py): the flying foot's commanded pose is
+    # turned back by the support sole's measured yaw since the lift (IMU and the support leg's joints),
+    # low-passed and bounded, so the kick keeps its direction in the world
+    support_yaw: bool = True
+    max_support_yaw: float = 0.15       # rad: the largest turn corrected
+    support_yaw_filter_hz: float = 5.0  # Hz: the IMU's orientation below this, its gyro above
+    support_yaw_lead: float = 0.03      # s: the turn is taken back this far ahead (its rate x this)
 
     @classmethod
     def from_dict(cls, values):
