@@ -111,3 +111,7 @@ kick:
   capture_margin: 0.025       # m past the sole's edge: 0.2 x the sole's width 0.125 m
   capture_time: 0.021         # s: 0.1 x the leg's pendulum time sqrt(L/g)
   capture_filter_hz: 9.5      # Hz: 2 / the leg's pendulum time
+  support_yaw: true           # the flying foot turned back by the support foot's turn on the ground
+  max_support_yaw: 0.15       # rad: the largest turn taken back
+  support_yaw_filter_hz: 5.0  # Hz: the IMU's orientation below this, its gyro above
+  support_yaw_lead: 0.03      # s: the turn taken back this far ahead (the servos' delay)

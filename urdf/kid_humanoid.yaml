@@ -107,3 +107,7 @@ kick:
   capture_margin: 0.021
   capture_time: 0.02
   capture_filter_hz: 10.0
+  support_yaw: true
+  max_support_yaw: 0.15
+  support_yaw_filter_hz: 5.0
+  support_yaw_lead: 0.03

@@ -99,6 +99,10 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("capture_margin", _num(0.2 * foot.width, 3), "m past the sole's edge: 0.2 x the sole's width %.3f m" % foot.width)
     add("capture_time", _num(0.1 * T, 3), "s: 0.1 x the leg's pendulum time sqrt(L/g)")
     add("capture_filter_hz", _num(2.0 / T, 1), "Hz: 2 / the leg's pendulum time")
+    add("support_yaw", True, "the flying foot turned back by the support foot's turn on the ground")
+    add("max_support_yaw", 0.15, "rad: the largest turn taken back")
+    add("support_yaw_filter_hz", 5.0, "Hz: the IMU's orientation below this, its gyro above")
+    add("support_yaw_lead", 0.03, "s: the turn taken back this far ahead (the servos' delay)")
     return e
 
 
