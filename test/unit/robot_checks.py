@@ -7,7 +7,26 @@ import sys
 import numpy as np
 import pytest
 
+from dynamic_kick.geometry import pose_matrix
 from dynamic_kick.robot_config import PACKAGE_ROOT
+
+
+class StandingKinematics:
+    """A stand-in kinematics for the controller: the soles where the standing robot (a RobotConfig) has
+    them, the CoM just above base_link, whatever the joints."""
+
+    def __init__(self, config):
+        self.half, self.height = config.foot_distance / 2, config.trunk_height
+
+    def soles_in_base(self, joints):
+        return (pose_matrix([0, self.half, -self.height, 0, 0, 0]),
+                pose_matrix([0, -self.half, -self.height, 0, 0, 0]))
+
+    def sole_in_base(self, side, joints):
+        return self.soles_in_base(joints)[0 if side == "left" else 1]
+
+    def com_in_support(self, support, joints, sole=None):
+        return np.array([0.0, -self.half if support == "left" else self.half, 1.07 * self.height])
 
 
 def assert_stands_with_its_weight_on_the_feet(sim, config, mass):

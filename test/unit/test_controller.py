@@ -7,29 +7,14 @@ import pytest
 
 from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
-from dynamic_kick.geometry import pose_matrix
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_config import load_robot_yaml
 from dynamic_kick.stabilizer import StabilizerParams
+from robot_checks import StandingKinematics
 
 ROBOT = load_robot_yaml()
-HALF = ROBOT.foot_distance / 2
-H = ROBOT.trunk_height
 # in front of the right foot (goal_places: on the kid humanoid (0.20, -0.09) m), at 2/3 of max_kick_speed
 GOAL = KickGoal(*GoalPlaces.of(ROBOT).goal(1.25, -1.125, 0.0, 2 / 3))
-
-
-class StandingKinematics:
-    """Soles where the standing robot has them, the CoM just above base_link."""
-
-    def soles_in_base(self, joints):
-        return pose_matrix([0, HALF, -H, 0, 0, 0]), pose_matrix([0, -HALF, -H, 0, 0, 0])
-
-    def sole_in_base(self, side, joints):
-        return self.soles_in_base(joints)[0 if side == "left" else 1]
-
-    def com_in_support(self, support, joints, sole=None):
-        return np.array([0.0, -HALF if support == "left" else HALF, 1.07 * H])
 
 
 def tilted(angle):
@@ -38,7 +23,7 @@ def tilted(angle):
 
 
 def started(t0=0.0, **stabilizer):
-    c = KickController(ROBOT, StandingKinematics(), stabilizer_params=replace(
+    c = KickController(ROBOT, StandingKinematics(ROBOT), stabilizer_params=replace(
         StabilizerParams.from_dict(ROBOT.kick_defaults), **stabilizer))
     c.start(GOAL, Sensors(t=t0, joints={}))
     return c
@@ -74,7 +59,7 @@ def test_a_nan_reading_never_reaches_the_command():
         def com_in_support(self, support, joints, sole=None):
             com = super().com_in_support(support, joints, sole)
             return com * float("nan") if self.broken else com
-    kinematics = NanKinematics()
+    kinematics = NanKinematics(ROBOT)
     c = KickController(ROBOT, kinematics)
     c.start(GOAL, Sensors(t=0.0, joints={}))
     kinematics.broken = True             # after planning: the running kick's readings go bad

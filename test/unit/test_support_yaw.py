@@ -10,35 +10,21 @@ import pytest
 
 from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
-from dynamic_kick.geometry import matrix_rpy, pose_matrix
+from dynamic_kick.geometry import matrix_rpy
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.robot_args import load_robot
 from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
 from dynamic_kick.stabilizer import StabilizerParams
 from dynamic_kick.support_yaw import turned_about
 import robot_checks
+from robot_checks import StandingKinematics
 
 ROBOT = load_robot(DEFAULT_URDF, DEFAULT_YAML)
 CONFIG = ROBOT.config
-HALF = CONFIG.foot_distance / 2
-H = CONFIG.trunk_height
 PLACES = GoalPlaces.of(CONFIG)
 # a fast diagonal kick in front of the right foot (kid humanoid: (0.20, -0.09) m, 15 deg, 1.4 m/s)
 FAST_DIAGONAL = KickGoal(*PLACES.goal(1.25, -1.125, 15.0, 14 / 15))
 DT = 0.002
-
-
-class StandingKinematics:
-    """Soles where the standing robot has them, the CoM just above base_link."""
-
-    def soles_in_base(self, joints):
-        return pose_matrix([0, HALF, -H, 0, 0, 0]), pose_matrix([0, -HALF, -H, 0, 0, 0])
-
-    def sole_in_base(self, side, joints):
-        return self.soles_in_base(joints)[0 if side == "left" else 1]
-
-    def com_in_support(self, support, joints, sole=None):
-        return np.array([0.0, -HALF if support == "left" else HALF, 1.07 * H])
 
 
 def yawed(angle):
@@ -49,7 +35,7 @@ def yawed(angle):
 def started(**stabilizer):
     # the stand-in's CoM stays where it stands: the balance watch would give the kick up
     stabilizer.setdefault("capture_abort", False)
-    c = KickController(CONFIG, StandingKinematics(), stabilizer_params=replace(
+    c = KickController(CONFIG, StandingKinematics(CONFIG), stabilizer_params=replace(
         StabilizerParams.from_dict(CONFIG.kick_defaults), **stabilizer))
     c.start(FAST_DIAGONAL, Sensors(t=0.0, joints={}))
     return c
