@@ -6,7 +6,8 @@ model's faults (dynamic_kick.realism) and seeded noise drawn once per tick.
   the YAML's four sensor positions (bilinearly over the sole), in newtons: any URDF's feet, with or
   without cleat shapes.
 - IMU: orientation, angular velocity and proper acceleration (with gravity: +9.81 on z upright) of the
-  imu link, with seeded gaussian noise.
+  imu link, with seeded gaussian noise; the gyro's bias (realism) also turns the orientation's yaw
+  (integrated since the reset, as an IMU without a compass drifts).
 
 A mixin of sim.KidSim: it uses the sim's pybullet client `_p`, `body`, `ground`, `faults`, `_model`
 (sim_world.RobotModel), `robot_config`, the tick counter `_steps` (`_reset_step`: its value at the last reset), the run's RNG `_rng`, and the IMU
@@ -128,6 +129,12 @@ class SensorMixin:
                 ax = rv / ang
                 dq = (*(ax * math.sin(ang / 2)), math.cos(ang / 2))
                 q = self._p.multiplyTransforms([0, 0, 0], q, [0, 0, 0], dq)[1]
+            # an IMU without a compass integrates its gyro's bias into its yaw (gravity holds roll and
+            # pitch): the orientation turns about the vertical by the bias's vertical part since the reset
+            drift = float((quat_to_matrix(q) @ self.faults.gyro_bias)[2]) * (self._steps - self._reset_step) * self.time_step
+            if drift:
+                q = self._p.multiplyTransforms([0, 0, 0], (0.0, 0.0, math.sin(drift / 2), math.cos(drift / 2)),
+                                               [0, 0, 0], q)[1]
         return tuple(q), tuple(gyro.tolist()), tuple(acc.tolist())
 
     def _noise_of_tick(self):

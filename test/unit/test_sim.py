@@ -459,3 +459,23 @@ def test_merged_fixed_links_keep_the_robot():
     assert touched and all(a.startswith("l_") and b.startswith("r_") for a, b in touched)
     whole.close()
     merged.close()
+
+
+def test_the_imu_s_yaw_drifts_by_its_gyro_bias():
+    """An IMU without a compass integrates its gyro's bias into its yaw: on a randomized robot the
+    orientation's yaw runs off the true one by the bias's vertical part x the time since the reset,
+    its roll and pitch do not."""
+    from dynamic_kick.geometry import yaw_of_quaternion
+    from dynamic_kick.controller import roll_pitch_of_quaternion
+    sim = KidSim(robot=ROBOT, realism="randomized")
+    seed = next(s for s in range(100) if (sim.reset(seed=s) or abs(sim.faults.gyro_bias[2]) > 0.01))
+    for _ in range(1000):
+        sim.step()
+    q = sim.imu()[0]
+    true_q = sim._imu_link[0]
+    elapsed = (sim._steps - sim._reset_step) * sim.time_step
+    drift = math.atan2(math.sin(yaw_of_quaternion(*q) - yaw_of_quaternion(*true_q)),
+                       math.cos(yaw_of_quaternion(*q) - yaw_of_quaternion(*true_q)))
+    assert drift == pytest.approx(sim.faults.gyro_bias[2] * elapsed, abs=0.01)
+    assert abs(drift) > 0.015
+    np.testing.assert_allclose(roll_pitch_of_quaternion(*q), roll_pitch_of_quaternion(*true_q), atol=0.02)
