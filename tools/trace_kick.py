@@ -5,8 +5,12 @@ soles' yaw in the world against the plan (the support foot turning on the ground
 figures come from it.
 
   python3 tools/trace_kick.py X Y DEG SPEED [--seed S] [--set KEY=VALUE ...] [--urdf U --robot-yaml Y]
+      [--realism L [--faults-off K,..]] [--stabilizer MODE] [--timeline S]
   (ball at X, Y m in base_footprint, kicked DEG degrees at SPEED m/s; --set: kick parameters, e.g.
-  ground_clearance=0 to plan as before it existed; the workspace sourced)
+  ground_clearance=0 to plan as before it existed; --timeline S: every S seconds the phase, the torso's
+  roll and pitch in the world, the CoM, the support foot's CoP and the stabilizer's target in the
+  support sole's frame, the sole's estimated tilt and the balance watch's capture point past the sole's
+  edge; the workspace sourced)
 """
 import argparse
 import math
@@ -17,6 +21,7 @@ import numpy as np
 from dynamic_kick.engine import GoalRejected, GoalUnreachable, KickGoal
 from dynamic_kick.evaluation import Worker, task
 from dynamic_kick.feasibility import RISKY_PHASES, plate_bottom
+from dynamic_kick.realism import LEVELS, FaultSelection
 from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
 from dynamic_kick.sim_kick import UPRIGHT_LIMIT, DynamicKick, sensors_of, stand
 
@@ -24,6 +29,22 @@ from dynamic_kick.sim_kick import UPRIGHT_LIMIT, DynamicKick, sensors_of, stand
 def yaw_deg(q):
     x, y, z, w = q
     return math.degrees(math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z)))
+
+
+def timeline(sim, controller, t0):
+    """One line of --timeline: the last command's phase, CoM, CoP and target (support sole frame, mm),
+    the torso's roll and pitch in the world, the sole's estimated tilt (deg), the watch's excess (mm)."""
+    c, stab = controller.last_command, controller.stabilizer
+    _, (x, y, z, w) = sim.robot_state()[0]
+    roll = math.degrees(math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y)))
+    pitch = math.degrees(math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x)))))
+    cop = "%6.1f %6.1f" % tuple(1000 * c.cop) if c.cop is not None else "     -      -"
+    watch = stab.watch
+    excess = "%+6.1f %s" % (1000 * watch.excess, watch.side) if watch is not None and watch.capture else ""
+    print("%6.3f %-16s roll %+5.1f pitch %+5.1f  com %6.1f %6.1f  cop %s  target %6.1f %6.1f  sole %+4.1f %+4.1f  %s"
+          % (sim.time - t0, c.phase, roll, pitch, 1000 * c.com[0], 1000 * c.com[1], cop,
+             1000 * c.stabilizer_target[0], 1000 * c.stabilizer_target[1],
+             math.degrees(stab.sole_tilt[0]), math.degrees(stab.sole_tilt[1]), excess))
 
 
 def main():
@@ -34,12 +55,18 @@ def main():
     ap.add_argument("--urdf", default=DEFAULT_URDF)
     ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="kick parameters")
+    ap.add_argument("--realism", default="ideal", choices=sorted(LEVELS))
+    ap.add_argument("--faults-off", default="", metavar="K,..", help="kinds of fault off (realism.GROUPS)")
+    ap.add_argument("--stabilizer", default=None, help="the stabilizer mode (default: the YAML's)")
+    ap.add_argument("--timeline", type=float, default=0.0, metavar="S", help="a line every S seconds")
     a = ap.parse_args()
     params = {k: float(v) for k, v in (s.split("=", 1) for s in a.set)}
     w = Worker(robot_yaml=a.robot_yaml, urdf=a.urdf)
     goal = KickGoal(a.x, a.y, math.radians(a.deg), a.speed)
-    t = task("dynamic", (goal.ball_x, goal.ball_y, goal.kick_yaw, goal.kick_speed), seed=a.seed, params=params)
-    sim, controller = w.sim(t["friction"], t["torso_offset"]), w.controller(t)
+    realism = FaultSelection(a.realism, off=tuple(a.faults_off.split(","))) if a.faults_off else a.realism
+    t = task("dynamic", (goal.ball_x, goal.ball_y, goal.kick_yaw, goal.kick_speed), seed=a.seed, params=params,
+             stabilizer=a.stabilizer)
+    sim, controller = w.sim(t["friction"], t["torso_offset"], realism), w.controller(t)
     kick = DynamicKick(controller)
     sim.reset(ball_position=(goal.ball_x, goal.ball_y), seed=a.seed)
     stand(sim, 0.5)
@@ -59,7 +86,11 @@ def main():
     t0, ball0 = sim.time, np.array(sim.ball_state()[0])
     support0 = yaw_deg(sim.link_pose(support)[1])
     touched, stub, fell, peak = None, (0.0, 0.0, ""), False, 0.0
+    next_line = t0
     while sim.time < t0 + duration + 0.5:
+        if a.timeline and sim.time >= next_line - 1e-9 and controller.last_command is not None:
+            next_line += a.timeline
+            timeline(sim, controller, t0)
         goals = kick.joint_goals(sensors_of(sim))
         if goals is not None:
             sim.set_joint_goals(goals)

@@ -13,7 +13,7 @@ commands and readings; sim.py calls them.
 """
 import math
 from collections import deque
-from dataclasses import asdict, dataclass, field, fields
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Dict, Tuple
 
 import numpy as np
@@ -70,6 +70,39 @@ ROBOT = FaultRanges(
     ball_deceleration=(0.35, 0.35))
 ROBOT_SEED = 20261216
 LEVELS = {"ideal": IDEAL, "robot": ROBOT, "randomized": RANDOMIZED}
+
+# the faults by kind (Faults' fields), to switch each on or off alone (FaultSelection)
+GROUPS = {
+    "command_delay": ("command_delay",), "state_delay": ("state_delay",), "backlash": ("backlash",),
+    "torque_speed": ("torque_speed",), "compliance": ("compliance",), "masses": ("link_mass",),
+    "coms": ("link_com",), "joint_offset": ("joint_offset",),
+    "pressure": ("pressure_noise", "cell_gain", "cell_bias", "dead_cells"),
+    "imu": ("imu_noise_scale", "gyro_bias"), "ground": ("ground_stiffness", "ground_damping"),
+    "friction": ("ground_friction",), "ball_deceleration": ("ball_deceleration",),
+}
+
+
+@dataclass(frozen=True)
+class FaultSelection:
+    """A level's faults with some kinds (GROUPS) switched off, or only some on: the same robot otherwise
+    (the level's whole draw from the seed, then the others set ideal), to tell which fault fells a
+    kick. KidSim(realism=FaultSelection("randomized", off=("backlash",)))."""
+    level: str = "randomized"
+    off: Tuple[str, ...] = ()
+    only: Tuple[str, ...] = ()
+
+    def __post_init__(self):
+        unknown = set(self.off) | set(self.only)
+        unknown -= set(GROUPS)
+        if unknown or self.level not in LEVELS:
+            raise ValueError("FaultSelection: level %r (one of %s), kinds %s (of %s)" % (
+                self.level, ", ".join(LEVELS), ", ".join(sorted(unknown)) or "-", ", ".join(GROUPS)))
+
+    def apply(self, faults: "Faults") -> "Faults":
+        ideal = Faults()
+        keep = set(self.only) if self.only else set(GROUPS)
+        names = [n for g, ns in GROUPS.items() if g not in keep or g in self.off for n in ns]
+        return replace(faults, **{n: getattr(ideal, n) for n in names})
 
 
 @dataclass
@@ -134,8 +167,11 @@ def draw(ranges: FaultRanges, rng: np.random.Generator, links, joints) -> Faults
 
 
 def faults_for(level, seed: int, links, joints) -> Faults:
-    """The faults of a level ("ideal", "robot", "randomized", or FaultRanges of one's own, drawn like
-    "randomized") for a reset with this seed ("robot" ignores the seed: always one robot)."""
+    """The faults of a level ("ideal", "robot", "randomized", FaultRanges of one's own, drawn like
+    "randomized", or a FaultSelection of a level's) for a reset with this seed ("robot" ignores the
+    seed: always one robot)."""
+    if isinstance(level, FaultSelection):
+        return level.apply(faults_for(level.level, seed, links, joints))
     if isinstance(level, FaultRanges):
         ranges = level
     elif level in LEVELS:

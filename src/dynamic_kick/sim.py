@@ -49,7 +49,8 @@ class KidSim(SensorMixin, ServoMixin):
                  position_gain=POSITION_GAIN, velocity_gain=VELOCITY_GAIN, solver_iterations=20,
                  torso_link=None, realism="ideal", merge_fixed_links=None):
         self.robot_config = robot if robot is not None else load_robot_yaml()
-        if not isinstance(realism, faults_model.FaultRanges) and realism not in faults_model.LEVELS:
+        if not isinstance(realism, (faults_model.FaultRanges, faults_model.FaultSelection)) \
+                and realism not in faults_model.LEVELS:
             raise ValueError("realism %r is not one of %s" % (realism, ", ".join(faults_model.LEVELS)))
         self.realism = realism
         self.faults = faults_model.Faults()

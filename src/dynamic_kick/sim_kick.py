@@ -14,6 +14,9 @@ from .kick_session import UNREACHABLE, KickSession
 from .kinematics import IKError
 
 UPRIGHT_LIMIT = math.radians(20.0)   # torso tilt that counts as still standing
+# a fall is dated (KickOutcome.fall_phase, fall_time, fall_side) where the tilt first passed this on
+# its way to UPRIGHT_LIMIT: where the robot started to go over, not where it lay
+TIPPING_TILT = math.radians(10.0)
 
 
 @dataclass
@@ -41,6 +44,12 @@ class KickOutcome:
     # over the kick's single support; None: not watched (another mode, no IMU)
     capture_excess: Optional[float] = None
     capture_side: str = ""
+    # a fall: the kick's phase and the time after its start when the tilt last passed TIPPING_TILT
+    # before it fell, and the side the torso went over to (of the support foot: "front", "back",
+    # "outer side", "flying foot's side")
+    fall_phase: str = ""
+    fall_time: Optional[float] = None
+    fall_side: str = ""
 
     @property
     def success(self):
@@ -132,6 +141,25 @@ class DynamicKick:
         return None if cmd is None else self.ik.joint_goals(cmd)
 
 
+def _running_phase(kick):
+    """The running kick's phase (its last command's), "" for a kick without one (an animation)."""
+    cmd = getattr(getattr(getattr(kick, "session", None), "controller", None), "last_command", None)
+    return cmd.phase if cmd is not None else ""
+
+
+def _lean_side(sim, yaw, kicking_foot):
+    """Which way the torso leans, of the support foot (the one not kicking): front, back, outer side or
+    the flying foot's side (base_link's z axis over the ground, in the kick's base_footprint)."""
+    _, (x, y, z, w) = sim.robot_state()[0]
+    ux, uy = 2 * (x * z + w * y), 2 * (y * z - w * x)        # R[0, 2], R[1, 2]
+    c, s = math.cos(yaw), math.sin(yaw)
+    fwd, left = c * ux + s * uy, -s * ux + c * uy
+    if abs(fwd) >= abs(left):
+        return "front" if fwd > 0 else "back"
+    outer_left = kicking_foot == "right"          # the left foot supports: its outer side is +y
+    return "outer side" if (left > 0) == outer_left else "flying foot's side"
+
+
 def ball_in_footprint(sim):
     """(position xy, velocity xy) of the ball in base_footprint (what a perfect ball estimate says)."""
     (px, py, _), (vx, vy, _) = sim.ball_state()
@@ -182,6 +210,7 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
     t_end = t_start + outcome.duration + after
     frame = 0
     peak_speed = 0.0
+    tipping = None     # (phase, time, side) where the tilt last passed TIPPING_TILT
     while True:
         goals = kick.joint_goals(sensors_of(sim))
         if goals is not None:
@@ -197,8 +226,13 @@ def run_kick(sim, kick, goal: KickGoal, settle_before=0.5, after=2.0,
                     outcome.leg_contact_links.append("%s/%s" % (a, b))
         tilt = sim.torso_tilt()
         outcome.max_tilt = max(outcome.max_tilt, math.degrees(tilt))
-        if tilt > UPRIGHT_LIMIT:
+        if tilt <= TIPPING_TILT:
+            tipping = None
+        elif tipping is None and not outcome.fell:
+            tipping = (_running_phase(kick), sim.time - t_start, _lean_side(sim, fp_yaw, outcome.kicking_foot))
+        if tilt > UPRIGHT_LIMIT and not outcome.fell:
             outcome.fell = True
+            outcome.fall_phase, outcome.fall_time, outcome.fall_side = tipping
         pos, vel = sim.ball_state()
         speed = math.hypot(vel[0], vel[1])
         if moving_ball and outcome.contact_time is None:

@@ -364,6 +364,27 @@ def test_realism_levels_differ_from_ideal_and_are_repeatable():
         KidSim(robot=ROBOT, realism="pretty")
 
 
+def test_a_fault_switched_off_alone_leaves_the_same_robot_otherwise():
+    """FaultSelection: the seed's robot with one kind of fault off (or only one on), every other
+    value as drawn: how a fall is traced to its fault (tools/fall_causes.py)."""
+    from dynamic_kick.realism import FaultSelection, Faults
+    whole = KidSim(robot=ROBOT, realism="randomized")
+    whole.reset(seed=3)
+    off = KidSim(robot=ROBOT, realism=FaultSelection("randomized", off=("joint_offset", "pressure")))
+    off.reset(seed=3)
+    alone = KidSim(robot=ROBOT, realism=FaultSelection("randomized", only=("backlash",)))
+    alone.reset(seed=3)
+    a, b, c = whole.faults, off.faults, alone.faults
+    assert a.joint_offset and not b.joint_offset and np.all(b.cell_gain == 1.0) and not b.dead_cells.any()
+    assert b.link_mass == a.link_mass and b.command_delay == a.command_delay and b.backlash == a.backlash
+    assert c.backlash == a.backlash > 0 and c == Faults(backlash=a.backlash)
+    names, pos, _v, _e = off.joint_states()
+    joint = ROBOT.legs["left"].joints[4]
+    assert pos[names.index(joint)] == pytest.approx(ROBOT.standing_joints.get(joint, 0.0), abs=2e-3)
+    with pytest.raises(ValueError, match="kinds"):
+        FaultSelection("randomized", off=("springs",))
+
+
 def test_realistic_servos_lag_and_read_off_by_their_zero():
     """A goal reaches the servo command_delay late and joint_states are state_delay old, so the
     reading moves later than on the ideal robot; it reads the encoder's zero offset; the robot's mass
