@@ -5,11 +5,11 @@ soles' yaw in the world against the plan (the support foot turning on the ground
 figures come from it.
 
   python3 tools/trace_kick.py X Y DEG SPEED [--seed S] [--set KEY=VALUE ...] [--urdf U --robot-yaml Y]
-      [--realism L [--faults-off K,..]] [--stabilizer MODE] [--timeline S]
+      [--realism L [--faults-off K,..] [--faults-only K,..]] [--stabilizer MODE] [--timeline S]
   (ball at X, Y m in base_footprint, kicked DEG degrees at SPEED m/s; --set: kick parameters, e.g.
   ground_clearance=0 to plan as before it existed; --timeline S: every S seconds the phase, the torso's
-  roll and pitch in the world, the CoM, the support foot's CoP and the stabilizer's target in the
-  support sole's frame, the sole's estimated tilt and the balance watch's capture point past the sole's
+  roll and pitch in the world, the CoM, the feet's loads, the support foot's CoP and the stabilizer's
+  target in the support sole's frame, the sole's estimated tilt and the balance watch's capture point past the sole's
   edge; the workspace sourced)
 """
 import argparse
@@ -41,8 +41,10 @@ def timeline(sim, controller, t0):
     cop = "%6.1f %6.1f" % tuple(1000 * c.cop) if c.cop is not None else "     -      -"
     watch = stab.watch
     excess = "%+6.1f %s" % (1000 * watch.excess, watch.side) if watch is not None and watch.capture else ""
-    print("%6.3f %-16s roll %+5.1f pitch %+5.1f  com %6.1f %6.1f  cop %s  target %6.1f %6.1f  sole %+4.1f %+4.1f  %s"
-          % (sim.time - t0, c.phase, roll, pitch, 1000 * c.com[0], 1000 * c.com[1], cop,
+    loads = [sum(f) for f in sim.foot_pressure()]
+    print("%6.3f %-16s roll %+5.1f pitch %+5.1f  load L %3.0f R %3.0f N  com %6.1f %6.1f  cop %s  target %6.1f %6.1f  "
+          "sole %+4.1f %+4.1f  %s"
+          % (sim.time - t0, c.phase, roll, pitch, loads[0], loads[1], 1000 * c.com[0], 1000 * c.com[1], cop,
              1000 * c.stabilizer_target[0], 1000 * c.stabilizer_target[1],
              math.degrees(stab.sole_tilt[0]), math.degrees(stab.sole_tilt[1]), excess))
 
@@ -57,13 +59,17 @@ def main():
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="kick parameters")
     ap.add_argument("--realism", default="ideal", choices=sorted(LEVELS))
     ap.add_argument("--faults-off", default="", metavar="K,..", help="kinds of fault off (realism.GROUPS)")
+    ap.add_argument("--faults-only", default="", metavar="K,..", help="only these kinds of fault on")
     ap.add_argument("--stabilizer", default=None, help="the stabilizer mode (default: the YAML's)")
     ap.add_argument("--timeline", type=float, default=0.0, metavar="S", help="a line every S seconds")
     a = ap.parse_args()
     params = {k: float(v) for k, v in (s.split("=", 1) for s in a.set)}
     w = Worker(robot_yaml=a.robot_yaml, urdf=a.urdf)
     goal = KickGoal(a.x, a.y, math.radians(a.deg), a.speed)
-    realism = FaultSelection(a.realism, off=tuple(a.faults_off.split(","))) if a.faults_off else a.realism
+    realism = a.realism
+    if a.faults_off or a.faults_only:
+        realism = FaultSelection(a.realism, off=tuple(k for k in a.faults_off.split(",") if k),
+                                 only=tuple(k for k in a.faults_only.split(",") if k))
     t = task("dynamic", (goal.ball_x, goal.ball_y, goal.kick_yaw, goal.kick_speed), seed=a.seed, params=params,
              stabilizer=a.stabilizer)
     sim, controller = w.sim(t["friction"], t["torso_offset"], realism), w.controller(t)

@@ -68,6 +68,7 @@ kick:
   foot_speed: 0.61            # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.084       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.210 s
   settle_time: 0.21           # s: the leg's pendulum time sqrt(L/g)
+  zmp_margin: 0.0345          # m: the trunk's shift keeps its ZMP this far inside the support foot's edge: joint zeros 1.5 deg off in ankle and hip roll (2 x that at the trunk's 0.469 m) + 1 cm of CoM error
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
   max_kick_speed: 1.53        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
   max_foot_speed: 2.014       # m/s: 1.65 x 1.220 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (leg_right_3_joint limits it)

@@ -16,6 +16,7 @@ from .pressure import centre_of_pressure
 from .robot_config import GRAVITY, RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams, trunk_in_sole_roll_pitch
 from .settle import Settle
+from .sole_flattening import SoleFlattening, rest_of_robot
 from .touchdown import Touchdown
 
 SINGLE_SUPPORT_PHASES = ("raise_foot", "windup", "kick", "move_back", "lower_foot")
@@ -87,6 +88,8 @@ class KickController:
         self.settle: Optional[Settle] = None         # after the plan's end: balancing on until quiet
         self.log: Optional[list] = None              # a list: every command is appended (balance plots)
         self.balance_lost: Optional[str] = None      # the running kick was given up: balance lost (why)
+        # the support sole flat before it carries the robot alone (closed loop, both feet down)
+        self.flattening = SoleFlattening(self.stabilizer.params, robot, self.weight) if self.weight else None
 
     @property
     def active(self):
@@ -112,6 +115,8 @@ class KickController:
         self.last_step_t = None
         self.settle = None
         self.balance_lost = None
+        if self.flattening is not None:
+            self.flattening.reset()
         if self.weight:
             self.touchdown = Touchdown(self.engine.params, self.weight)   # the kick's own parameters
 
@@ -204,6 +209,13 @@ class KickController:
             fade = self.settle.update(s.t, rates, self._both_feet_cop(s, plan, flying))
             sample.phase, sample.done = "settle", self.settle.done(s.t)
         trunk = self.stabilizer.update(sample.trunk, measured, fade=fade, com_bias=plan.com_bias_at(s.t))
+        if self.flattening is not None and self.stabilizer.params.stabilizer == "closed_loop":
+            self.flattening.params = self.stabilizer.params
+            turn = self.flattening.update(s.t, support, not measured.single_support,
+                                          None if s.pressure is None else s.pressure[support], com)
+            if turn[0] or turn[1]:
+                rest = rest_of_robot(turn, fade)
+                trunk, flying = rest @ trunk, rest @ flying
         if not np.all(np.isfinite(trunk)):
             # a reading the sensor checks let through made the correction NaN: the plan's trunk, and
             # the stabilizer starts over (a NaN pose would freeze the leg at the IK)

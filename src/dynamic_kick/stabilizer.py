@@ -66,6 +66,10 @@ class StabilizerParams:
     capture_margin: float = 0.02     # m past the sole's edge
     capture_time: float = 0.02       # s it must stay out (a reading's noise is not a fall)
     capture_filter_hz: float = 10.0  # Hz: the CoM velocity's low-pass
+    # closed loop, both feet down: the support foot turns against the rest of the robot until its CoP
+    # lies where the CoM is (sole_flattening.py): rad/s per m of CoP error, at most flatten_limit rad
+    flatten_rate: float = 0.0
+    flatten_limit: float = 0.0
 
     @classmethod
     def from_dict(cls, values):

@@ -1,0 +1,70 @@
+"""The support sole flat on the ground before it carries the robot alone (the closed loop, both feet down).
+
+A robot whose joint zeros are off stands with its soles not both flat: the commanded relative pose of
+the feet is not the real one, and the ground holds one sole on an edge or a corner (its pressure on
+one side: the centre of pressure at the cleats' line). When the other foot then unloads -- the trunk
+shifting over the support foot, the flying foot lifting -- that sole drops flat, rolling the whole
+robot by its tilt, and the roll carries on over the sole's other edge (the robot's CoM high above a
+short lever). While both feet are down the support foot is turned relative to the rest of the robot
+(the trunk and the flying foot turned the other way about the support sole, so only the support leg's
+joints change) until its centre of pressure lies where the CoM is (within the cleats' inner half): the
+loaded edge rises, the sole goes flat and carries its share of the load over its whole width. The turn
+is held while the foot is up and fades out with the kick's corrections. Plain Python.
+"""
+import math
+
+import numpy as np
+
+from .pressure import centre_of_pressure
+
+
+class SoleFlattening:
+    def __init__(self, params, robot, weight):
+        """params: StabilizerParams (flatten_rate, flatten_limit, cop_filter_hz); robot: RobotConfig
+        (plates, cleats); weight: the robot's weight (N)."""
+        self.params, self.robot, self.weight = params, robot, weight
+        self.reset()
+
+    def reset(self):
+        self.turn = np.zeros(2)      # the support foot's (roll, pitch) against the rest of the robot, rad
+        self.cop = None              # the support foot's CoP, low-passed (x, y) in its sole frame
+        self.last_t = None
+
+    def update(self, t, support, double_support, pressure, com):
+        """One control step; pressure: the support foot's 4 cell loads (or None), com (x, y, ...) the CoM
+        in the support sole frame. The turn (roll, pitch) to apply (rest_of_robot)."""
+        p = self.params
+        dt = 0.0 if self.last_t is None else max(t - self.last_t, 0.0)
+        self.last_t = t
+        if not double_support or pressure is None or p.flatten_rate <= 0.0:
+            return self.turn
+        load = sum(max(float(v), 0.0) for v in pressure)
+        cop = centre_of_pressure(pressure, self.robot.cleat_positions(support)) if load > 0.25 * self.weight else None
+        if cop is None:
+            self.cop = None
+            return self.turn
+        cop = np.asarray(cop, float)
+        if self.cop is None or dt <= 0.0:
+            self.cop = cop
+        else:
+            alpha = 1.0 - math.exp(-2 * math.pi * 4.0 * p.cop_filter_hz * dt)
+            self.cop = self.cop + alpha * (cop - self.cop)
+        plate = self.robot.plate(support)
+        hx, hy = 0.5 * self.robot.cleat_x, 0.5 * self.robot.cleat_y
+        target = plate.centre + np.clip(np.asarray(com[:2], float) - plate.centre, (-hx, -hy), (hx, hy))
+        err = self.cop - target
+        # the loaded side rises: CoP to the sole's +y -> roll +, to its back -> pitch +
+        self.turn = np.clip(self.turn + p.flatten_rate * dt * np.array([err[1], -err[0]]),
+                            -p.flatten_limit, p.flatten_limit)
+        return self.turn
+
+
+def rest_of_robot(turn, fade=1.0):
+    """The 4x4 rotation that turns the trunk and the flying foot (support sole frame) so that the support
+    foot turns by (roll, pitch) = turn against them."""
+    roll, pitch = fade * float(turn[0]), fade * float(turn[1])
+    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
+    R = np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])   # Ry(pitch) Rx(roll)
+    out = np.eye(4)
+    out[:3, :3] = R.T
+    return out

@@ -1,0 +1,108 @@
+"""The support sole flat before it carries the robot alone (sole_flattening.py): with both feet down the
+support foot turns against the rest of the robot until its centre of pressure lies where the CoM is; a
+randomized robot whose joint zeros stood its support sole on an edge, and that tipped over the sole
+as the other foot unloaded, now stands and kicks."""
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from dynamic_kick.controller import KickController
+from dynamic_kick.engine import KickGoal
+from dynamic_kick.kinematics import Kinematics
+from dynamic_kick.robot_config import DEFAULT_URDF, GRAVITY, load_robot_yaml
+from dynamic_kick.sim import KidSim
+from dynamic_kick.sim_kick import run_kick
+from dynamic_kick.sole_flattening import SoleFlattening, rest_of_robot
+from dynamic_kick.stabilizer import StabilizerParams
+
+ROBOT = load_robot_yaml()
+WEIGHT = 7.0 * GRAVITY
+PARAMS = StabilizerParams.from_dict(ROBOT.kick_defaults)
+
+
+def loads_at(x, y, total):
+    """The 4 cells' loads (FL FR BL BR) of the right foot whose CoP is at (x, y) (bilinear)."""
+    cx, cy = ROBOT.cleat_x, ROBOT.cleat_y
+    centre = ROBOT.plate("right").centre
+    u, v = 0.5 + 0.5 * (x - centre[0]) / cx, 0.5 + 0.5 * (y - centre[1]) / cy
+    return [total * u * v, total * u * (1 - v), total * (1 - u) * v, total * (1 - u) * (1 - v)]
+
+
+def run(flat, pressure, double=True, com=(0.0, 0.0, 0.35), seconds=0.5, t0=0.0):
+    t = t0
+    for _ in range(int(seconds / 0.002)):
+        t += 0.002
+        turn = flat.update(t, "right", double, pressure, np.array(com))
+    return turn.copy(), t
+
+
+def test_the_loaded_edge_rises_and_the_turn_is_held_and_limited():
+    assert PARAMS.flatten_rate > 0 and PARAMS.flatten_limit > 0
+    centre = ROBOT.plate("right").centre
+    flat = SoleFlattening(PARAMS, ROBOT, WEIGHT)
+    inner_back = loads_at(centre[0] - 0.8 * ROBOT.cleat_x, centre[1] + 0.9 * ROBOT.cleat_y, 0.6 * WEIGHT)
+    turn, t = run(flat, inner_back, com=(centre[0], centre[1], 0.35))
+    assert turn[0] > 0.01 and turn[1] > 0.01          # the +y (inner) and the back edge rise
+    held, t = run(flat, inner_back, double=False, t0=t)   # the foot up: the turn holds
+    assert np.array_equal(held, turn)
+    longer, _ = run(flat, inner_back, seconds=5.0, t0=t)
+    assert np.all(np.abs(longer) <= PARAMS.flatten_limit + 1e-12) and longer[0] == pytest.approx(PARAMS.flatten_limit)
+
+
+def test_a_cop_where_the_com_is_or_a_foot_barely_loaded_turns_nothing():
+    centre = ROBOT.plate("right").centre
+    flat = SoleFlattening(PARAMS, ROBOT, WEIGHT)
+    at_com = loads_at(centre[0] + 0.01, centre[1] - 0.01, 0.6 * WEIGHT)
+    turn, _ = run(flat, at_com, com=(centre[0] + 0.01, centre[1] - 0.01, 0.35))
+    assert np.allclose(turn, 0.0, atol=1e-9)
+    flat.reset()
+    edge_light = loads_at(centre[0], centre[1] + 0.9 * ROBOT.cleat_y, 0.1 * WEIGHT)
+    turn, _ = run(flat, edge_light)
+    assert np.allclose(turn, 0.0)
+    flat.reset()
+    assert np.allclose(run(flat, None)[0], 0.0)
+    off = SoleFlattening(replace(PARAMS, flatten_rate=0.0), ROBOT, WEIGHT)
+    assert np.allclose(run(off, edge_light)[0], 0.0)
+
+
+def test_the_rest_of_the_robot_turns_so_only_the_support_leg_changes():
+    turn = np.array([0.04, -0.03])
+    rest = rest_of_robot(turn)
+    trunk = np.eye(4)
+    trunk[:3, 3] = (0.0, 0.08, 0.39)
+    flying = np.eye(4)
+    flying[:3, 3] = (0.0, 0.16, 0.0)
+    t2, f2 = rest @ trunk, rest @ flying
+    # the flying foot against the trunk as before: the flying leg's joints do not change
+    assert np.allclose(np.linalg.inv(t2) @ f2, np.linalg.inv(trunk) @ flying)
+    # the support sole turned against the trunk by the turn: roll, then pitch
+    sole_in_trunk = np.linalg.inv(t2)[:3, :3]
+    roll = math.atan2(sole_in_trunk[2, 1], sole_in_trunk[2, 2])
+    pitch = math.asin(-sole_in_trunk[2, 0])
+    assert roll == pytest.approx(turn[0], abs=1e-9) and pitch == pytest.approx(turn[1], abs=1e-9)
+    assert np.allclose(rest_of_robot(turn, fade=0.0), np.eye(4))
+
+
+@pytest.fixture(scope="module")
+def kinematics():
+    return Kinematics(ROBOT, open(DEFAULT_URDF).read())
+
+
+@pytest.mark.parametrize("seed, goal, phase", [
+    # reach_benchmark --kick 40 --robots 5 --realism randomized: both fell in every stabilizer mode
+    (1041, (0.26, 0.15, 0.0, 0.6), "trunk_to_support"),        # over the support foot's outer edge
+    (1123, (0.20, 0.05, 60.0, 0.6), "windup"),                 # toward the flying foot, once it was up
+])
+def test_a_randomized_robot_standing_on_its_sole_s_edge_now_stands_and_kicks(kinematics, seed, goal, phase):
+    sim = KidSim(DEFAULT_URDF, robot=ROBOT, realism="randomized")
+    x, y, deg, v = goal
+    kick = KickGoal(x, y, math.radians(deg), v)
+    out = {}
+    for rate in (0.0, PARAMS.flatten_rate):
+        c = KickController(ROBOT, kinematics, stabilizer_params=replace(PARAMS, flatten_rate=rate))
+        out[rate] = run_kick(sim, c, kick, seed=seed)
+    before, after = out[0.0], out[PARAMS.flatten_rate]
+    assert before.fell and before.fall_phase == phase
+    assert not after.fell and after.success and after.leg_contacts == 0
