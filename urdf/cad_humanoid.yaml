@@ -68,7 +68,6 @@ kick:
   foot_speed: 0.61            # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.084       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.210 s
   settle_time: 0.21           # s: the leg's pendulum time sqrt(L/g)
-  zmp_margin: 0.0345          # m: the trunk's shift keeps its ZMP this far inside the support foot's edge: joint zeros 1.5 deg off in ankle and hip roll (2 x that at the trunk's 0.469 m) + 1 cm of CoM error
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
   max_kick_speed: 1.53        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
   max_foot_speed: 2.014       # m/s: 1.65 x 1.220 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (leg_right_3_joint limits it)
@@ -112,3 +111,5 @@ kick:
   capture_margin: 0.025       # m past the sole's edge: 0.2 x the sole's width 0.125 m
   capture_time: 0.021         # s: 0.1 x the leg's pendulum time sqrt(L/g)
   capture_filter_hz: 9.5      # Hz: 2 / the leg's pendulum time
+  flatten_rate: 2.279         # rad/s per m of CoP error: a CoP on the cleats' line (0.044 m out) turns the support foot by 3.0 deg (hip and ankle roll zeros 1.5 deg off) in 2.5 x the leg's pendulum time
+  flatten_limit: 0.105        # rad: both legs' hip and ankle roll zeros 1.5 deg off

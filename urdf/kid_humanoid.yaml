@@ -71,7 +71,6 @@ kick:
   foot_speed: 0.6
   min_phase_time: 0.08
   settle_time: 0.2
-  zmp_margin: 0.0         # m: the trunk's shift keeps its ZMP this far inside the support foot's edge (joint zeros 1.5 deg off in ankle and hip roll at the trunk's 0.39 m + 1 cm of CoM error)
   kick_speed_gain: 1.0
   max_kick_speed: 1.5
   max_foot_speed: 2.0
@@ -108,5 +107,5 @@ kick:
   capture_margin: 0.021
   capture_time: 0.02
   capture_filter_hz: 10.0
-  flatten_rate: 2.3
-  flatten_limit: 0.105
+  flatten_rate: 2.33    # rad/s per m of CoP error: both feet down, the support foot turns until its CoP lies where the CoM is
+  flatten_limit: 0.105  # rad: both legs' hip and ankle roll zeros 1.5 deg off

@@ -68,7 +68,6 @@ kick:
   foot_speed: 0.289           # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.064       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.160 s
   settle_time: 0.16           # s: the leg's pendulum time sqrt(L/g)
-  zmp_margin: 0.024           # m: the trunk's shift keeps its ZMP this far inside the support foot's edge: joint zeros 1.5 deg off in ankle and hip roll (2 x that at the trunk's 0.268 m) + 1 cm of CoM error
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
   max_kick_speed: 0.72        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
   max_foot_speed: 0.953       # m/s: 1.65 x 0.578 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (r_hip_pitch limits it)
@@ -112,3 +111,5 @@ kick:
   capture_margin: 0.013       # m past the sole's edge: 0.2 x the sole's width 0.066 m
   capture_time: 0.016         # s: 0.1 x the leg's pendulum time sqrt(L/g)
   capture_filter_hz: 12.5     # Hz: 2 / the leg's pendulum time
+  flatten_rate: 5.674         # rad/s per m of CoP error: a CoP on the cleats' line (0.023 m out) turns the support foot by 3.0 deg (hip and ankle roll zeros 1.5 deg off) in 2.5 x the leg's pendulum time
+  flatten_limit: 0.105        # rad: both legs' hip and ankle roll zeros 1.5 deg off

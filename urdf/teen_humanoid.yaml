@@ -76,7 +76,6 @@ kick:
   foot_speed: 0.517           # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.096       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.240 s
   settle_time: 0.24           # s: the leg's pendulum time sqrt(L/g)
-  zmp_margin: 0.0403          # m: the trunk's shift keeps its ZMP this far inside the support foot's edge: joint zeros 1.5 deg off in ankle and hip roll (2 x that at the trunk's 0.580 m) + 1 cm of CoM error
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
   max_kick_speed: 1.29        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); measure it with kick_benchmark
   max_foot_speed: 1.705       # m/s: 1.65 x 1.033 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (right_hip_pitch limits it)
@@ -120,3 +119,5 @@ kick:
   capture_margin: 0.028       # m past the sole's edge: 0.2 x the sole's width 0.140 m
   capture_time: 0.024         # s: 0.1 x the leg's pendulum time sqrt(L/g)
   capture_filter_hz: 8.3      # Hz: 2 / the leg's pendulum time
+  flatten_rate: 1.505         # rad/s per m of CoP error: a CoP on the cleats' line (0.058 m out) turns the support foot by 3.0 deg (hip and ankle roll zeros 1.5 deg off) in 2.5 x the leg's pendulum time
+  flatten_limit: 0.105        # rad: both legs' hip and ankle roll zeros 1.5 deg off

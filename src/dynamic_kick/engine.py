@@ -26,7 +26,6 @@ from .robot_config import RobotConfig, other_side
 from .feet_search import plan_feet
 from .search import SEARCHES, FootSearch, Start
 from .stop_plan import stop_plan
-from .zmp_timing import stabilizing_target
 
 __all__ = ["KickEngine", "KickParams", "KickGoal", "KickPlan", "KickSample", "GoalRejected",
            "GoalUnreachable", "PHASES", "REPLANNABLE_PHASES", "stop_plan"]
@@ -70,7 +69,8 @@ class KickEngine:
     def stabilizing_target(self, support):
         """The CoM's target (x, y) in the support sole frame: the stabilizing point from the support
         foot plate's centre."""
-        return stabilizing_target(self.robot, self.params, support)
+        p = self.params
+        return self.robot.plate(support).centre + np.array([p.stabilizing_point_x, p.stabilizing_point_y])
 
     def balanced_trunk(self, support, trunk, foot, fallback_bias):
         """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing

@@ -14,7 +14,6 @@ from .foot_selection import contact_point_in_foot, foot_yaw
 from .geometry import pose_matrix, rpy_matrix, wrap_angle
 from .kick_plan import PHASES, KickPlan, dedupe
 from .spline import PoseSpline
-from .zmp_timing import shift_time
 
 
 @dataclass(frozen=True)
@@ -269,15 +268,11 @@ class KickKeyframes:
         """A rest-to-rest move's duration from the distance and the phase's speed, no shorter than the
         servos need for the joints' way ((trunk, foot) poses), times the phase's `slow` factor."""
         p = self.params
-        zmp = 0.0
         if phase.timing == "trunk_speed":
             distance, speed = float(np.linalg.norm(np.asarray(end[0][:2]) - np.asarray(start[0][:2]))), p.trunk_speed
-            # the ZMP's room at the support foot's edge where the shift stops over it or starts from it
-            zmp = shift_time(self.robot, p, self.candidate.support, start[0][:2], end[0][:2],
-                             max(start[0][2], end[0][2]), stops_over_support=phase.name != "trunk_back")
         else:
             distance, speed = foot_distance(start[1], end[1]), p.foot_speed
-        T = max(rest_time(distance, speed, p.min_phase_time), self.servo_time(start, end), zmp)
+        T = max(rest_time(distance, speed, p.min_phase_time), self.servo_time(start, end))
         return T * self.slow.get(phase.name, 1.0)
 
     def _trunk_at(self, pose, bias, *times):

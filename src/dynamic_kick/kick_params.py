@@ -28,10 +28,6 @@ class KickParams:
     foot_speed: float = 0.6
     min_phase_time: float = 0.08
     settle_time: float = 0.2
-    # m: the trunk's shift over the support foot and back keeps its ZMP this far inside the support
-    # foot's edge (zmp_timing.py): the CoM a robot with its joint zeros and masses off has where the
-    # model does not; 0: trunk_speed alone times the shift
-    zmp_margin: float = 0.0
     kick_speed_gain: float = 1.0
     max_kick_speed: float = 1.5          # the fastest ball the robot's servos manage (simulation)
     max_foot_speed: float = 2.0          # the leg servos' limit at the foot

@@ -68,8 +68,8 @@ class StabilizerParams:
     capture_filter_hz: float = 10.0  # Hz: the CoM velocity's low-pass
     # closed loop, both feet down: the support foot turns against the rest of the robot until its CoP
     # lies where the CoM is (sole_flattening.py): rad/s per m of CoP error, at most flatten_limit rad
-    flatten_rate: float = 0.0
-    flatten_limit: float = 0.0
+    flatten_rate: float = 2.33
+    flatten_limit: float = 0.105
 
     @classmethod
     def from_dict(cls, values):

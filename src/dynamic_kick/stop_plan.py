@@ -14,7 +14,6 @@ import numpy as np
 from .keyframes import rest_time
 from .kick_plan import KickPlan, dedupe
 from .spline import PoseSpline
-from .zmp_timing import shift_time
 
 
 def stop_plan(engine, plan: KickPlan, t: float, hurry: bool = False) -> KickPlan:
@@ -61,9 +60,7 @@ def stop_plan(engine, plan: KickPlan, t: float, hurry: bool = False) -> KickPlan
     final_trunk = np.array(plan.trunk.sample(plan.end_time), float)
     final_trunk[:2] += 0.5 * (landing[:2] - final_foot[:2])
     t1 = tt
-    tt += max(rest_time(np.linalg.norm(final_trunk[:2] - trunk_now[:2]), p.trunk_speed, p.min_phase_time),
-              shift_time(engine.robot, p, plan.support, trunk_now[:2], final_trunk[:2], trunk_now[2],
-                         stops_over_support=False))
+    tt += rest_time(np.linalg.norm(final_trunk[:2] - trunk_now[:2]), p.trunk_speed, p.min_phase_time)
     phases.append(("trunk_back", t1, tt))
     trunk.append((tt, final_trunk))
     bias.append((tt, plan.com_bias_frames[-1][1] if plan.com_bias_frames else np.zeros(2)))

@@ -10,7 +10,6 @@ from .stance import KICK_CROUCH, SERVO_SPEED_FRACTION, kick_height, kick_trunk_h
 from .values import num as _num
 
 JOINT_ZERO_ERROR = math.radians(1.5)   # rad: how far a servo's zero may be off (a team's calibration)
-COM_ERROR = 0.01                       # m: how far the CoM may be off the URDF's (cables, screws, batteries)
 
 
 @dataclass
@@ -52,12 +51,6 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("foot_speed", _num(0.5 * v_servo, 3), "0.5 x the servos' foot speed at the kick pose")
     add("min_phase_time", _num(0.4 * T, 3), "s: 0.4 x the leg's pendulum time sqrt(L/g) = %.3f s" % T)
     add("settle_time", _num(1.0 * T, 3), "s: the leg's pendulum time sqrt(L/g)")
-    # the faults a team states for its robot (the simulation's randomized range): joint zeros 1.5 deg off in
-    # the support leg's ankle and hip roll lean it twice that at the trunk's height; CoMs 1 cm off
-    zmp = kick_trunk_height(facts) * math.sin(2 * JOINT_ZERO_ERROR) + COM_ERROR
-    add("zmp_margin", _num(zmp), "m: the trunk's shift keeps its ZMP this far inside the support foot's edge: "
-        "joint zeros %.1f deg off in ankle and hip roll (2 x that at the trunk's %.3f m) + %.0f cm of CoM error"
-        % (math.degrees(JOINT_ZERO_ERROR), kick_trunk_height(facts), 100 * COM_ERROR))
     add("kick_speed_gain", 1.0, "ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)")
     add("max_kick_speed", _num(1.25 * v_servo, 2), "m/s: 1.25 x the servos' foot speed at the kick pose (the kick "
         "also turns the foot and moves the trunk); measure it with kick_benchmark")
@@ -108,6 +101,13 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("capture_margin", _num(0.2 * foot.width, 3), "m past the sole's edge: 0.2 x the sole's width %.3f m" % foot.width)
     add("capture_time", _num(0.1 * T, 3), "s: 0.1 x the leg's pendulum time sqrt(L/g)")
     add("capture_filter_hz", _num(2.0 / T, 1), "Hz: 2 / the leg's pendulum time")
+    # joint zeros off by JOINT_ZERO_ERROR in the hip and ankle roll stand a sole 2 x that tilted (sole_flattening.py)
+    tilt = 2 * JOINT_ZERO_ERROR
+    add("flatten_rate", _num(tilt / (foot.sensor_y * 2.5 * T), 3), "rad/s per m of CoP error: a CoP on the cleats' "
+        "line (%.3f m out) turns the support foot by %.1f deg (hip and ankle roll zeros %.1f deg off) in 2.5 x the leg's "
+        "pendulum time" % (foot.sensor_y, math.degrees(tilt), math.degrees(JOINT_ZERO_ERROR)))
+    add("flatten_limit", _num(2 * tilt, 3), "rad: both legs' hip and ankle roll zeros %.1f deg off"
+        % math.degrees(JOINT_ZERO_ERROR))
     return e
 
 
