@@ -9,7 +9,8 @@ figures come from it.
   (ball at X, Y m in base_footprint, kicked DEG degrees at SPEED m/s; --set: kick parameters, e.g.
   ground_clearance=0 to plan as before it existed; --timeline S: every S seconds the phase, the torso's
   roll and pitch in the world, the CoM, the feet's loads, the support foot's CoP and the stabilizer's
-  target in the support sole's frame, the sole's estimated tilt and the balance watch's capture point past the sole's
+  target in the support sole's frame, the sole's estimated tilt, the support foot's flattening
+  turn (sole_flattening.py) and the balance watch's capture point past the sole's
   edge; the workspace sourced)
 """
 import argparse
@@ -43,10 +44,11 @@ def timeline(sim, controller, t0):
     excess = "%+6.1f %s" % (1000 * watch.excess, watch.side) if watch is not None and watch.capture else ""
     loads = [sum(f) for f in sim.foot_pressure()]
     print("%6.3f %-16s roll %+5.1f pitch %+5.1f  load L %3.0f R %3.0f N  com %6.1f %6.1f  cop %s  target %6.1f %6.1f  "
-          "sole %+4.1f %+4.1f  %s"
+          "sole %+4.1f %+4.1f  turn %+4.1f %+4.1f  %s"
           % (sim.time - t0, c.phase, roll, pitch, loads[0], loads[1], 1000 * c.com[0], 1000 * c.com[1], cop,
              1000 * c.stabilizer_target[0], 1000 * c.stabilizer_target[1],
-             math.degrees(stab.sole_tilt[0]), math.degrees(stab.sole_tilt[1]), excess))
+             math.degrees(stab.sole_tilt[0]), math.degrees(stab.sole_tilt[1]),
+             *(math.degrees(v) for v in (controller.flattening.turn if controller.flattening else (0.0, 0.0))), excess))
 
 
 def main():
