@@ -212,7 +212,8 @@ class KickController:
         if self.flattening is not None and self.stabilizer.params.stabilizer == "closed_loop":
             self.flattening.params = self.stabilizer.params
             turn = self.flattening.update(s.t, support, not measured.single_support,
-                                          None if s.pressure is None else s.pressure[support], com)
+                                          None if s.pressure is None else s.pressure[support], com,
+                                          s.pressure_stamp)
             if turn[0] or turn[1]:
                 rest = rest_of_robot(turn, fade)
                 trunk, flying = rest @ trunk, rest @ flying

@@ -9,13 +9,18 @@ short lever). While both feet are down the support foot is turned relative to th
 (the trunk and the flying foot turned the other way about the support sole, so only the support leg's
 joints change) until its centre of pressure lies where the CoM is (within the cleats' inner half): the
 loaded edge rises, the sole goes flat and carries its share of the load over its whole width. The turn
-is held while the foot is up and fades out with the kick's corrections. Plain Python.
+is held while the foot is up and fades out with the kick's corrections. A cell that reads the very
+same value STUCK_READINGS times in a row while its foot is loaded is dead (a live strain gauge reads
+noise): its foot's CoP says nothing of the sole, so the turn stays as it is for the rest of the kick.
+Plain Python.
 """
 import math
 
 import numpy as np
 
 from .pressure import centre_of_pressure
+
+STUCK_READINGS = 25      # a cell's reading unchanged this many times in a row, its foot loaded: dead
 
 
 class SoleFlattening:
@@ -29,14 +34,20 @@ class SoleFlattening:
         self.turn = np.zeros(2)      # the support foot's (roll, pitch) against the rest of the robot, rad
         self.cop = None              # the support foot's CoP, low-passed (x, y) in its sole frame
         self.last_t = None
+        self.last_cells = None       # the support foot's last readings and how often each repeated
+        self.repeats = np.zeros(4, int)
+        self.dead_cell = False
+        self.last_stamp = None
 
-    def update(self, t, support, double_support, pressure, com):
-        """One control step; pressure: the support foot's 4 cell loads (or None), com (x, y, ...) the CoM
-        in the support sole frame. The turn (roll, pitch) to apply (rest_of_robot)."""
+    def update(self, t, support, double_support, pressure, com, stamp=None):
+        """One control step; pressure: the support foot's 4 cell loads (or None) of time stamp, com
+        (x, y, ...) the CoM in the support sole frame. The turn (roll, pitch) to apply (rest_of_robot)."""
         p = self.params
         dt = 0.0 if self.last_t is None else max(t - self.last_t, 0.0)
         self.last_t = t
-        if not double_support or pressure is None or p.flatten_rate <= 0.0:
+        if pressure is None or p.flatten_rate <= 0.0 or self._dead(pressure, stamp):
+            return self.turn
+        if not double_support:
             return self.turn
         load = sum(max(float(v), 0.0) for v in pressure)
         cop = centre_of_pressure(pressure, self.robot.cleat_positions(support)) if load > 0.25 * self.weight else None
@@ -57,6 +68,20 @@ class SoleFlattening:
         self.turn = np.clip(self.turn + p.flatten_rate * dt * np.array([err[1], -err[0]]),
                             -p.flatten_limit, p.flatten_limit)
         return self.turn
+
+    def _dead(self, pressure, stamp):
+        """True once a cell has read the same value STUCK_READINGS times in a row with its foot loaded
+        (a tenth of the weight; fresh readings only): a dead cell, the CoP not to be trusted (for the
+        rest of the kick)."""
+        if stamp is not None and stamp == self.last_stamp:
+            return self.dead_cell
+        self.last_stamp = stamp
+        cells = np.asarray(pressure, float)
+        if self.last_cells is not None and float(np.sum(np.maximum(cells, 0.0))) > 0.1 * self.weight:
+            self.repeats = np.where(cells == self.last_cells, self.repeats + 1, 0)
+            self.dead_cell = self.dead_cell or bool(np.any(self.repeats >= STUCK_READINGS))
+        self.last_cells = cells
+        return self.dead_cell
 
 
 def rest_of_robot(turn, fade=1.0):

@@ -31,10 +31,12 @@ def loads_at(x, y, total):
 
 
 def run(flat, pressure, double=True, com=(0.0, 0.0, 0.35), seconds=0.5, t0=0.0):
-    t = t0
+    """Control steps at 500 Hz with these loads and a live cell's noise (0.3 N)."""
+    t, rng = t0, np.random.default_rng(1)
     for _ in range(int(seconds / 0.002)):
         t += 0.002
-        turn = flat.update(t, "right", double, pressure, np.array(com))
+        cells = None if pressure is None else np.asarray(pressure, float) + rng.normal(0.0, 0.3, 4)
+        turn = flat.update(t, "right", double, cells, np.array(com), stamp=t)
     return turn.copy(), t
 
 
@@ -56,7 +58,7 @@ def test_a_cop_where_the_com_is_or_a_foot_barely_loaded_turns_nothing():
     flat = SoleFlattening(PARAMS, ROBOT, WEIGHT)
     at_com = loads_at(centre[0] + 0.01, centre[1] - 0.01, 0.6 * WEIGHT)
     turn, _ = run(flat, at_com, com=(centre[0] + 0.01, centre[1] - 0.01, 0.35))
-    assert np.allclose(turn, 0.0, atol=1e-9)
+    assert np.allclose(turn, 0.0, atol=1e-3)       # the noise only: under 0.06 deg
     flat.reset()
     edge_light = loads_at(centre[0], centre[1] + 0.9 * ROBOT.cleat_y, 0.1 * WEIGHT)
     turn, _ = run(flat, edge_light)
@@ -106,3 +108,27 @@ def test_a_randomized_robot_standing_on_its_sole_s_edge_now_stands_and_kicks(kin
     before, after = out[0.0], out[PARAMS.flatten_rate]
     assert before.fell and before.fall_phase == phase
     assert not after.fell and after.success and after.leg_contacts == 0
+
+
+def test_a_dead_cell_stops_the_turn():
+    """A cell that reads the very same value while its foot is loaded is dead: its foot's CoP says
+    nothing of the sole (a dead back cell puts the CoP at the toe), so the foot is not turned; a
+    repeated message (the same stamp) is not a repeated reading."""
+    centre = ROBOT.plate("right").centre
+    flat = SoleFlattening(PARAMS, ROBOT, WEIGHT)
+    rng = np.random.default_rng(3)
+    t = 0.0
+    for k in range(200):
+        t += 0.002
+        cells = np.array(loads_at(centre[0], centre[1] + 0.9 * ROBOT.cleat_y, 0.6 * WEIGHT)) + rng.normal(0, 0.3, 4)
+        cells[3] = 0.0                                   # dead
+        turn = flat.update(t, "right", True, cells, np.array((centre[0], centre[1], 0.35)), stamp=t)
+    assert flat.dead_cell and np.all(np.abs(turn) < 0.006)   # what 25 readings turned, then no more
+    live = SoleFlattening(PARAMS, ROBOT, WEIGHT)
+    t = 0.0
+    for k in range(200):
+        t += 0.002
+        cells = np.array(loads_at(centre[0], centre[1] + 0.9 * ROBOT.cleat_y, 0.6 * WEIGHT)) + rng.normal(0, 0.3, 4)
+        for _ in range(5):                               # each message seen at five control steps
+            turn = live.update(t + _ * 1e-4, "right", True, cells, np.array((centre[0], centre[1], 0.35)), stamp=t)
+    assert not live.dead_cell and turn[0] > 0.01
