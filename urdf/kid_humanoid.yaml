@@ -111,3 +111,5 @@ kick:
   max_support_yaw: 0.15
   support_yaw_filter_hz: 5.0
   support_yaw_lead: 0.03
+  flatten_rate: 2.33    # rad/s per m of CoP error: both feet down, the support foot turns until its CoP lies where the CoM is
+  flatten_limit: 0.105  # rad: both legs' hip and ankle roll zeros 1.5 deg off

@@ -123,3 +123,5 @@ kick:
   max_support_yaw: 0.15       # rad: the largest turn taken back
   support_yaw_filter_hz: 5.0  # Hz: the IMU's orientation below this, its gyro above
   support_yaw_lead: 0.03      # s: the turn taken back this far ahead (the servos' delay)
+  flatten_rate: 1.505         # rad/s per m of CoP error: a CoP on the cleats' line (0.058 m out) turns the support foot by 3.0 deg (hip and ankle roll zeros 1.5 deg off) in 2.5 x the leg's pendulum time
+  flatten_limit: 0.105        # rad: both legs' hip and ankle roll zeros 1.5 deg off

@@ -16,6 +16,7 @@ from .pressure import centre_of_pressure
 from .robot_config import GRAVITY, RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams, trunk_in_sole_roll_pitch
 from .settle import Settle
+from .sole_flattening import SoleFlattening, rest_of_robot
 from .support_yaw import SupportYaw
 from .touchdown import Touchdown
 
@@ -92,6 +93,8 @@ class KickController:
         self.settle: Optional[Settle] = None         # after the plan's end: balancing on until quiet
         self.log: Optional[list] = None              # a list: every command is appended (balance plots)
         self.balance_lost: Optional[str] = None      # the running kick was given up: balance lost (why)
+        # the support sole flat before it carries the robot alone (closed loop, both feet down)
+        self.flattening = SoleFlattening(self.stabilizer.params, robot, self.weight) if self.weight else None
 
     @property
     def active(self):
@@ -117,6 +120,8 @@ class KickController:
         self.last_step_t = None
         self.settle = None
         self.balance_lost = None
+        if self.flattening is not None:
+            self.flattening.reset()
         if self.weight:
             self.touchdown = Touchdown(self.engine.params, self.weight)   # the kick's own parameters
         plate = self.robot.plate(plan.support)
@@ -211,6 +216,15 @@ class KickController:
             fade = self.settle.update(s.t, rates, self._both_feet_cop(s, plan, flying))
             sample.phase, sample.done = "settle", self.settle.done(s.t)
         trunk = self.stabilizer.update(sample.trunk, measured, fade=fade, com_bias=plan.com_bias_at(s.t))
+        if self.flattening is not None and self.stabilizer.params.stabilizer == "closed_loop":
+            self.flattening.params = self.stabilizer.params
+            flat = self.flattening.update(s.t, support, not measured.single_support,
+                                          None if s.pressure is None else s.pressure[support], com,
+                                          s.pressure_stamp)
+            if flat[0] or flat[1]:
+                rest = rest_of_robot(flat, fade)
+                trunk, flying = rest @ trunk, rest @ flying
+        # then the support sole's turn on the ground taken back from the flying foot (its yaw)
         turn = self._support_turn(plan, sample.phase, s, sole, cop)
         if turn:
             flying = self.support_yaw.held(flying)

@@ -73,6 +73,10 @@ class StabilizerParams:
     max_support_yaw: float = 0.15       # rad: the largest turn corrected
     support_yaw_filter_hz: float = 5.0  # Hz: the IMU's orientation below this, its gyro above
     support_yaw_lead: float = 0.03      # s: the turn is taken back this far ahead (its rate x this)
+    # closed loop, both feet down: the support foot turns against the rest of the robot until its CoP
+    # lies where the CoM is (sole_flattening.py): rad/s per m of CoP error, at most flatten_limit rad
+    flatten_rate: float = 2.33
+    flatten_limit: float = 0.105
 
     @classmethod
     def from_dict(cls, values):

@@ -9,6 +9,8 @@ from .facts import RobotFacts
 from .stance import KICK_CROUCH, SERVO_SPEED_FRACTION, kick_height, kick_trunk_height, plate_centre
 from .values import num as _num
 
+JOINT_ZERO_ERROR = math.radians(1.5)   # rad: how far a servo's zero may be off (a team's calibration)
+
 
 @dataclass
 class Entry:
@@ -110,6 +112,13 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("max_support_yaw", 0.15, "rad: the largest turn taken back")
     add("support_yaw_filter_hz", 5.0, "Hz: the IMU's orientation below this, its gyro above")
     add("support_yaw_lead", 0.03, "s: the turn taken back this far ahead (the servos' delay)")
+    # joint zeros off by JOINT_ZERO_ERROR in the hip and ankle roll stand a sole 2 x that tilted (sole_flattening.py)
+    tilt = 2 * JOINT_ZERO_ERROR
+    add("flatten_rate", _num(tilt / (foot.sensor_y * 2.5 * T), 3), "rad/s per m of CoP error: a CoP on the cleats' "
+        "line (%.3f m out) turns the support foot by %.1f deg (hip and ankle roll zeros %.1f deg off) in 2.5 x the leg's "
+        "pendulum time" % (foot.sensor_y, math.degrees(tilt), math.degrees(JOINT_ZERO_ERROR)))
+    add("flatten_limit", _num(2 * tilt, 3), "rad: both legs' hip and ankle roll zeros %.1f deg off"
+        % math.degrees(JOINT_ZERO_ERROR))
     return e
 
 
