@@ -93,7 +93,7 @@ def main():
     sim.step()
     t0, ball0 = sim.time, np.array(sim.ball_state()[0])
     support0 = yaw_deg(sim.link_pose(support)[1])
-    touched, stub, fell, peak = None, (0.0, 0.0, ""), False, 0.0
+    touched, stub, fell, peak, legs_met = None, (0.0, 0.0, ""), False, 0.0, 0
     next_line = t0
     while sim.time < t0 + duration + 0.5:
         if a.timeline and sim.time >= next_line - 1e-9 and controller.last_command is not None:
@@ -103,6 +103,7 @@ def main():
         if goals is not None:
             sim.set_joint_goals(goals)
         sim.step()
+        legs_met += bool(sim.leg_contacts())
         phase = plan.phase_at(plan.start_time + sim.time - t0)
         speed = math.hypot(*sim.ball_state()[1][:2])
         peak = max(peak, speed)
@@ -120,8 +121,8 @@ def main():
     print("largest load on the flying foot's cells while up before the ball moved: %.0f N at %.3f s (%s)"
           % stub)
     d = np.array(sim.ball_state()[0]) - ball0
-    print("ball: %.1f deg, %.2f m/s at most, rolled %.2f m; robot %s" % (
-        math.degrees(math.atan2(d[1], d[0])), peak, math.hypot(*d[:2]), "fell" if fell else "up"))
+    print("ball: %.1f deg, %.2f m/s at most, rolled %.2f m; robot %s; the legs touched in %d ticks" % (
+        math.degrees(math.atan2(d[1], d[0])), peak, math.hypot(*d[:2]), "fell" if fell else "up", legs_met))
     return 0
 
 

@@ -28,6 +28,9 @@ class SoleFlattening:
         """params: StabilizerParams (flatten_rate, flatten_limit, cop_filter_hz); robot: RobotConfig
         (plates, cleats); weight: the robot's weight (N)."""
         self.params, self.robot, self.weight = params, robot, weight
+        # the feet's plates and cleats, once (the control loop reads them every step)
+        self.plates = {side: robot.plate(side) for side in ("left", "right")}
+        self.cleats = {side: robot.cleat_positions(side) for side in ("left", "right")}
         self.reset()
 
     def reset(self):
@@ -50,7 +53,7 @@ class SoleFlattening:
         if not double_support:
             return self.turn
         load = sum(max(float(v), 0.0) for v in pressure)
-        cop = centre_of_pressure(pressure, self.robot.cleat_positions(support)) if load > 0.25 * self.weight else None
+        cop = centre_of_pressure(pressure, self.cleats[support]) if load > 0.25 * self.weight else None
         if cop is None:
             self.cop = None
             return self.turn
@@ -60,7 +63,7 @@ class SoleFlattening:
         else:
             alpha = 1.0 - math.exp(-2 * math.pi * 4.0 * p.cop_filter_hz * dt)
             self.cop = self.cop + alpha * (cop - self.cop)
-        plate = self.robot.plate(support)
+        plate = self.plates[support]
         hx, hy = 0.5 * self.robot.cleat_x, 0.5 * self.robot.cleat_y
         target = plate.centre + np.clip(np.asarray(com[:2], float) - plate.centre, (-hx, -hy), (hx, hy))
         err = self.cop - target
