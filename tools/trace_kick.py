@@ -94,6 +94,7 @@ def main():
     t0, ball0 = sim.time, np.array(sim.ball_state()[0])
     support0 = yaw_deg(sim.link_pose(support)[1])
     touched, stub, fell, peak, legs_met = None, (0.0, 0.0, ""), False, 0.0, 0
+    leg_pairs = {}     # (phase, left link, right link) -> [ticks, first time]
     next_line = t0
     while sim.time < t0 + duration + 0.5:
         if a.timeline and sim.time >= next_line - 1e-9 and controller.last_command is not None:
@@ -103,8 +104,11 @@ def main():
         if goals is not None:
             sim.set_joint_goals(goals)
         sim.step()
-        legs_met += bool(sim.leg_contacts())
         phase = plan.phase_at(plan.start_time + sim.time - t0)
+        pairs = sim.leg_contacts()
+        legs_met += bool(pairs)
+        for pair in pairs:
+            leg_pairs.setdefault((phase,) + tuple(pair), [0, sim.time - t0])[0] += 1
         speed = math.hypot(*sim.ball_state()[1][:2])
         peak = max(peak, speed)
         if touched is None and phase in ("windup", "kick"):
@@ -123,6 +127,8 @@ def main():
     d = np.array(sim.ball_state()[0]) - ball0
     print("ball: %.1f deg, %.2f m/s at most, rolled %.2f m; robot %s; the legs touched in %d ticks" % (
         math.degrees(math.atan2(d[1], d[0])), peak, math.hypot(*d[:2]), "fell" if fell else "up", legs_met))
+    for (phase, a_link, b_link), (ticks, first) in sorted(leg_pairs.items(), key=lambda kv: kv[1][1]):
+        print("  legs met: %s - %s in %s, %d ticks from %.3f s" % (a_link, b_link, phase, ticks, first))
     return 0
 
 

@@ -16,7 +16,7 @@ from .pressure import centre_of_pressure
 from .robot_config import GRAVITY, RobotConfig
 from .stabilizer import Stabilizer, StabilizerInput, StabilizerParams, trunk_in_sole_roll_pitch
 from .settle import Settle
-from .sole_flattening import SoleFlattening, rest_of_robot
+from .sole_flattening import SoleFlattening
 from .support_yaw import SupportYaw
 from .touchdown import Touchdown
 
@@ -220,9 +220,11 @@ class KickController:
             self.flattening.params = self.stabilizer.params
             flat = self.flattening.update(s.t, support, not measured.single_support,
                                           None if s.pressure is None else s.pressure[support], com,
-                                          s.pressure_stamp)
+                                          s.pressure_stamp,
+                                          None if s.pressure is None else s.pressure[plan.kicking_foot])
             if flat[0] or flat[1]:
-                rest = rest_of_robot(flat, fade)
+                # the support foot turned by its ankle: the rest of the robot the other way
+                rest = inverse(self.kinematics.ankle_turn(support, s.joints, fade * flat[0], fade * flat[1]))
                 trunk, flying = rest @ trunk, rest @ flying
         # then the support sole's turn on the ground taken back from the flying foot (its yaw)
         turn = self._support_turn(plan, sample.phase, s, sole, cop)

@@ -63,6 +63,25 @@ class Kinematics:
     def soles_in_base(self, joints: Dict[str, float]):
         return self.sole_in_base("left", joints), self.sole_in_base("right", joints)
 
+    def ankle_turn(self, side: str, joints: Dict[str, float], roll: float, pitch: float) -> np.ndarray:
+        """The sole's motion (4x4, in its own frame) when the leg's ankle joints (its last two) turn it
+        by roll and pitch about its x and y axes, the leg at joints: the support foot turned against
+        the rest of the robot by its ankle alone, every link above it in its place (the joints' axes
+        from the chain itself, whatever their order or sign)."""
+        q = np.array(self.leg_angles(side, joints), float)
+        sole = np.asarray(self.ik.forward(side, list(q)))
+        axes = []
+        for k in (4, 5):
+            turned = q.copy()
+            turned[k] += 1e-4
+            M = inverse(sole) @ np.asarray(self.ik.forward(side, list(turned)))
+            R = M[:3, :3]
+            axes.append(1e4 * 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]))
+        A = np.array(axes).T                        # the two joints' axes (sole frame) as columns
+        delta = np.linalg.lstsq(A[:2], np.array([roll, pitch]), rcond=None)[0]
+        q[4:6] += delta
+        return inverse(sole) @ np.asarray(self.ik.forward(side, list(q)))
+
     def com_in_support(self, support: str, joints: Dict[str, float], sole: Optional[np.ndarray] = None) -> np.ndarray:
         """Centre of mass in the support sole's frame (x, y, z); sole: the support sole in base_link when
         the caller has it already (sole_in_base)."""

@@ -6,10 +6,12 @@ one side: the centre of pressure at the cleats' line). When the other foot then 
 shifting over the support foot, the flying foot lifting -- that sole drops flat, rolling the whole
 robot by its tilt, and the roll carries on over the sole's other edge (the robot's CoM high above a
 short lever). While both feet are down the support foot is turned relative to the rest of the robot
-(the trunk and the flying foot turned the other way about the support sole, so only the support leg's
-joints change) until its centre of pressure lies where the CoM is (within the cleats' inner half): the
+by its ankle's two joints alone (Kinematics.ankle_turn: the trunk and the flying foot turned the other
+way, so every link above the support ankle keeps its place against the trunk and the flying leg, and
+the turn brings no leg nearer the other) until its centre of pressure lies where the CoM is (within the cleats' inner half): the
 loaded edge rises, the sole goes flat and carries its share of the load over its whole width. The turn
-is held while the foot is up and fades out with the kick's corrections. A cell that reads the very
+acts only while the other foot carries a share of the weight (it holds the rest of the robot against
+the turn), is held while the foot is up and fades out with the kick's corrections. A cell that reads the very
 same value STUCK_READINGS times in a row while its foot is loaded is dead (a live strain gauge reads
 noise): its foot's CoP says nothing of the sole, so the turn stays as it is for the rest of the kick.
 Plain Python.
@@ -21,6 +23,11 @@ import numpy as np
 from .pressure import centre_of_pressure
 
 STUCK_READINGS = 25      # a cell's reading unchanged this many times in a row, its foot loaded: dead
+# the other foot must carry this share of the weight for the turn to act: it is what holds the rest of
+# the robot while the support foot turns against it. With the other foot (nearly) unloaded the ankle's
+# turn tilts the whole robot towards the support sole's loaded edge instead, and a CoP at that edge
+# because the robot is already rolling over it (the trunk's shift overshooting) is not a tilted sole.
+HOLDING_SHARE = 0.1
 
 
 class SoleFlattening:
@@ -42,15 +49,18 @@ class SoleFlattening:
         self.dead_cell = False
         self.last_stamp = None
 
-    def update(self, t, support, double_support, pressure, com, stamp=None):
-        """One control step; pressure: the support foot's 4 cell loads (or None) of time stamp, com
-        (x, y, ...) the CoM in the support sole frame. The turn (roll, pitch) to apply (rest_of_robot)."""
+    def update(self, t, support, double_support, pressure, com, stamp=None, other_pressure=None):
+        """One control step; pressure: the support foot's 4 cell loads (or None) of time stamp,
+        other_pressure the other foot's (None: not read, taken as holding), com (x, y, ...) the CoM in
+        the support sole frame. The turn (roll, pitch) to apply (rest_of_robot)."""
         p = self.params
         dt = 0.0 if self.last_t is None else max(t - self.last_t, 0.0)
         self.last_t = t
         if pressure is None or p.flatten_rate <= 0.0 or self._dead(pressure, stamp):
             return self.turn
         if not double_support:
+            return self.turn
+        if other_pressure is not None and sum(max(float(v), 0.0) for v in other_pressure) < HOLDING_SHARE * self.weight:
             return self.turn
         load = sum(max(float(v), 0.0) for v in pressure)
         cop = centre_of_pressure(pressure, self.cleats[support]) if load > 0.25 * self.weight else None
@@ -85,14 +95,3 @@ class SoleFlattening:
             self.dead_cell = self.dead_cell or bool(np.any(self.repeats >= STUCK_READINGS))
         self.last_cells = cells
         return self.dead_cell
-
-
-def rest_of_robot(turn, fade=1.0):
-    """The 4x4 rotation that turns the trunk and the flying foot (support sole frame) so that the support
-    foot turns by (roll, pitch) = turn against them."""
-    roll, pitch = fade * float(turn[0]), fade * float(turn[1])
-    cr, sr, cp, sp = math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch)
-    R = np.array([[cp, sp * sr, sp * cr], [0.0, cr, -sr], [-sp, cp * sr, cp * cr]])   # Ry(pitch) Rx(roll)
-    out = np.eye(4)
-    out[:3, :3] = R.T
-    return out

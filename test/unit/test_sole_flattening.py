@@ -14,7 +14,7 @@ from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, GRAVITY, load_robot_yaml
 from dynamic_kick.sim import KidSim
 from dynamic_kick.sim_kick import run_kick
-from dynamic_kick.sole_flattening import SoleFlattening, rest_of_robot
+from dynamic_kick.sole_flattening import HOLDING_SHARE, SoleFlattening
 from dynamic_kick.stabilizer import StabilizerParams
 
 ROBOT = load_robot_yaml()
@@ -30,13 +30,15 @@ def loads_at(x, y, total):
     return [total * u * v, total * u * (1 - v), total * (1 - u) * v, total * (1 - u) * (1 - v)]
 
 
-def run(flat, pressure, double=True, com=(0.0, 0.0, 0.35), seconds=0.5, t0=0.0):
-    """Control steps at 500 Hz with these loads and a live cell's noise (0.3 N)."""
+def run(flat, pressure, double=True, com=(0.0, 0.0, 0.35), seconds=0.5, t0=0.0, other=None):
+    """Control steps at 500 Hz with these loads and a live cell's noise (0.3 N); other: the other
+    foot's total load (N), None: not read."""
     t, rng = t0, np.random.default_rng(1)
     for _ in range(int(seconds / 0.002)):
         t += 0.002
         cells = None if pressure is None else np.asarray(pressure, float) + rng.normal(0.0, 0.3, 4)
-        turn = flat.update(t, "right", double, cells, np.array(com), stamp=t)
+        other_cells = None if other is None else np.full(4, other / 4.0) + rng.normal(0.0, 0.3, 4)
+        turn = flat.update(t, "right", double, cells, np.array(com), stamp=t, other_pressure=other_cells)
     return turn.copy(), t
 
 
@@ -69,22 +71,44 @@ def test_a_cop_where_the_com_is_or_a_foot_barely_loaded_turns_nothing():
     assert np.allclose(run(off, edge_light)[0], 0.0)
 
 
-def test_the_rest_of_the_robot_turns_so_only_the_support_leg_changes():
-    turn = np.array([0.04, -0.03])
-    rest = rest_of_robot(turn)
+def test_the_turn_acts_only_while_the_other_foot_holds_the_robot():
+    """With the other foot unloaded, turning the support foot would tilt the whole robot towards the
+    loaded edge (a robot already rolling over it falls): the turn holds until that foot carries load."""
+    centre = ROBOT.plate("right").centre
+    inner_back = loads_at(centre[0] - 0.8 * ROBOT.cleat_x, centre[1] + 0.9 * ROBOT.cleat_y, 0.6 * WEIGHT)
+    com = (centre[0], centre[1], 0.35)
+    flat = SoleFlattening(PARAMS, ROBOT, WEIGHT)
+    held, t = run(flat, inner_back, com=com, other=0.5 * HOLDING_SHARE * WEIGHT)
+    assert np.allclose(held, 0.0)
+    turned, _ = run(flat, inner_back, com=com, other=2.0 * HOLDING_SHARE * WEIGHT, t0=t)
+    assert turned[0] > 0.01 and turned[1] > 0.01
+
+
+def test_the_support_foot_turned_by_its_ankle_alone(kinematics):
+    """The turn brings no part of the legs above the support ankle nearer the other leg: the support
+    hip and knee keep their angles, the flying leg all of its, and the support sole is turned against
+    the trunk by the turn (roll about its x, pitch about its y)."""
+    support = "left"
+    roll, pitch = 0.05, -0.04
     trunk = np.eye(4)
-    trunk[:3, 3] = (0.0, 0.08, 0.39)
+    trunk[:3, 3] = (0.0, 0.06, 0.36)
     flying = np.eye(4)
-    flying[:3, 3] = (0.0, 0.16, 0.0)
+    flying[:3, 3] = (0.05, -0.16, 0.04)
+    before = kinematics.solve(support, trunk, flying)
+    motion = kinematics.ankle_turn(support, before, roll, pitch)
+    rest = np.linalg.inv(motion)
     t2, f2 = rest @ trunk, rest @ flying
-    # the flying foot against the trunk as before: the flying leg's joints do not change
+    after = kinematics.solve(support, t2, f2)
+    legs = ROBOT.legs
+    for j in legs[support].joints[:4] + legs["right"].joints:
+        assert after[j] == pytest.approx(before[j], abs=1e-6), j
     assert np.allclose(np.linalg.inv(t2) @ f2, np.linalg.inv(trunk) @ flying)
-    # the support sole turned against the trunk by the turn: roll, then pitch
-    sole_in_trunk = np.linalg.inv(t2)[:3, :3]
-    roll = math.atan2(sole_in_trunk[2, 1], sole_in_trunk[2, 2])
-    pitch = math.asin(-sole_in_trunk[2, 0])
-    assert roll == pytest.approx(turn[0], abs=1e-9) and pitch == pytest.approx(turn[1], abs=1e-9)
-    assert np.allclose(rest_of_robot(turn, fade=0.0), np.eye(4))
+    # the sole against the trunk: turned by the motion, which is the roll and the pitch asked for
+    assert np.allclose(np.linalg.inv(t2), np.linalg.inv(trunk) @ motion)
+    R = motion[:3, :3]
+    assert math.atan2(R[2, 1], R[2, 2]) == pytest.approx(roll, abs=2e-3)
+    assert math.asin(-R[2, 0]) == pytest.approx(pitch, abs=2e-3)
+    assert np.allclose(kinematics.ankle_turn(support, before, 0.0, 0.0), np.eye(4))
 
 
 @pytest.fixture(scope="module")
@@ -132,3 +156,18 @@ def test_a_dead_cell_stops_the_turn():
         for _ in range(5):                               # each message seen at five control steps
             turn = live.update(t + _ * 1e-4, "right", True, cells, np.array((centre[0], centre[1], 0.35)), stamp=t)
     assert not live.dead_cell and turn[0] > 0.01
+
+
+@pytest.mark.parametrize("seed, goal", [
+    # reach_benchmark --kick 40 --robots 5 --realism randomized, session 8: up without the turn, and
+    (1087, (0.26, -0.05, 0.0, 1.0)),      # the turn, integrating as the robot rolled over the support
+                                          # foot's outer edge (the other foot unloaded), felled it
+    (1167, (0.14, 0.0, -15.0, 1.4)),      # the turn about the sole's origin leaned the support shank
+                                          # into the flying foot (60 ticks of contact)
+])
+def test_the_turn_fells_no_robot_and_brings_no_leg_to_the_other(kinematics, seed, goal):
+    sim = KidSim(DEFAULT_URDF, robot=ROBOT, realism="randomized")
+    x, y, deg, v = goal
+    out = run_kick(sim, KickController(ROBOT, kinematics, stabilizer_params=PARAMS),
+                   KickGoal(x, y, math.radians(deg), v), seed=seed)
+    assert not out.fell and out.success and out.leg_contacts == 0, out
