@@ -47,9 +47,10 @@ class QuinticSpline:
                 "coeffs": np.array(self.coeffs, float).reshape(-1, 6)}
 
     def __setstate__(self, state):
-        self.keyframes = [Keyframe(*map(float, row)) for row in state["frames"]]
+        # tolist: Python floats at once (the plan is unpickled on the goal's way to its first command)
+        self.keyframes = [Keyframe(*row) for row in state["frames"].tolist()]
         self.times = [k.t for k in self.keyframes]
-        self.coeffs = [tuple(map(float, c)) for c in state["coeffs"]]
+        self.coeffs = [tuple(c) for c in state["coeffs"].tolist()]
 
     def shift(self, dt: float):
         """Move the whole spline dt later in time (the segments' shapes do not change)."""
@@ -115,6 +116,10 @@ class PoseSpline:
 
     def sample(self, t: float, derivative: int = 0) -> np.ndarray:
         return np.array([s.sample(t, derivative) for s in self.splines])
+
+    def __getstate__(self):
+        # without sample_array's cache (the six splines again): it is rebuilt when next needed
+        return {k: v for k, v in self.__dict__.items() if k != "_arrays"}
 
     def shift(self, dt: float):
         for s in self.splines:
