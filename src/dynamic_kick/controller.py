@@ -100,6 +100,12 @@ class KickController:
     def active(self):
         return self.plan is not None
 
+    @property
+    def first_command_due(self) -> bool:
+        """A kick from standing has begun and has given no command yet: its first step is due now (a
+        transport steps at once when its plan is committed, not at its next tick)."""
+        return self.plan is not None and self.starting
+
     def plan_kick(self, goal: KickGoal, sensors: Sensors) -> KickPlan:
         """A kick from the robot's measured stance, not started yet (raises GoalRejected /
         GoalUnreachable). Reads no controller state: it may run beside the control loop."""

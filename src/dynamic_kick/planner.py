@@ -56,6 +56,7 @@ class Prepared:
     held_time: float = 0.0
     same_as: Optional[str] = None      # the running goal's id when plan is None
     planning: tuple = (0.0, 0.0)       # (wall, CPU) seconds prepare() took where it ran
+    stamps: tuple = ()                 # (start, end) of it there, time.monotonic (goal_timing.py)
 
 
 def same_goal(a: KickGoal, b: KickGoal, at: Optional[float] = None, params: Optional[KickParams] = None) -> bool:
@@ -76,14 +77,17 @@ def prepare(controller: KickController, goal_id: str, goal: KickGoal, snap: Snap
     controller's engine parameters (set to the snapshot's). A re-aimed kick takes over `lead` s after
     the snapshot. The kick direction is wrapped to -pi..pi first (345 deg is -15 deg). The same goal
     as the running kick's (within SAME_BALL, SAME_YAW, SAME_SPEED) is not re-planned. The answer (or
-    the exception, as its `planning`) carries the wall and CPU time it took where it ran."""
-    start, cpu = time.perf_counter(), time.thread_time()
+    the exception, as its `planning`) carries the wall and CPU time it took where it ran, and its start
+    and end there (`stamps`, time.monotonic: comparable between processes)."""
+    start, cpu, began = time.perf_counter(), time.thread_time(), time.monotonic()
     try:
         prepared = _prepare(controller, goal_id, goal, snap, lead)
     except (GoalRejected, GoalUnreachable) as e:
         e.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+        e.stamps = (began, time.monotonic())
         raise
     prepared.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+    prepared.stamps = (began, time.monotonic())
     return prepared
 
 

@@ -51,6 +51,21 @@ def test_kick_starts_at_the_first_step_however_late():
     assert c.plan.start_time == pytest.approx(2.0)
 
 
+def test_a_kick_from_standing_says_its_first_command_is_due_until_it_is_given():
+    # a transport steps at once when the plan is committed (not at its next tick); a re-aimed kick
+    # takes over at its own start time, so nothing is due for it
+    c = KickController(ROBOT, StandingKinematics(ROBOT))
+    assert not c.first_command_due
+    c.begin(c.plan_kick(GOAL, Sensors(t=0.0, joints={})))
+    assert c.first_command_due
+    c.step(Sensors(t=0.3, joints={}))
+    assert not c.first_command_due
+    c.retarget(replace(GOAL, kick_yaw=math.radians(10)), 0.35)
+    assert not c.first_command_due
+    c.cancel(0.4)
+    assert not c.first_command_due
+
+
 def test_a_nan_reading_never_reaches_the_command():
     # a CoM (or any reading) that is not a number: the command is the plan's, never NaN
     class NanKinematics(StandingKinematics):

@@ -5,11 +5,14 @@ node's check_trajectory as the last word of a plan (~final_check:=ik_node).
 Goals are never planned inside actionlib's callback (it holds actionlib's lock, so feedback and status
 would wait behind the plan). Of several waiting goals only the newest is planned; the others are
 answered REJECTED, "replaced by a newer goal before it was planned". Lock order, one way everywhere:
-the node's lock, then nothing; actionlib calls are made after it is released.
+the node's lock, then nothing; actionlib calls are made after it is released. The node's lock is not
+held while a goal is planned (in either drive); a kick's first command is given as soon as its plan
+is committed, before the goal is answered.
 
 Uses the node's `lock`, `session` (KickSession), `controller`, `robot`, `drive`, `tf_buffer`,
-`handles`, `waiting` and `waiting_cv`, `last_step_stamp` and `joints_stamp`, `fallen` and
-`fallen_pub`, `plan_marker_pub`, `sole_of`, `check_srv`, `last_feedback`."""
+`handles`, `waiting` and `waiting_cv`, `last_step_stamp` and `joints_stamp`, `tick_held`, `fallen`
+and `fallen_pub`, `plan_marker_pub`, `sole_of`, `check_srv`, `last_feedback`, its `try_step`,
+`control_step` and `run`, and GoalTimelines' `mark`, `answer` and `close_timeline`."""
 import math
 import time
 
@@ -20,9 +23,11 @@ from geometry_msgs.msg import PointStamped
 from std_msgs.msg import Bool
 
 from dynamic_kick.engine import GoalRejected, GoalUnreachable, KickGoal
+from dynamic_kick.goal_timing import GoalTimeline
 from dynamic_kick.kick_session import ABORTED, REJECTED, UNREACHABLE, GoalEvent, direction_in_base
 from dynamic_kick.msg import KickFeedback, KickResult
 from dynamic_kick.ros.conversions import check_request
+from dynamic_kick.ros.goal_timelines import MAX_TIMELINES
 from dynamic_kick.ros.markers import clear_markers, plan_markers
 from dynamic_kick.srv import CheckTrajectory
 
@@ -127,10 +132,15 @@ class GoalHandling:
 
     def on_goal(self, gh):
         """actionlib's goal callback (it holds actionlib's lock): hand the goal to the planner."""
+        received = time.monotonic()
+        gid = gh.get_goal_id().id
         with self.lock:
-            self.handles[gh.get_goal_id().id] = gh
+            self.handles[gid] = gh
+            self.timelines[gid] = GoalTimeline(gid, received)
+            while len(self.timelines) > MAX_TIMELINES:     # goals whose path never ended (a bug)
+                self.timelines.pop(next(iter(self.timelines)))
         with self.waiting_cv:
-            self.waiting.append((gh, time.monotonic()))
+            self.waiting.append((gh, received))
             self.waiting_cv.notify()
 
     def plan_goals(self):
@@ -150,35 +160,33 @@ class GoalHandling:
                 else:
                     event = GoalEvent(gid, "rejected", REJECTED, "replaced by a newer goal before it was planned")
                 self.session.forget(gid)
-                self.tell([event])
+                self.answer([event])
+                self.close_timeline(gid)
+            gid = gh.get_goal_id().id
             try:
                 self.handle_goal(gh, received)
             except Exception as e:     # a bug must not leave the goal (or the planner) hanging
                 rospy.logerr("dynamic_kick: planning failed: %r", e)
-                gid = gh.get_goal_id().id
-                self.tell([GoalEvent(gid, "rejected", REJECTED, "the kick node failed to plan it: %r" % e)])
+                self.answer([GoalEvent(gid, "rejected", REJECTED, "the kick node failed to plan it: %r" % e)])
+            self.close_timeline(gid)
 
     def handle_goal(self, gh, received):
         gid = gh.get_goal_id().id
+        self.mark(gid, "picked")
         if self.session.is_cancel_requested(gid):
             self.session.forget(gid)
-            self.tell([GoalEvent(gid, "canceled", ABORTED, "canceled before the kick started; nothing moved")])
+            self.answer([GoalEvent(gid, "canceled", ABORTED, "canceled before the kick started; nothing moved")])
             return
         goal, reason = self.goal_in_footprint(gh.get_goal())
+        self.mark(gid, "checked")
         if goal is None:
-            self.tell([GoalEvent(gid, "rejected", REJECTED, reason)])
+            self.answer([GoalEvent(gid, "rejected", REJECTED, reason)])
             return
         start = time.monotonic()
-        if self.drive == "timer":
-            events = self.plan_beside_the_loop(gid, goal)
-        else:
-            # in lockstep the simulation waits on the tick whose sensors the plan starts from
-            with self.lock:
-                t = self.last_step_stamp.to_sec() if self.last_step_stamp is not None else \
-                    (self.joints_stamp.to_sec() if self.joints_stamp is not None else 0.0)
-                events = self.session.submit(gid, goal, t)
+        events, after = self.plan_goal(gid, goal)
         planned = time.monotonic()
-        self.tell(events)                  # first the answer, then the log and the markers
+        self.answer(events)                # the first command is out; then the answer, the log, the markers
+        self.run(after)
         where = ""
         if self.session.last_planning is not None:
             wall, on_cpu = self.session.last_planning
@@ -186,20 +194,57 @@ class GoalHandling:
                 wall * 1e3, on_cpu * 1e3, "planner process" if self.session.planner is not None else "node")
         self.report(goal, events, "%.1f ms after it arrived (the plan %.1f ms%s)"
                     % ((planned - received) * 1e3, (planned - start) * 1e3, where))
+        self.mark(gid, "reported")
 
-    def plan_beside_the_loop(self, gid, goal):
-        """On a robot the plan is made beside the control loop, which must not stall: a re-aimed kick
-        takes over REPLAN_LEAD ahead, the running plan goes on until then."""
+    def plan_goal(self, gid, goal):
+        """Plan the goal beside the control loop and start it: (events, the actionlib calls of the
+        first control step). The first command is given as soon as the plan is committed, if the
+        controller says it is due (a kick from standing), in this thread. On a robot (timer drive)
+        the loop never waits: a re-aimed kick takes over REPLAN_LEAD ahead, the running plan goes on
+        until then. In lockstep the tick the simulation waits on is held while the goal is planned
+        (its sensors are taken in, it is not answered), then answered: with the kick's first command,
+        or, if none is due, as the loop would have."""
+        lockstep = self.drive == "joint_states"
         try:
             with self.lock:
-                snap = self.session.snapshot(rospy.Time.now().to_sec())
-            prepared = self.session.prepare(gid, goal, snap, lead=REPLAN_LEAD)
-        except GoalRejected as e:
-            return [GoalEvent(gid, "rejected", REJECTED, str(e))]
-        except GoalUnreachable as e:
-            return [GoalEvent(gid, "rejected", UNREACHABLE, str(e))]
-        with self.lock:
-            return self.session.commit(prepared, now=rospy.Time.now().to_sec())
+                if lockstep:
+                    stamp = self.last_step_stamp if self.last_step_stamp is not None else self.joints_stamp
+                    t = stamp.to_sec() if stamp is not None else 0.0
+                    self.tick_held = True
+                else:
+                    t = rospy.Time.now().to_sec()
+                snap = self.session.snapshot(t)
+            self.mark(gid, "snapshot")
+            prepared = self.session.prepare(gid, goal, snap, lead=0.0 if lockstep else REPLAN_LEAD)
+            self.mark_plan(gid, prepared)
+            with self.lock:
+                events = self.session.commit(prepared, now=None if lockstep else rospy.Time.now().to_sec())
+                self.mark(gid, "committed")
+                if gid in self.timelines and self.controller.first_command_due and any(
+                        e.goal_id == gid and e.status == "accepted" and not e.same for e in events):
+                    self.timelines[gid].expects_command = True
+                return events, self.held_step(lockstep)
+        except (GoalRejected, GoalUnreachable) as e:
+            self.mark_plan(gid, e)
+            code = UNREACHABLE if isinstance(e, GoalUnreachable) else REJECTED
+            with self.lock:
+                return [GoalEvent(gid, "rejected", code, str(e))], self.held_step(lockstep)
+        finally:
+            if self.tick_held:         # a bug on the way: the held tick is answered all the same
+                with self.lock:
+                    self.tick_held = False
+                    after = self.try_step()
+                self.run(after)
+
+    def held_step(self, lockstep):
+        """Under the node's lock, once a goal is planned: the control step the plan made due (the
+        kick's first command), or in lockstep the held tick's answer."""
+        if lockstep:
+            self.tick_held = False
+            return self.try_step()
+        if self.controller.first_command_due:
+            return self.control_step(rospy.Time.now())
+        return []
 
     def report(self, goal, events, timing):
         for e in events:

@@ -1,0 +1,120 @@
+"""Where the milliseconds of a goal go, from the client's send to the first joint goal (or to the
+answer of a goal that does not kick). Plain Python, no ROS.
+
+The kick node stamps each stage of a goal's path (`GoalTimeline.mark`) with `time.monotonic()`, which is
+CLOCK_MONOTONIC and so comparable between the processes of one machine: the planner process stamps its
+own plan's start and end, a client (perf_benchmark) its send and what it receives. The node publishes
+a goal's timeline once on `kick/goal_timing` (dynamic_kick/GoalTiming) when its path is over; `breakdown`
+turns the stamps of one goal into the stages' durations, each from the stage that caused it (CAUSE), so
+stages that run side by side (the answer and the first command) each get their own figure.
+"""
+import statistics
+import time
+from typing import Dict, List, Optional, Tuple
+
+# stage -> the stage it follows from, in the order of the path. The node's stages:
+#   received       actionlib's goal callback (the goal handed to the goal thread)
+#   picked         the goal thread took it up
+#   checked        the goal's numbers checked, its frame transformed (tf)
+#   snapshot       the node's lock taken, the planning's inputs read
+#   plan_start     planning began where it runs (the planner process, or the goal thread)
+#   plan_end       planning ended there
+#   prepared       the plan (or the refusal) back in the goal thread
+#   committed      the plan started in the controller (the node's lock taken again)
+#   first_command  the kick's first LegPoses published (kicks only)
+#   answered       actionlib told: accepted, or the refusal (UNREACHABLE, REJECTED)
+#   reported       the log line and the plan's markers done (after the answer: not on the path)
+# and a client's: sent, client_poses (the first kick/leg_poses), client_joint_goal (the first
+# joint_goals after it), client_active (the status ACTIVE), client_result (a refused goal's result).
+CAUSE = {
+    "received": "sent",
+    "picked": "received",
+    "checked": "picked",
+    "snapshot": "checked",
+    "plan_start": "snapshot",
+    "plan_end": "plan_start",
+    "prepared": "plan_end",
+    "committed": "prepared",
+    "first_command": "committed",
+    "answered": "committed",
+    "reported": "answered",
+    "client_poses": "first_command",
+    "client_joint_goal": "client_poses",
+    "client_active": "answered",
+    "client_result": "answered",
+}
+STAGES = list(CAUSE)
+# the stages of a goal's whole path in the node's process (the plan itself is plan_start -> plan_end)
+PLAN = ("plan_start", "plan_end")
+
+
+class GoalTimeline:
+    """The stamps (time.monotonic) of one goal's stages; the first stamp of a stage counts."""
+
+    def __init__(self, goal_id: str, received: Optional[float] = None):
+        self.goal_id = goal_id
+        self.stamps: Dict[str, float] = {}
+        self.result = ""                 # accepted, rejected, unreachable or canceled
+        self.expects_command = False     # a kick from standing was committed: its first command ends the path
+        self.closed = False              # the goal thread is done with it
+        self.mark("received", received)
+
+    def mark(self, stage: str, t: Optional[float] = None):
+        if stage not in CAUSE:
+            raise ValueError("no goal stage %r (one of %s)" % (stage, ", ".join(STAGES)))
+        self.stamps.setdefault(stage, time.monotonic() if t is None else t)
+
+    def has(self, stage: str) -> bool:
+        return stage in self.stamps
+
+    @property
+    def complete(self) -> bool:
+        """The goal's path is over: the goal thread is done and a kick's first command is out."""
+        return self.closed and (not self.expects_command or "first_command" in self.stamps)
+
+    def ordered(self) -> Tuple[List[str], List[float]]:
+        """(stages, stamps) in the order of the path."""
+        stages = [s for s in STAGES if s in self.stamps]
+        return stages, [self.stamps[s] for s in stages]
+
+
+def breakdown(stamps: Dict[str, float]) -> Dict[str, float]:
+    """{stage: ms since the stage it follows from} for the stages whose cause is stamped too."""
+    return {stage: (stamps[stage] - stamps[CAUSE[stage]]) * 1e3
+            for stage in STAGES if stage in stamps and CAUSE[stage] in stamps}
+
+
+def path_ms(stamps: Dict[str, float], end: str) -> Optional[float]:
+    """ms from the client's send (else the node's receipt) to `end`, or None."""
+    start = stamps.get("sent", stamps.get("received"))
+    return None if start is None or end not in stamps else (stamps[end] - start) * 1e3
+
+
+def not_planning_ms(stamps: Dict[str, float], end: str) -> Optional[float]:
+    """The part of the path to `end` that is not the plan itself."""
+    whole = path_ms(stamps, end)
+    if whole is None or not all(s in stamps for s in PLAN):
+        return None
+    return whole - (stamps["plan_end"] - stamps["plan_start"]) * 1e3
+
+
+def medians(goals: List[Dict[str, float]]) -> Dict[str, Tuple[float, int]]:
+    """{stage: (median ms over the goals that have it, how many)} of the goals' breakdowns."""
+    per: Dict[str, List[float]] = {}
+    for stamps in goals:
+        for stage, ms in breakdown(stamps).items():
+            per.setdefault(stage, []).append(ms)
+    return {stage: (statistics.median(per[stage]), len(per[stage])) for stage in STAGES if stage in per}
+
+
+def format_breakdown(goals: List[Dict[str, float]], end: str, label: str = "") -> List[str]:
+    """Lines for a report: each stage's median (ms, from the stage it follows from), the whole path to
+    `end` and the part of it that is not the plan."""
+    lines = []
+    for stage, (ms, n) in medians(goals).items():
+        lines.append("%s%-18s %8.2f ms  (from %s; n=%d)" % (label, stage, ms, CAUSE[stage], n))
+    for name, fn in (("whole path to " + end, path_ms), ("of it not the plan", not_planning_ms)):
+        values = [v for v in (fn(g, end) for g in goals) if v is not None]
+        if values:
+            lines.append("%s%-18s %8.2f ms  (median, n=%d)" % (label, name, statistics.median(values), len(values)))
+    return lines
