@@ -43,8 +43,9 @@ def plan_markers(plan, frame, stamp, robot, contact_radius=0.07):
     out.markers.append(ready)
     for mid, spline, rgba in ((3, plan.foot, (0.0, 0.9, 0.2, 1.0)), (4, plan.trunk, (0.8, 0.2, 0.9, 1.0))):
         line = _marker(frame, stamp, mid, Marker.LINE_STRIP, rgba, (0.006, 0, 0))
-        line.points = [point_msg(spline.sample(t)[:3])
-                       for t in np.linspace(plan.start_time, plan.end_time, 120)]
+        # sampled at once (numpy): made in the goal thread as the kick starts, beside the control loop
+        line.points = [Point(x, y, z) for x, y, z in
+                       spline.sample_array(np.linspace(plan.start_time, plan.end_time, 120))[:, :3].tolist()]
         out.markers.append(line)
     poly = _marker(frame, stamp, 5, Marker.LINE_STRIP, (1.0, 1.0, 0.0, 1.0), (0.003, 0, 0))
     fl, fr, bl, br = robot.plate(plan.support).corners()       # the support foot's plate, in its sole frame
