@@ -12,7 +12,8 @@ import statistics
 import time
 from typing import Dict, List, Optional, Tuple
 
-# stage -> the stage it follows from, in the order of the path. The node's stages:
+# stage -> the stages it may follow from, the first stamped counts (a refused goal is answered from
+# its plan, or from its check), in the order of the path. The node's stages:
 #   received       actionlib's goal callback (the goal handed to the goal thread)
 #   picked         the goal thread took it up
 #   checked        the goal's numbers checked, its frame transformed (tf)
@@ -27,21 +28,21 @@ from typing import Dict, List, Optional, Tuple
 # and a client's: sent, client_poses (the first kick/leg_poses), client_joint_goal (the first
 # joint_goals after it), client_active (the status ACTIVE), client_result (a refused goal's result).
 CAUSE = {
-    "received": "sent",
-    "picked": "received",
-    "checked": "picked",
-    "snapshot": "checked",
-    "plan_start": "snapshot",
-    "plan_end": "plan_start",
-    "prepared": "plan_end",
-    "committed": "prepared",
-    "first_command": "committed",
-    "answered": "committed",
-    "reported": "answered",
-    "client_poses": "first_command",
-    "client_joint_goal": "client_poses",
-    "client_active": "answered",
-    "client_result": "answered",
+    "received": ("sent",),
+    "picked": ("received",),
+    "checked": ("picked",),
+    "snapshot": ("checked",),
+    "plan_start": ("snapshot",),
+    "plan_end": ("plan_start",),
+    "prepared": ("plan_end", "snapshot", "checked"),
+    "committed": ("prepared",),
+    "first_command": ("committed",),
+    "answered": ("committed", "prepared", "checked", "picked"),
+    "reported": ("answered",),
+    "client_poses": ("first_command",),
+    "client_joint_goal": ("client_poses",),
+    "client_active": ("answered",),
+    "client_result": ("answered",),
 }
 STAGES = list(CAUSE)
 # the stages of a goal's whole path in the node's process (the plan itself is plan_start -> plan_end)
@@ -78,10 +79,19 @@ class GoalTimeline:
         return stages, [self.stamps[s] for s in stages]
 
 
+def cause_of(stage: str, stamps: Dict[str, float]) -> Optional[str]:
+    """The stage `stage` follows from in these stamps, or None."""
+    return next((c for c in CAUSE[stage] if c in stamps), None)
+
+
 def breakdown(stamps: Dict[str, float]) -> Dict[str, float]:
     """{stage: ms since the stage it follows from} for the stages whose cause is stamped too."""
-    return {stage: (stamps[stage] - stamps[CAUSE[stage]]) * 1e3
-            for stage in STAGES if stage in stamps and CAUSE[stage] in stamps}
+    out = {}
+    for stage in STAGES:
+        cause = cause_of(stage, stamps) if stage in stamps else None
+        if cause is not None:
+            out[stage] = (stamps[stage] - stamps[cause]) * 1e3
+    return out
 
 
 def path_ms(stamps: Dict[str, float], end: str) -> Optional[float]:
@@ -107,12 +117,23 @@ def medians(goals: List[Dict[str, float]]) -> Dict[str, Tuple[float, int]]:
     return {stage: (statistics.median(per[stage]), len(per[stage])) for stage in STAGES if stage in per}
 
 
+def causes(goals: List[Dict[str, float]]) -> Dict[str, str]:
+    """{stage: the stage it followed from in the first of the goals that has it}."""
+    out: Dict[str, str] = {}
+    for stamps in goals:
+        for stage in STAGES:
+            if stage in stamps and stage not in out and cause_of(stage, stamps) is not None:
+                out[stage] = cause_of(stage, stamps)
+    return out
+
+
 def format_breakdown(goals: List[Dict[str, float]], end: str, label: str = "") -> List[str]:
     """Lines for a report: each stage's median (ms, from the stage it follows from), the whole path to
     `end` and the part of it that is not the plan."""
     lines = []
+    cause = causes(goals)
     for stage, (ms, n) in medians(goals).items():
-        lines.append("%s%-18s %8.2f ms  (from %s; n=%d)" % (label, stage, ms, CAUSE[stage], n))
+        lines.append("%s%-18s %8.2f ms  (from %s; n=%d)" % (label, stage, ms, cause[stage], n))
     for name, fn in (("whole path to " + end, path_ms), ("of it not the plan", not_planning_ms)):
         values = [v for v in (fn(g, end) for g in goals) if v is not None]
         if values:

@@ -47,7 +47,15 @@ def test_a_timeline_is_complete_when_the_goal_thread_is_done_and_a_kick_has_its_
     assert t.ordered() == (["received", "first_command"], [1.0, 2.0])
     with pytest.raises(ValueError):
         t.mark("no_such_stage")
-    assert all(cause in CAUSE or cause == "sent" for cause in CAUSE.values())
+    assert all(c in CAUSE or c == "sent" for cs in CAUSE.values() for c in cs)
+
+
+def test_a_refused_goal_is_answered_from_its_plan():
+    s = stamps(sent=0, received=1, picked=1.5, checked=1.6, snapshot=1.7, plan_start=2, plan_end=52,
+               prepared=53, answered=54, client_result=55)
+    b = breakdown(s)
+    assert b["answered"] == pytest.approx(1.0) and b["client_result"] == pytest.approx(1.0)
+    assert breakdown(stamps(received=0, picked=1, checked=2, answered=4))["answered"] == pytest.approx(2.0)
 
 
 def test_a_pose_spline_pickles_without_its_sampling_cache_and_samples_the_same():
