@@ -69,6 +69,7 @@ kick:
   foot_speed: 0.61            # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.084       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.210 s
   settle_time: 0.21           # s: the leg's pendulum time sqrt(L/g)
+  servo_lag: 0.02             # s the servos follow a joint goal late: the simulation's (time step / position gain); measure yours (a goal step's 63 % rise time plus the bus's delay)
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
   max_kick_speed: 1.41        # m/s: the fastest straight kick in front of each foot that plans (1.25 x the servos' foot speed at the kick pose, 1.53 m/s, does not: see the NOTE)
   max_foot_speed: 2.014       # m/s: 1.65 x 1.220 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (leg_right_3_joint limits it)

@@ -71,6 +71,7 @@ kick:
   foot_speed: 0.6
   min_phase_time: 0.08
   settle_time: 0.2
+  servo_lag: 0.02
   kick_speed_gain: 1.0
   max_kick_speed: 1.5
   max_foot_speed: 2.0

@@ -68,6 +68,7 @@ kick:
   foot_speed: 0.289           # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.064       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.160 s
   settle_time: 0.16           # s: the leg's pendulum time sqrt(L/g)
+  servo_lag: 0.02             # s the servos follow a joint goal late: the simulation's (time step / position gain); measure yours (a goal step's 63 % rise time plus the bus's delay)
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
   max_kick_speed: 0.72        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); the straight kicks in front of each foot plan at it
   max_foot_speed: 0.953       # m/s: 1.65 x 0.578 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (r_hip_pitch limits it)

@@ -76,6 +76,7 @@ kick:
   foot_speed: 0.517           # 0.5 x the servos' foot speed at the kick pose
   min_phase_time: 0.096       # s: 0.4 x the leg's pendulum time sqrt(L/g) = 0.240 s
   settle_time: 0.24           # s: the leg's pendulum time sqrt(L/g)
+  servo_lag: 0.02             # s the servos follow a joint goal late: the simulation's (time step / position gain); measure yours (a goal step's 63 % rise time plus the bus's delay)
   kick_speed_gain: 1.0        # ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)
   max_kick_speed: 1.29        # m/s: 1.25 x the servos' foot speed at the kick pose (the kick also turns the foot and moves the trunk); the straight kicks in front of each foot plan at it
   max_foot_speed: 1.705       # m/s: 1.65 x 1.033 m/s, the flying foot's forward speed at the kick pose with no joint above 0.9 of its URDF <limit velocity> (right_hip_pitch limits it)

@@ -149,7 +149,7 @@ class KickController:
     def cancel(self, t: float):
         """Bring the flying foot down and the trunk back, smoothly, from wherever the kick is."""
         if self.plan is not None:
-            self.plan, self.next_plan = stop_plan(self.engine, self.plan, t), None
+            self.plan, self.next_plan = stop_plan(self.engine, self.plan, t + self.lead), None
             self.settle = None
 
     def hold(self, t: float) -> Optional[Command]:
@@ -185,7 +185,7 @@ class KickController:
         else:
             touch = self.touchdown.state if self.touchdown is not None else None
         self.last_step_t = s.t
-        sample = plan.sample(s.t)
+        sample = self._sample(plan, s.t)
         support = plan.support
         flying = sample.flying_foot
         if touch is not None:
@@ -253,8 +253,21 @@ class KickController:
             # put the flying foot down at once, where it is (stop_plan hurry); the trunk then goes back
             self.balance_lost = cmd.balance_lost = "balance lost in %s (%s)" % (sample.phase,
                                                                               self.stabilizer.balance_lost)
-            self.plan, self.next_plan = stop_plan(self.engine, plan, s.t, hurry=True), None
+            self.plan, self.next_plan = stop_plan(self.engine, plan, s.t + self.lead, hurry=True), None
         return cmd
+
+    @property
+    def lead(self) -> float:
+        """s the joint goals lead the plan by: the servos' lag (servo_lag), so the legs are where the plan
+        puts them at the plan's time (the foot meets the ball when and as fast as planned)."""
+        return max(float(self.engine.params.servo_lag), 0.0)
+
+    def _sample(self, plan: KickPlan, t: float):
+        """The plan's poses `lead` ahead of t, its phase (what the robot is doing: the sensors' view) and
+        its end at t."""
+        sample = plan.sample(t + self.lead)
+        sample.t, sample.phase, sample.done = t, plan.phase_at(t), t >= plan.end_time
+        return sample
 
     def _support_turn(self, plan: KickPlan, phase: str, s: Sensors, sole: np.ndarray, cop) -> float:
         """The support sole's turn on the ground to take back from the flying foot (support_yaw.py)."""

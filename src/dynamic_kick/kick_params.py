@@ -28,6 +28,9 @@ class KickParams:
     foot_speed: float = 0.6
     min_phase_time: float = 0.08
     settle_time: float = 0.2
+    servo_lag: float = 0.02              # s the servos follow a joint goal late (their position loop's lag
+                                         # and the bus): the goals are the plan's this far ahead, so the legs
+                                         # move on the plan's time and the foot meets the ball when planned
     kick_speed_gain: float = 1.0
     max_kick_speed: float = 1.5          # the fastest ball the robot's servos manage (simulation)
     max_foot_speed: float = 2.0          # the leg servos' limit at the foot

@@ -9,6 +9,8 @@ from .facts import RobotFacts
 from .stance import KICK_CROUCH, SERVO_SPEED_FRACTION, kick_height, kick_trunk_height, plate_centre
 from .values import num as _num
 
+SERVO_LAG = 0.02    # s: the simulated servos' first-order lag (sim_servos: time step / position gain, 2 ms / 0.1)
+
 JOINT_ZERO_ERROR = math.radians(1.5)   # rad: how far a servo's zero may be off (a team's calibration)
 
 
@@ -53,6 +55,8 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("foot_speed", _num(0.5 * v_servo, 3), "0.5 x the servos' foot speed at the kick pose")
     add("min_phase_time", _num(0.4 * T, 3), "s: 0.4 x the leg's pendulum time sqrt(L/g) = %.3f s" % T)
     add("settle_time", _num(1.0 * T, 3), "s: the leg's pendulum time sqrt(L/g)")
+    add("servo_lag", SERVO_LAG, "s the servos follow a joint goal late: the simulation's (time step / position gain); "
+        "measure yours (a goal step's 63 % rise time plus the bus's delay)")
     add("kick_speed_gain", 1.0, "ball speed per foot speed at contact (measure it: kick_benchmark's v got/asked)")
     if top_speed is None:
         add("max_kick_speed", _num(1.25 * v_servo, 2), "m/s: 1.25 x the servos' foot speed at the kick pose (the "
