@@ -41,6 +41,10 @@ class ServoChecks:
     def contact_verdict(self, fraction, joint, speed) -> Verdict:
         if fraction >= self.params.min_contact_speed_fraction:
             return Verdict(True)
+        if joint == "the IK":   # not the servos: a pose of the run-up or the contact stretch is out of the legs' reach
+            return Verdict(False, "the legs cannot reach the kick's run-up and contact stretch at %.2f m/s (the IK "
+                           "finds no joint angles for a pose of it)" % speed, "contact_speed",
+                           badness=self.params.min_contact_speed_fraction - fraction)
         # a fraction at or below zero: the servos would still be bringing the foot back to the run-up
         moved = ("at only %.0f%% of" % (100 * fraction) if fraction > 0 else
                  "not forward at all, against")

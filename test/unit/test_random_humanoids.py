@@ -112,3 +112,38 @@ def test_a_wide_hipped_robot_stands_its_feet_under_the_hips(tmp_path):
             plan = controller.plan_kick(KickGoal(*places.goal(ahead, aside, 0.0, 14 / 15)),
                                         Sensors(t=0.0, joints=dict(robot.standing_joints)))
             assert plan.kicking_foot == ("right" if aside < 0 else "left")
+
+
+UNSEEN_SEEDS = (301, 302, 303)   # drawn once for this test (session 9), never tuned on: not changed after a failure
+
+
+@pytest.mark.parametrize("seed", UNSEEN_SEEDS)
+def test_an_unseen_humanoid_kicks_straight_with_its_made_yaml(seed, tmp_path):
+    """What a team does with a new robot: make_robot_yaml on its URDF, untouched, then a straight kick in
+    front of the right foot (kick_demo's place, 2/3 of the YAML's max_kick_speed) plans and, in the
+    simulation (servo lag and leg self-collision on), the robot stays up, the legs do not touch, and the
+    ball goes within 15 deg of straight at within 20 % of the speed asked."""
+    pytest.importorskip("pybullet")
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.goal_places import GoalPlaces
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.sim import KidSim
+    from dynamic_kick.sim_kick import run_kick
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(seed, tmp_path)
+    assert "no straight kick" not in text, [line for line in text.splitlines() if line.startswith("# NOTE")]
+    robot = load_robot_config(yaml.safe_load(text))
+    kinematics = Kinematics(robot, read_urdf(urdf))
+    goal = KickGoal(*GoalPlaces.of(robot).goal(1.25, -1.125, 0.0, 2 / 3))
+    plan = KickController(robot, kinematics).plan_kick(goal, Sensors(t=0.0, joints=dict(robot.standing_joints)))
+    assert plan.kicking_foot == "right"
+    sim = KidSim(urdf, robot=robot)
+    try:
+        o = run_kick(sim, KickController(robot, kinematics), goal, seed=seed)
+    finally:
+        sim.close()
+    assert o.status == "kicked" and not o.fell and o.ball_hit, (o.status, o.reason, o.fell)
+    assert o.leg_contacts == 0
+    assert o.direction_error <= 15.0
+    assert abs(o.ball_speed / goal.kick_speed - 1.0) <= 0.2, (o.ball_speed, goal.kick_speed)

@@ -290,3 +290,30 @@ def test_a_foot_plate_in_pieces_is_one_sole():
     pieces = yaml.safe_load(make_robot_yaml(ET.tostring(root, encoding="unicode")))
     plain = yaml.safe_load(make_robot_yaml(read(SMALL_URDF)))
     assert pieces["sole"] == plain["sole"]
+
+
+def _kid_with_knee_effort(effort):
+    root = ET.fromstring(read(KID_URDF))
+    for j in root.iter("joint"):
+        if j.get("name") in ("LKnee", "RKnee"):
+            j.find("limit").set("effort", str(effort))
+    return ET.tostring(root, encoding="unicode")
+
+
+def test_a_robot_whose_servos_cannot_hold_it_standing_is_refused():
+    """Knees of 1.5 N m under the kid's 7.5 kg (gravity puts about 1.9 N m on each in its standing pose on
+    both feet): no YAML, an error naming the joint, instead of a YAML that silently falls."""
+    with pytest.raises(RobotYamlError) as e:
+        make_robot_yaml(_kid_with_knee_effort(1.5))
+    assert "cannot stand" in str(e.value) and "Knee" in str(e.value)
+
+
+def test_a_robot_that_cannot_stand_on_one_foot_is_told_so():
+    """Knees of 3 N m hold the kid on both feet (1.9 N m) but not on one (3.9 N m): the YAML's NOTE says so."""
+    from dynamic_kick.robot_yaml.standing_torque import standing_verdict
+    from dynamic_kick.robot_yaml.urdf_tree import UrdfTree
+    xml = _kid_with_knee_effort(3.0)
+    joints = yaml.safe_load(read(KID_YAML))["standing"]["joints"]
+    error, note = standing_verdict(UrdfTree(xml), robot_facts(xml), joints)
+    assert error is None and "cannot stand on one foot" in note and "Knee" in note
+    assert standing_verdict(UrdfTree(read(KID_URDF)), robot_facts(read(KID_URDF)), joints) == (None, None)

@@ -46,6 +46,7 @@ class Link:
     name: str
     mass: float = 0.0
     has_inertial: bool = False
+    com: Tuple[float, float, float] = (0.0, 0.0, 0.0)   # the inertial origin in the link frame
     collisions: List[Collision] = field(default_factory=list)
 
 
@@ -74,6 +75,7 @@ def _link(l) -> Link:
         link.has_inertial = True
         m = inertial.find("mass")
         link.mass = float(m.get("value", 0.0)) if m is not None else 0.0
+        link.com = tuple(_origin(inertial.find("origin"))[:3, 3])
     for c in l.findall("collision"):
         g = c.find("geometry")
         if g is None or len(g) == 0:

@@ -12,7 +12,8 @@ from .kick_speed import LOWEST_FRACTION, top_straight_speed
 from .stance import (STANDING_CROUCH, hip_stance, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
                      plate_centre, soles_off_the_boxes, standing_stance, standing_trunk_height)
 from ..urdf_text import read_urdf
-from .urdf_tree import UrdfTree
+from .standing_torque import standing_verdict
+from .urdf_tree import RobotYamlError, UrdfTree
 from .values import num as _num, text as _text
 
 REASON_CHARS = 400         # of the planner's reason in a NOTE
@@ -43,6 +44,10 @@ def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_ra
     """(the YAML's text with this standing stance, whether a straight kick plans with it)."""
     trunk_height = standing_trunk_height(f)
     joints, com, ik_mass = standing_pose(f, urdf_xml, stance, trunk_height)
+    error, note = standing_verdict(UrdfTree(urdf_xml), f, joints)
+    if error:
+        raise RobotYamlError(error)
+    notes = list(notes) + ([note] if note else [])
     v_servo, servo_joint, ahead = servo_foot_speed(f, urdf_xml, stance, kick_trunk_height(f),
                                                    kick_height(f, ball_radius))
 
