@@ -6,6 +6,7 @@ simulated kick): the demo's four (straight with each foot, +-15 deg, 14/15 of ma
 to --sample planned goals of the quick grid (seeded). One line a seed, then a Markdown table.
 
   python3 tools/random_survey.py --seeds 100-119 [--out DIR] [--sample N] [--json FILE]
+  python3 tools/random_survey.py --robot URDF YAML [--sample N]     (a robot of its own, the same kicks)
       (the workspace sourced; DIR holds each seed's URDF, meshes and YAML)
 
 A kick counts as up (the robot did not fall), within 15 deg (up, ball hit, its direction within 15 deg of
@@ -64,6 +65,11 @@ def survey(seed, out, sample, workers):
     yaml_path = os.path.join(out, "random_%d.yaml" % seed)
     with open(yaml_path, "w") as fh:
         fh.write(text)
+    return kicks(row, path, yaml_path, text, sample, workers, seed)
+
+
+def kicks(row, path, yaml_path, text, sample, workers, seed):
+    """The quick grid planned and the kicks simulated on the robot of URDF `path` and its YAML."""
     row["yaml"] = "ok"
     row["notes"] = [line[8:] for line in text.splitlines() if line.startswith("# NOTE:")]
     robot = load_robot_config(yaml.safe_load(text))
@@ -118,7 +124,21 @@ def main():
     ap.add_argument("--sample", type=int, default=4, help="planned quick-grid goals kicked a seed")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--json", help="every seed's rows here")
+    ap.add_argument("--robot", nargs=2, metavar=("URDF", "YAML"), help="a robot of its own instead of the seeds "
+                    "(its YAML as it is; the sample's seed 1)")
     a = ap.parse_args()
+    if a.robot:
+        with open(a.robot[1]) as fh:
+            text = fh.read()
+        row = kicks(dict(seed=1, robot=os.path.basename(a.robot[0]), notes=[]), a.robot[0], a.robot[1], text,
+                    a.sample, a.workers, 1)
+        s = summary(row)
+        print("%s: planned %s; demo %s; sample %s; v got/asked %s" % (row["robot"], s["planned"], s["demo"],
+                                                                    s["sample"], s["speeds"]))
+        for k in row["kicks"]:
+            print("    ball (%.3f, %+.3f) %+.0f deg %.2f m/s: %s, up %s, v ratio %.2f, dir err %.1f, legs %s" % (
+                *k["goal"], k["status"], k["up"], k["speed_ratio"], k["direction_error"], k["legs"]))
+        return 0
     seeds = (list(range(int(a.seeds.split("-")[0]), int(a.seeds.split("-")[1]) + 1)) if "-" in a.seeds
              else [int(s) for s in a.seeds.split(",")])
     os.makedirs(a.out, exist_ok=True)
