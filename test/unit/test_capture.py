@@ -7,7 +7,7 @@ import pytest
 
 from dynamic_kick.capture import BalanceWatch
 from dynamic_kick.controller import KickController
-from dynamic_kick.engine import KickGoal
+from dynamic_kick.engine import KickGoal, KickParams
 from dynamic_kick.kick_session import ABORTED, SUCCESS, KickSession
 from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, GRAVITY, load_robot_yaml
@@ -125,7 +125,9 @@ def roll_quaternion(angle):
 def kick(kinematics, push_rate, **params):
     """A kick whose robot starts to tip toward its flying foot (rolling right at push_rate rad/s) once
     the foot is up; (events, commands, the controller's plan when the kick was given up)."""
-    c = KickController(ROBOT, kinematics, stabilizer_params=replace(PARAMS, **params))
+    # this robot's joints are its goals at once (no servo lag): the goals lead nothing
+    c = KickController(ROBOT, kinematics, replace(KickParams.from_dict(ROBOT.kick_defaults), servo_lag=0.0),
+                       stabilizer_params=replace(PARAMS, **params))
     s = KickSession(c)
     joints = standing_joints()
     t, roll, rate = 0.0, 0.0, 0.0

@@ -78,7 +78,7 @@ def test_the_flying_foot_turns_back_by_the_support_sole_s_turn():
     cmds = run(c, yaw, t_turn + 0.3, rate)
     cmd = cmds[-1]
     assert cmd.phase in ("windup", "kick")
-    planned = c.plan.sample(cmd.t).flying_foot
+    planned = c.plan.sample(cmd.t + c.lead).flying_foot      # the goals lead the plan by servo_lag
     assert cmd.support_yaw == pytest.approx(turn, abs=1e-4)
     assert yaw_of(cmd.flying_foot) - yaw_of(planned) == pytest.approx(-cmd.support_yaw, abs=1e-9)
     expected = turned_about(planned, -cmd.support_yaw, c.support_yaw.pivot)
@@ -97,7 +97,7 @@ def test_switched_off_the_command_is_the_plan_s():
     cmds = run(c, lambda t: math.radians(-3.0) if t > t_turn else 0.0, t_turn + 0.3)
     cmd = cmds[-1]
     assert cmd.support_yaw == 0.0
-    np.testing.assert_allclose(cmd.flying_foot, c.plan.sample(cmd.t).flying_foot, atol=1e-12)
+    np.testing.assert_allclose(cmd.flying_foot, c.plan.sample(cmd.t + c.lead).flying_foot, atol=1e-12)
 
 
 def test_the_robot_s_heading_and_a_turn_with_both_feet_down_are_no_turn_of_the_kick():
