@@ -152,3 +152,12 @@ def test_an_unseen_humanoid_kicks_straight_with_its_made_yaml(seed, tmp_path):
     assert o.leg_contacts == 0
     assert o.direction_error <= 15.0
     assert abs(o.ball_speed / goal.kick_speed - 1.0) <= 0.2, (o.ball_speed, goal.kick_speed)
+
+
+def test_the_note_names_the_refused_kick_not_a_ball_lying_on_the_foot(tmp_path):
+    """Seed 119 (hip roll 0.35 rad inward): no straight kick plans at all, and the maker's nearest straight
+    goal lies on the foot (the goal check refuses it where it lies): the NOTE named that ball ("would
+    overlap the right foot") instead of what the planner refused the kicks for."""
+    _urdf, text = generate(119, tmp_path)
+    note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
+    assert "would overlap" not in note and "l_hip_roll would come within" in note

@@ -17,9 +17,11 @@ STRAIGHT_GOALS = ((0.9375, -1.125), (0.9375, 1.125), (1.25, -1.125), (1.25, 1.12
 # kick_demo's distance
 
 
-def straight_kick_refusals(yaml_text: str, urdf_xml: str, speed: float, goals=STRAIGHT_GOALS) -> Dict[int, str]:
+def straight_kick_refusals(yaml_text: str, urdf_xml: str, speed: float, goals=STRAIGHT_GOALS,
+                           rejected=None) -> Dict[int, str]:
     """{index in goals: the engine's reason} of the straight kicks at `speed` (m/s, also the max_kick_speed
-    they plan with) that do not plan, on the robot the YAML text describes."""
+    they plan with) that do not plan, on the robot the YAML text describes; `rejected` (a set): gets the
+    indices of the goals refused by the goal check (a ball overlapping a foot), not by the kick."""
     from ..controller import KickController, Sensors
     from ..engine import GoalRejected, GoalUnreachable, KickGoal
     from ..goal_places import GoalPlaces
@@ -38,6 +40,8 @@ def straight_kick_refusals(yaml_text: str, urdf_xml: str, speed: float, goals=ST
             controller.plan_kick(goal, sensors)
         except (GoalRejected, GoalUnreachable) as e:
             out[i] = "ball (%.3f, %.3f) m at %.2f m/s: %s" % (goal.ball_x, goal.ball_y, speed, e)
+            if rejected is not None and not isinstance(e, GoalUnreachable):
+                rejected.add(i)
     return out
 
 
@@ -51,10 +55,12 @@ def top_straight_speed(yaml_text_at, urdf_xml: str, rule: float) -> Tuple[float,
     if not at_rule:
         return rule, None
     lo = LOWEST_FRACTION * rule
-    slow = straight_kick_refusals(yaml_text_at(lo), urdf_xml, lo)
+    rejected = set()
+    slow = straight_kick_refusals(yaml_text_at(lo), urdf_xml, lo, rejected=rejected)
     speed_bound = [i for i in at_rule if i not in slow]
     if len(slow) == len(STRAIGHT_GOALS):
-        return rule, slow[0]
+        # the NOTE names a kick the planner refused, not a ball the goal check refuses where it lies
+        return rule, slow[min((i for i in slow if i not in rejected), default=min(slow))]
     if not speed_bound:
         return rule, None
     goals = [g for i, g in enumerate(STRAIGHT_GOALS) if i not in slow]
