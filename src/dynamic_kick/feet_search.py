@@ -4,6 +4,7 @@ plan found is the kick; when no pass finds one, each pass's kicks whose poses be
 are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); when that finds none
 either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
 what stopped it."""
+from . import search as search_module
 from .search import SEARCHES, FootSearch
 
 
@@ -12,15 +13,19 @@ def plan_feet(engine, goal, starts, search="default"):
     (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
     pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
     first, later, tried = {}, {}, []
-    for variant in SEARCHES[search]["passes"]:
+    for n, variant in enumerate(SEARCHES[search]["passes"]):
         searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
-        plan = search_feet(searches, SEARCHES[search]["turn"])
+        # after the first pass, a foot whose every contact pose fails in the robot model is not searched
+        # (FootSearch.contact_possible: no windup or run-up reaches a contact the leg cannot be at)
+        plan = search_feet(searches if n == 0 else gated(searches), SEARCHES[search]["turn"])
         if plan is not None:
             return plan, None
         tried.append(searches)
-    # last, each pass's kicks whose poses before the contact failed, on the shorter stretch
+    # last, each pass's kicks whose poses before the contact failed, on the shorter stretch (the same
+    # contact poses: a pass none of whose contacts the leg can be at has nothing to retry)
     for searches in tried:
-        plan = search_feet(searches, SEARCHES[search]["turn"], FootSearch.stretched_steps)
+        plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
+                           FootSearch.stretched_steps)
         if plan is not None:
             return plan, None
     for searches in tried:
@@ -31,6 +36,13 @@ def plan_feet(engine, goal, starts, search="default"):
                                          or f.best[0] > later[f.kicking].best[0]):
                 later[f.kicking] = f
     return None, [FootMiss(foot, first[foot], later.get(foot)) for foot in starts]
+
+
+def gated(searches):
+    """The searches whose foot can be at the ball at the contact in some pose (search.CONTACT_GATE)."""
+    if not search_module.CONTACT_GATE:
+        return list(searches)
+    return [f for f in searches if f.contact_possible()]
 
 
 class FootMiss:

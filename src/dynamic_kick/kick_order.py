@@ -152,6 +152,36 @@ class KickOrder:
             [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
                         flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
 
+    def contact_possible(self) -> bool:
+        """Whether any kick of this pass (face, contact point, tilt of the mode's grid) can have the flying
+        sole at the ball at the moment of contact in the robot model (IK, joint limits, the legs merely
+        apart: looser than the plan's min_leg_distance), the trunk where the trunk model puts it: the
+        reach bound of tools/reach_bound.py as a gate. A pass whose every contact pose fails cannot find
+        a kick (no windup, run-up, speed or timing changes that pose), so it is skipped (feet_search.py).
+        Cached; without a robot model, or in the exhaustive search, always True."""
+        if getattr(self, "_contact_possible", None) is None:
+            self._contact_possible = True
+            if self.check.servos is not None and self.mode["reach_prune"]:
+                p = self.params
+                base, gain, raised = self.trunk_model()
+                self._contact_possible = False
+                seen = set()
+                for c in candidate_kicks(self.goal, self.kicking, self.robot, p, [p.windup_distance],
+                                         self.mode["offsets"], self.mode["tilts"]):
+                    if (c.face, c.along, c.tilt) in seen:
+                        continue
+                    seen.add((c.face, c.along, c.tilt))
+                    g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+                    contact = g.foot_at(g.contact_point, p.kick_height)
+                    trunk = np.array(base, float)
+                    trunk[:2] += gain @ (contact[:2] - raised[:2])
+                    if self.check.servos.validate(
+                            [KickSample(t=0.0, phase="kick", support=self.support, trunk=pose_matrix(trunk),
+                                        flying_foot=pose_matrix(contact), done=False)], 0.0).ok:
+                        self._contact_possible = True
+                        break
+        return self._contact_possible
+
     def features(self, kicks):
         """Each kick's place in the candidate space, every axis scaled to about 0..1."""
         p = self.params

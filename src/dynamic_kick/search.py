@@ -50,6 +50,11 @@ PASSES = ({}, {"run_up_turns": 5, "crouch": True, "pelvis_turn": 1, "kick_checks
 # the whole stretch at max_kick_speed, candidates.shortest_stretch) and the same run-up, the kick-ready
 # point nearer the ball; the exhaustive search has it as a pass
 STRETCH_FRACTION = 0.5
+# the reach bound as the search's gate (FootSearch.contact_possible): a pass stops after GATE_AFTER kicks
+# when no contact pose of its foot passes the robot model, and after the first pass such a foot is not
+# searched again (feet_search.plan_feet)
+CONTACT_GATE = True
+GATE_AFTER = 3
 STRETCH_BUDGET = 0.5    # of the pass's kicks and whole plans, for those retried with the shorter stretch
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
@@ -190,6 +195,8 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         for base in self.ranked_kicks():
             if self.mode["kick_checks"] is not None and self.kick_checks >= self.mode["kick_checks"]:
                 break
+            if self.kick_checks == GATE_AFTER and CONTACT_GATE and not self.contact_possible():
+                break       # the first kicks failed and no contact pose of this foot passes: no kick can
             self.kick_checks += 1
             result = yield from self.try_kick(self.searching(base), base, keep=True)
             if result is not None:
