@@ -24,7 +24,7 @@ from actionlib_msgs.msg import GoalStatus
 from dynamic_reconfigure.client import Client as ReconfigureClient
 from geometry_msgs.msg import Point, PointStamped, Pose2D, TransformStamped, Vector3
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import JointState
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Header, UInt32
 
 from dynamic_kick.foot_selection import select_kicking_foot
@@ -68,6 +68,9 @@ class KickActionTest(unittest.TestCase):
         cls.client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
         assert cls.client.wait_for_server(rospy.Duration(120)), "no dynamic_kick action server"
         rospy.wait_for_service("sim/reset", 60)
+        # the node answers "no imu/data received yet" until its sensors come: wait until they flow
+        rospy.wait_for_message("imu/data", Imu, 60)
+        rospy.wait_for_message("joint_states", JointState, 60)
         cls.reset_srv = rospy.ServiceProxy("sim/reset", ResetSim)
         cls.ball = cls.robot = None
         cls.peak_speed = 0.0

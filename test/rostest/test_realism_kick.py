@@ -15,6 +15,7 @@ import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point, Pose2D, Vector3
 from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import Bool, UInt32
 
 from dynamic_kick.goal_places import GoalPlaces
@@ -38,6 +39,9 @@ class RealismKickTest(unittest.TestCase):
         cls.client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
         assert cls.client.wait_for_server(rospy.Duration(120)), "no dynamic_kick action server"
         rospy.wait_for_service("sim/reset", 60)
+        # the node answers "no imu/data received yet" until its sensors come: wait until they flow
+        rospy.wait_for_message("imu/data", Imu, 60)
+        rospy.wait_for_message("joint_states", JointState, 60)
         cls.reset_srv = rospy.ServiceProxy("sim/reset", ResetSim)
         cls.ball = None
         cls.max_tilt = 0.0
