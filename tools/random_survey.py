@@ -29,6 +29,7 @@ from dynamic_kick.engine import KickGoal, KickParams
 from dynamic_kick.evaluation import run_tasks, task
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.kinematics import Kinematics
+from dynamic_kick.reach_region import QUICK, region_goals
 from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_config
 from dynamic_kick.robot_yaml import RobotYamlError, make_robot_yaml_file
 from dynamic_kick.urdf_text import read_urdf
@@ -77,7 +78,7 @@ def kicks(row, path, yaml_path, text, sample, workers, seed):
     params = KickParams.from_dict(robot.kick_defaults)
     places = GoalPlaces.of(robot, params)
     reach = load_script("reach_benchmark")
-    goals = reach.goals(reach.QUICK, places)
+    goals = region_goals(QUICK, places)
     results = reach.plan_all(KickController(robot, kinematics, params), Sensors(t=0.0, joints=dict(
         robot.standing_joints)), goals)
     counted = [(g, r) for g, r in zip(goals, results) if r[0] != "rejected"]
