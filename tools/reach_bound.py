@@ -36,22 +36,28 @@ VARIANTS = ({}, {"crouch": True}, {"pelvis_turn": 1}, {"pelvis_turn": -1},
             {"crouch": True, "pelvis_turn": 1}, {"crouch": True, "pelvis_turn": -1})
 
 
-def contact_possible(engine, goal, kicking, start):
-    """(True, None) when some candidate's contact pose passes the robot model, else (False, the last
-    reason)."""
-    reason = None
+def contact_verdicts(engine, goal, kicking, start, search="exhaustive"):
+    """(variant, FootSearch, candidate, verdict) of every candidate's contact pose (the sole just at the
+    ball at the contact, the trunk balanced) through the robot model, for each trunk variant."""
     for variant in VARIANTS:
-        fs = FootSearch(engine, goal, kicking, start, "exhaustive", variant)
+        fs = FootSearch(engine, goal, kicking, start, search, variant)
         p = fs.params
         for c in candidate_kicks(goal, kicking, engine.robot, p, [p.windup_distance], offsets=9, tilt_count=5):
             g = KickGeometry.of(goal, c, start.footprint, engine.robot, p)
             contact = g.foot_at(g.contact_point, p.kick_height)
             trunk = pose_matrix(fs.balance(contact)[0])
-            verdict = fs.check.poses([KickSample(t=0.0, phase="kick", support=fs.support, trunk=trunk,
-                                                 flying_foot=pose_matrix(contact), done=False)])
-            if verdict.ok:
-                return True, None
-            reason = verdict.reason
+            yield variant, fs, c, fs.check.poses([KickSample(t=0.0, phase="kick", support=fs.support, trunk=trunk,
+                                                             flying_foot=pose_matrix(contact), done=False)])
+
+
+def contact_possible(engine, goal, kicking, start):
+    """(True, None) when some candidate's contact pose passes the robot model, else (False, the last
+    reason)."""
+    reason = None
+    for _variant, _fs, _c, verdict in contact_verdicts(engine, goal, kicking, start):
+        if verdict.ok:
+            return True, None
+        reason = verdict.reason
     return False, reason
 
 

@@ -19,7 +19,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from dynamic_kick.candidates import approaches, kicks as candidate_kicks, paths, windup_distances
+from dynamic_kick.candidates import approaches, paths, windup_distances
 from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
 from dynamic_kick.geometry import inverse, pose_matrix
@@ -29,9 +29,8 @@ from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
 from dynamic_kick.search import FootSearch
 from dynamic_kick.urdf_text import read_urdf
+from reach_bound import contact_verdicts   # tools/, beside this script
 
-VARIANTS = ({}, {"crouch": True}, {"pelvis_turn": 1}, {"pelvis_turn": -1},
-            {"crouch": True, "pelvis_turn": 1}, {"crouch": True, "pelvis_turn": -1})
 POSES = ("ready", "contact_in", "contact_out", "end")
 
 
@@ -48,17 +47,8 @@ def short(reason):
 
 def contacts(engine, goal, kicking, start):
     """[(variant, FootSearch, candidate)] whose contact pose passes the robot model (reach_bound's test)."""
-    out = []
-    for variant in VARIANTS:
-        fs = FootSearch(engine, goal, kicking, start, "default", variant)
-        p = fs.params
-        for c in candidate_kicks(goal, kicking, engine.robot, p, [p.windup_distance], offsets=9, tilt_count=5):
-            g = KickGeometry.of(goal, c, start.footprint, engine.robot, p)
-            contact = g.foot_at(g.contact_point, p.kick_height)
-            trunk = pose_matrix(fs.balance(contact)[0])
-            if fs.check.poses([sample(fs, contact, trunk)]).ok:
-                out.append((variant, fs, c))
-    return out
+    return [(variant, fs, c) for variant, fs, c, verdict in contact_verdicts(engine, goal, kicking, start, "default")
+            if verdict.ok]
 
 
 def follow(fs, c):
