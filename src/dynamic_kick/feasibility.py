@@ -57,6 +57,9 @@ class Feasibility(ServoChecks):
         if over:
             return Verdict(False, "the servos cannot follow the plan even slowed down", "servo_speed",
                            angles=v.angles, overload=over)
+        behind = self.servo_path_verdict(samples, v.angles)
+        if not behind.ok:
+            return behind
         return Verdict(True, angles=v.angles)
 
     def poses(self, samples) -> Verdict:

@@ -113,6 +113,11 @@ class Kinematics:
         ok, _index, _reason, angles, _kind, _collision = self._solve_trajectory(samples, None)
         return np.asarray(angles) if ok else None
 
+    def leg_distance(self, angles):
+        """(distance m, left link, right link): the legs' closest pair for 12 leg angles (joint_names
+        order), through the planning solver's collision model."""
+        return self._planning_ik.leg_distance(np.ascontiguousarray(angles, dtype=float))
+
     def flying_in_support(self, support: str, angles) -> np.ndarray:
         """The flying sole in the support sole's frame for 12 leg angles (joint_names order)."""
         left, right = list(angles[:6]), list(angles[6:])

@@ -84,6 +84,35 @@ class ServoChecks:
                 over[phase] = (float(worst[k]), self.servos.joint_names[int(joint[k])])
         return over
 
+    def servo_path_verdict(self, samples, angles) -> Verdict:
+        """The legs apart on the path the servos take, not only on the one commanded: from the kick
+        phase's start through move_back every joint follows the plan clamped to its speed limit (a servo
+        that falls behind on the fast kick catches up while the command turns back, and carries the foot
+        on past the command: an inward 1.4 m/s kick's foot came 13.5 mm from the support leg as
+        commanded and touched it as the servos went). Where a joint is behind, the legs there must keep
+        min_leg_distance apart too. Passes without servos or the model's leg distance."""
+        distance = getattr(self.servos, "leg_distance", None)
+        if distance is None or angles is None:
+            return Verdict(True)
+        window = [i for i, s in enumerate(samples) if s.phase in ("kick", "move_back")]
+        if len(window) < 2:
+            return Verdict(True)
+        limits = np.asarray(self.servos.speed_limits, float)
+        tracked = np.array(angles[window[0]], float)
+        for i, k in zip(window, window[1:]):
+            step = limits * max(samples[k].t - samples[i].t, 0.0)
+            tracked = tracked + np.clip(angles[k] - tracked, -step, step)
+            if np.max(np.abs(tracked - angles[k])) < 1e-3:
+                continue              # the servos keep up here: the commanded path's check holds
+            d, left, right = distance(tracked)
+            if d < self.params.min_leg_distance:
+                return Verdict(False, "the servos, behind the plan at their speed limits, would bring %s and %s "
+                               "within %.3f m of each other in phase %s (t=%.2f s)"
+                               % (left, right, d, samples[k].phase, samples[k].t - samples[0].t), "collision",
+                               k / max(len(samples), 1), phase=samples[k].phase,
+                               badness=self.params.min_leg_distance - d)
+        return Verdict(True)
+
     def contact_speed(self, support, trunk, contact_in, contact_out, speed, step=0.004):
         """The smallest fraction of the planned foot speed the servos (each joint clamped to its speed
         limit) give the foot through the contact, and the joint that limits it, for the stretch given

@@ -208,3 +208,34 @@ def test_kick_window_is_the_plans_kick_phase(kinematics, bx, by, deg):
     for w, p in zip(window, planned):
         np.testing.assert_allclose(w.flying_foot, p.flying_foot, atol=1e-9)
         np.testing.assert_allclose(w.trunk, p.trunk, atol=1e-9)
+
+
+def test_the_legs_apart_on_the_path_the_servos_take(kinematics, monkeypatch):
+    """A fast inward kick whose joints fall behind at their speed limits: the servos carry the foot on
+    past the command where it turns back. Its commanded path keeps the legs min_leg_distance apart,
+    the servos' path does not (the simulation's legs touched there), and the check names both links
+    and move_back; a plan the engine returns keeps them apart on both paths."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import GoalUnreachable, KickGoal
+    from dynamic_kick.servo_checks import ServoChecks
+
+    sensors = Sensors(t=0.0, joints=dict(ROBOT.standing_joints))
+    goal = KickGoal(0.17, -0.05, math.radians(45), 1.4)
+    with monkeypatch.context() as m:       # planned as before the check
+        m.setattr(ServoChecks, "servo_path_verdict", lambda self, samples, angles: Verdict(True))
+        plan = KickController(ROBOT, kinematics).plan_kick(goal, sensors)
+    samples = plan.samples()
+    f = Feasibility(ROBOT, params(), servos=kinematics)
+    commanded = f.poses(samples)
+    assert commanded.ok
+    behind = f.servo_path_verdict(samples, commanded.angles)
+    assert not behind.ok and behind.kind == "collision" and behind.phase == "move_back"
+    assert "servos" in behind.reason and "foot" in behind.reason
+    for g in (goal, KickGoal(0.2, 0.0, 0.0, 1.4), KickGoal(0.17, 0.05, math.radians(-30), 1.4)):
+        try:
+            p = KickController(ROBOT, kinematics).plan_kick(g, sensors)
+        except GoalUnreachable:
+            continue
+        s = p.samples()
+        v = f.poses(s)
+        assert v.ok and f.servo_path_verdict(s, v.angles).ok
