@@ -117,10 +117,11 @@ def main():
                 stub = (load, sim.time - t0, phase)
         if touched is None and speed > 0.05:
             touched = sim.time
-            print("first touch of the ball at %.3f s (%s): flying sole yaw %.1f deg, support sole yaw %.1f deg "
-                  "(%.1f at the start), links %s" % (touched - t0, phase, yaw_deg(sim.link_pose(flying)[1]),
-                                                     yaw_deg(sim.link_pose(support)[1]), support0,
-                                                     sim.ball_contacts()))
+            print("first touch of the ball at %.3f s (%s; %+.0f ms after the planned contact): flying sole yaw "
+                  "%.1f deg, support sole yaw %.1f deg (%.1f at the start), links %s"
+                  % (touched - t0, phase, 1000 * (touched - t0 - (plan.t_contact - plan.start_time)),
+                     yaw_deg(sim.link_pose(flying)[1]), yaw_deg(sim.link_pose(support)[1]), support0,
+                     sim.ball_contacts()))
         fell = fell or sim.torso_tilt() > UPRIGHT_LIMIT
     print("largest load on the flying foot's cells while up before the ball moved: %.0f N at %.3f s (%s)"
           % stub)

@@ -230,7 +230,7 @@ class KickController:
                                           None if s.pressure is None else s.pressure[plan.kicking_foot])
             if flat[0] or flat[1]:
                 # the support foot turned by its ankle: the rest of the robot the other way
-                rest = inverse(self.kinematics.ankle_turn(support, s.joints, fade * flat[0], fade * flat[1]))
+                rest = inverse(self.kinematics.ankle_turn(support, s.joints, fade * flat[0], fade * flat[1], sole))
                 trunk, flying = rest @ trunk, rest @ flying
         # then the support sole's turn on the ground taken back from the flying foot (its yaw)
         turn = self._support_turn(plan, sample.phase, s, sole, cop)

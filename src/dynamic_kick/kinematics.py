@@ -29,6 +29,9 @@ class TrajectoryCheck:
     distance: Optional[float] = None  # m between those links (negative: intersecting)
 
 
+ANKLE_STEP = 1e-4   # rad: the ankle joints' step that finds their axes (ankle_turn)
+
+
 class Kinematics:
     # m: how far apart the legs must stay in check() and validate(); leg parts nearer than this in the
     # standing pose are never checked against each other (the collision model's exclusion distance)
@@ -63,23 +66,30 @@ class Kinematics:
     def soles_in_base(self, joints: Dict[str, float]):
         return self.sole_in_base("left", joints), self.sole_in_base("right", joints)
 
-    def ankle_turn(self, side: str, joints: Dict[str, float], roll: float, pitch: float) -> np.ndarray:
+    def ankle_turn(self, side: str, joints: Dict[str, float], roll: float, pitch: float,
+                   sole: Optional[np.ndarray] = None) -> np.ndarray:
         """The sole's motion (4x4, in its own frame) when the leg's ankle joints (its last two) turn it
         by roll and pitch about its x and y axes, the leg at joints: the support foot turned against
         the rest of the robot by its ankle alone, every link above it in its place (the joints' axes
-        from the chain itself, whatever their order or sign)."""
+        from the chain itself, whatever their order or sign). sole: the sole in base_link at joints
+        when the caller has it already (sole_in_base). In the control loop: three FK calls."""
         q = np.array(self.leg_angles(side, joints), float)
-        sole = np.asarray(self.ik.forward(side, list(q)))
-        axes = []
+        if sole is None:
+            sole = np.asarray(self.ik.forward(side, list(q)))
+        back = sole[:3, :3].T
+        axes = []                 # each ankle joint's axis (x, y in the sole frame), per rad
         for k in (4, 5):
             turned = q.copy()
-            turned[k] += 1e-4
-            M = inverse(sole) @ np.asarray(self.ik.forward(side, list(turned)))
-            R = M[:3, :3]
-            axes.append(1e4 * 0.5 * np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]]))
-        A = np.array(axes).T                        # the two joints' axes (sole frame) as columns
-        delta = np.linalg.lstsq(A[:2], np.array([roll, pitch]), rcond=None)[0]
-        q[4:6] += delta
+            turned[k] += ANKLE_STEP
+            R = back @ np.asarray(self.ik.forward(side, list(turned)))[:3, :3]
+            axes.append(((R[2, 1] - R[1, 2]) / (2 * ANKLE_STEP), (R[0, 2] - R[2, 0]) / (2 * ANKLE_STEP)))
+        (ax, ay), (bx, by) = axes
+        det = ax * by - bx * ay
+        if abs(det) > 1e-9:       # the joint turns that make (roll, pitch), the 2x2 system solved
+            q[4] += (roll * by - bx * pitch) / det
+            q[5] += (ax * pitch - ay * roll) / det
+        else:                     # axes in line (no such ankle): the nearest turn
+            q[4:6] += np.linalg.lstsq(np.array(axes).T, np.array([roll, pitch]), rcond=None)[0]
         return inverse(sole) @ np.asarray(self.ik.forward(side, list(q)))
 
     def com_in_support(self, support: str, joints: Dict[str, float], sole: Optional[np.ndarray] = None) -> np.ndarray:

@@ -97,11 +97,10 @@ class ServoChecks:
         window = [i for i, s in enumerate(samples) if s.phase in ("kick", "move_back")]
         if len(window) < 2:
             return Verdict(True)
-        limits = np.asarray(self.servos.speed_limits, float)
-        tracked = np.array(angles[window[0]], float)
-        for i, k in zip(window, window[1:]):
-            step = limits * max(samples[k].t - samples[i].t, 0.0)
-            tracked = tracked + np.clip(angles[k] - tracked, -step, step)
+        steps = np.asarray(self.servos.speed_limits, float)[None, :] * \
+            np.maximum(np.diff([samples[i].t for i in window]), 0.0)[:, None]
+        path = servo_path(np.asarray(angles)[window], steps)
+        for k, tracked in zip(window[1:], path[1:]):
             if np.max(np.abs(tracked - angles[k])) < 1e-3:
                 continue              # the servos keep up here: the commanded path's check holds
             d, left, right = distance(tracked)
@@ -227,9 +226,9 @@ class ServoChecks:
         over = (np.abs(np.diff(angles, axis=0)) > limits).any(axis=1)
         if not over.any():
             return 1.0, ""            # every joint keeps up: the foot runs as planned
-        tracked = angles.copy()       # exact up to the first step a joint cannot make
-        for k in range(int(np.argmax(over)) + 1, len(angles)):
-            tracked[k] = tracked[k - 1] + np.clip(angles[k] - tracked[k - 1], -limits, limits)
+        first = int(np.argmax(over))     # exact up to the first step a joint cannot make
+        tracked = np.array(angles, float)
+        tracked[first:] = servo_path(angles[first:], limits)
         i = min(int(np.searchsorted(ts, stretch_start)), len(ts) - 2)
         planned = self.servos.flying_in_support(support, angles[-1])[:3, 3] - \
             self.servos.flying_in_support(support, angles[i])[:3, 3]
@@ -266,6 +265,16 @@ class ServoChecks:
             if fraction < worst:
                 worst, joint = fraction, self.servos.joint_names[int(np.argmax(ratio[k]))]
         return worst, joint
+
+
+def servo_path(angles, steps):
+    """The joint angles (N, J) the servos reach following the commanded ones, each joint moving at most
+    steps (J,) or (N-1, J) rad a step (its speed limit x the step's time), from the first."""
+    steps = np.broadcast_to(np.asarray(steps, float), (len(angles) - 1, np.shape(angles)[1]))
+    tracked = np.array(angles, float)
+    for k in range(1, len(tracked)):
+        tracked[k] = tracked[k - 1] + np.clip(tracked[k] - tracked[k - 1], -steps[k - 1], steps[k - 1])
+    return tracked
 
 
 def kick_window(support, trunk, poses, velocity, times, step=0.004):

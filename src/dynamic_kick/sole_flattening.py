@@ -23,10 +23,10 @@ import numpy as np
 from .pressure import centre_of_pressure
 
 STUCK_READINGS = 25      # a cell's reading unchanged this many times in a row, its foot loaded: dead
-# the other foot must carry this share of the weight for the turn to act: it is what holds the rest of
-# the robot while the support foot turns against it. With the other foot (nearly) unloaded the ankle's
-# turn tilts the whole robot towards the support sole's loaded edge instead, and a CoP at that edge
-# because the robot is already rolling over it (the trunk's shift overshooting) is not a tilted sole.
+# a foot carrying this share of the weight is loaded: for the dead-cell check, and the other foot for
+# the turn to act (it holds the rest of the robot while the support foot turns against it; with the
+# other foot unloaded the ankle's turn tilts the whole robot towards the support sole's loaded edge,
+# and a CoP at that edge because the robot already rolls over it is not a tilted sole)
 HOLDING_SHARE = 0.1
 
 
@@ -84,13 +84,13 @@ class SoleFlattening:
 
     def _dead(self, pressure, stamp):
         """True once a cell has read the same value STUCK_READINGS times in a row with its foot loaded
-        (a tenth of the weight; fresh readings only): a dead cell, the CoP not to be trusted (for the
+        (HOLDING_SHARE of the weight; fresh readings only): a dead cell, the CoP not to be trusted (for the
         rest of the kick)."""
         if stamp is not None and stamp == self.last_stamp:
             return self.dead_cell
         self.last_stamp = stamp
         cells = np.asarray(pressure, float)
-        if self.last_cells is not None and float(np.sum(np.maximum(cells, 0.0))) > 0.1 * self.weight:
+        if self.last_cells is not None and float(np.sum(np.maximum(cells, 0.0))) > HOLDING_SHARE * self.weight:
             self.repeats = np.where(cells == self.last_cells, self.repeats + 1, 0)
             self.dead_cell = self.dead_cell or bool(np.any(self.repeats >= STUCK_READINGS))
         self.last_cells = cells

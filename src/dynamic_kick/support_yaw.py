@@ -39,10 +39,10 @@ MAX_FIT_RESIDUAL = 0.01   # rad: the yaw's scatter about the drift's line (the I
 RATE_FILTER_HZ = 30.0   # Hz: the yaw rate's low-pass for the lead (an encoder's steps in the leg's rate)
 
 
-def sole_yaw_in_world(trunk_orientation, sole_in_base) -> float:
-    """The support sole's yaw (rad) in the world: the trunk's orientation (x, y, z, w, base_link in the
-    world) composed with the sole in base_link (4x4)."""
-    R = quaternion_matrix(trunk_orientation) @ np.asarray(sole_in_base)[:3, :3]
+def sole_yaw_in_world(trunk, sole_in_base) -> float:
+    """The support sole's yaw (rad) in the world: the trunk's orientation (3x3, base_link in the world)
+    composed with the sole in base_link (4x4)."""
+    R = trunk @ np.asarray(sole_in_base)[:3, :3]
     return math.atan2(R[1, 0], R[0, 0])
 
 
@@ -102,7 +102,7 @@ class SupportYaw:
                 drift = min(max(slope, -MAX_DRIFT), MAX_DRIFT)
         self.reference = (t, float(self.standing_filter.value), drift)
 
-    def _rate(self, trunk_orientation, trunk_rates, sole_in_base, dt):
+    def _rate(self, trunk, trunk_rates, sole_in_base, dt):
         """The sole's yaw rate in the world (rad/s): the gyro's (the trunk's rate about the world's
         vertical) plus the support leg's own turn under the trunk (its joints' change)."""
         R = np.asarray(sole_in_base)[:3, :3]
@@ -111,9 +111,9 @@ class SupportYaw:
         if self._leg_yaw is not None and dt > 0:
             leg_rate = wrap_angle(leg_yaw - self._leg_yaw) / dt
         self._leg_yaw = leg_yaw
-        return float((quaternion_matrix(trunk_orientation) @ np.asarray(trunk_rates, float))[2]) + leg_rate
+        return float((trunk @ np.asarray(trunk_rates, float))[2]) + leg_rate
 
-    def _measure(self, t, dt, yaw, trunk_orientation, trunk_rates, sole_in_base):
+    def _measure(self, t, dt, yaw, trunk, trunk_rates, sole_in_base):
         """The turn since the lift, complementary: the gyro's rate integrated (fast, little noise) drawn
         to the orientation's turn (no drift) at support_yaw_filter_hz; the orientation's alone,
         low-passed, without rates."""
@@ -122,7 +122,7 @@ class SupportYaw:
         if trunk_rates is None:
             self.turn = float(self.turn_filter.update(measured, dt))
             return
-        rate = self._rate(trunk_orientation, trunk_rates, sole_in_base, dt) - drift
+        rate = self._rate(trunk, trunk_rates, sole_in_base, dt) - drift
         self.rate = float(self.rate_filter.update(rate, dt))
         alpha = 1.0 - math.exp(-2 * math.pi * self.params.support_yaw_filter_hz * dt)
         self.turn += rate * dt
@@ -138,13 +138,14 @@ class SupportYaw:
         self.last_t = t
         lifted = phase in HOLD_PHASES or phase in (FADE_PHASE, "lower_foot")
         if trunk_orientation is not None:
-            yaw = sole_yaw_in_world(trunk_orientation, sole_in_base)
+            trunk = quaternion_matrix(trunk_orientation)     # once a step: the yaw and the rate use it
+            yaw = sole_yaw_in_world(trunk, sole_in_base)
             if not lifted and self.reference is None:
                 self._double_support(t, yaw, dt)
             elif lifted and self.reference is None and self._t0 is not None:
                 self._lift(t)
             if self.reference is not None:
-                self._measure(t, dt, yaw, trunk_orientation, trunk_rates, sole_in_base)
+                self._measure(t, dt, yaw, trunk, trunk_rates, sole_in_base)
         if cop is not None:
             self.cop_filter.update(cop, dt)
         target = 0.0

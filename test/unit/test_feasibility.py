@@ -231,6 +231,7 @@ def test_the_legs_apart_on_the_path_the_servos_take(kinematics, monkeypatch):
     behind = f.servo_path_verdict(samples, commanded.angles)
     assert not behind.ok and behind.kind == "collision" and behind.phase == "move_back"
     assert "servos" in behind.reason and "foot" in behind.reason
+    checked = 0
     for g in (goal, KickGoal(0.2, 0.0, 0.0, 1.4), KickGoal(0.17, 0.05, math.radians(-30), 1.4)):
         try:
             p = KickController(ROBOT, kinematics).plan_kick(g, sensors)
@@ -239,3 +240,5 @@ def test_the_legs_apart_on_the_path_the_servos_take(kinematics, monkeypatch):
         s = p.samples()
         v = f.poses(s)
         assert v.ok and f.servo_path_verdict(s, v.angles).ok
+        checked += 1
+    assert checked >= 1           # the straight kick plans
