@@ -22,7 +22,7 @@ set(fcl_LIBRARIES ${FCL_LIBRARIES})
 
 catkin_python_setup()
 
-add_message_files(FILES FootPressure.msg LegPoses.msg SupportState.msg KickDebug.msg GoalTiming.msg)
+add_message_files(FILES FootPressure.msg LegPoses.msg SupportState.msg KickDebug.msg)
 add_service_files(FILES CheckTrajectory.srv ResetSim.srv PushRobot.srv)
 add_action_files(FILES Kick.action)
 generate_messages(DEPENDENCIES std_msgs geometry_msgs actionlib_msgs trajectory_msgs)

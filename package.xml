@@ -37,6 +37,7 @@
   <depend>fcl</depend>
 
   <!-- the kick node transforms goals in Python: run-time only -->
+  <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>tf2_ros</exec_depend>
   <exec_depend>tf2_geometry_msgs</exec_depend>
   <exec_depend>robot_state_publisher</exec_depend>

@@ -32,6 +32,7 @@ DEBIAN = {
     "urdfdom": ["liburdfdom-dev"],
     "fcl": ["libfcl-dev"],
     "urdfdom_tools": ["liburdfdom-tools"],
+    "diagnostic_msgs": ["ros-diagnostic-msgs", "python3-diagnostic-msgs"],
     "tf2_ros": ["libtf2-ros-dev", "python3-tf2-ros"],
     "tf2_geometry_msgs": ["python3-tf2-geometry-msgs"],
     "robot_state_publisher": ["ros-robot-state-publisher"],

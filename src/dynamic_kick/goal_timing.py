@@ -4,7 +4,8 @@ answer of a goal that does not kick). Plain Python, no ROS.
 The kick node stamps each stage of a goal's path (`GoalTimeline.mark`) with `time.monotonic()`, which is
 CLOCK_MONOTONIC and so comparable between the processes of one machine: the planner process stamps its
 own plan's start and end, a client (perf_benchmark) its send and what it receives. The node publishes
-a goal's timeline once on `kick/goal_timing` (dynamic_kick/GoalTiming) when its path is over; `breakdown`
+a goal's timeline once on `kick/goal_timing` (a diagnostic_msgs/DiagnosticArray with one status: its
+values are `key_values`, read back by `stamps_from_key_values`) when its path is over; `breakdown`
 turns the stamps of one goal into the stages' durations, each from the stage that caused it (CAUSE), so
 stages that run side by side (the answer and the first command) each get their own figure.
 """
@@ -77,6 +78,22 @@ class GoalTimeline:
         """(stages, stamps) in the order of the path."""
         stages = [s for s in STAGES if s in self.stamps]
         return stages, [self.stamps[s] for s in stages]
+
+    def key_values(self) -> List[Tuple[str, str]]:
+        """The diagnostic status's (key, value) strings: the goal, its result, then each stage's stamp
+        in the order of the path (microsecond digits: the stamps are seconds of CLOCK_MONOTONIC)."""
+        stages, stamps = self.ordered()
+        return ([("goal_id", self.goal_id), ("result", self.result)] +
+                [(s, "%.6f" % t) for s, t in zip(stages, stamps)])
+
+
+def stamps_from_key_values(pairs) -> Tuple[str, Dict[str, object]]:
+    """(goal id, {stage: stamp, "result": result}) from a timeline's key_values (any (key, value) pairs)."""
+    values = dict(pairs)
+    goal_id = values.pop("goal_id", "")
+    stamps: Dict[str, object] = {k: float(v) for k, v in values.items() if k in CAUSE}
+    stamps["result"] = values.get("result", "")
+    return goal_id, stamps
 
 
 def cause_of(stage: str, stamps: Dict[str, float]) -> Optional[str]:

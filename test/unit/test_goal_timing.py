@@ -5,7 +5,8 @@ import pickle
 import numpy as np
 import pytest
 
-from dynamic_kick.goal_timing import CAUSE, GoalTimeline, breakdown, format_breakdown, medians, not_planning_ms
+from dynamic_kick.goal_timing import (CAUSE, GoalTimeline, breakdown, format_breakdown, medians, not_planning_ms,
+                                      stamps_from_key_values)
 from dynamic_kick.spline import PoseSpline
 
 
@@ -71,3 +72,16 @@ def test_a_pose_spline_pickles_without_its_sampling_cache_and_samples_the_same()
     assert all(np.array_equal(copy.sample(t, d), spline.sample(t, d)) for t in ts for d in (0, 1, 2))
     assert all(type(c[0]) is float for s in copy.splines for c in s.coeffs)
     assert all(type(k.t) is float and type(k.pos) is float for s in copy.splines for k in s.keyframes)
+
+
+def test_a_timeline_goes_out_as_diagnostic_key_values_and_comes_back_whole():
+    t = GoalTimeline("g7", received=10.0)
+    for stage, at in (("picked", 10.0001), ("checked", 10.0002), ("plan_start", 10.001), ("plan_end", 10.0085)):
+        t.mark(stage, at)
+    t.result = "unreachable"
+    pairs = t.key_values()
+    assert pairs[:2] == [("goal_id", "g7"), ("result", "unreachable")]
+    assert all(isinstance(v, str) for _, v in pairs), "diagnostic_msgs/KeyValue carries strings"
+    goal_id, stamps = stamps_from_key_values(pairs + [("unrelated", "x")])
+    assert goal_id == "g7" and stamps.pop("result") == "unreachable"
+    assert stamps == pytest.approx(t.stamps, abs=1e-6)

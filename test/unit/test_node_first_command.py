@@ -22,7 +22,7 @@ rospy = pytest.importorskip("rospy")
 from sensor_msgs.msg import Imu, JointState  # noqa: E402
 
 from dynamic_kick.controller import KickController  # noqa: E402
-from dynamic_kick.goal_timing import STAGES  # noqa: E402
+from dynamic_kick.goal_timing import STAGES, stamps_from_key_values  # noqa: E402
 from dynamic_kick.kick_session import UNREACHABLE, KickSession, SensorParams  # noqa: E402
 from dynamic_kick.msg import FootPressure, KickGoal as KickGoalMsg  # noqa: E402
 from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_yaml  # noqa: E402
@@ -151,14 +151,18 @@ def first(log, key):
 
 
 def timeline_of(log, gid):
-    msgs = [e[1] for e in log if e[0] == "timing_pub" and e[1].goal_id == gid]
-    assert len(msgs) == 1, "one kick/goal_timing message per goal"
-    return msgs[0]
+    """(stages in the message's order, {stage: stamp, "result": ...}) of the goal's kick/goal_timing."""
+    msgs = [status for e in log if e[0] == "timing_pub" for status in e[1].status if status.hardware_id == gid]
+    assert len(msgs) == 1, "one kick/goal_timing status per goal"
+    pairs = [(kv.key, kv.value) for kv in msgs[0].values]
+    goal_id, stamps = stamps_from_key_values(pairs)
+    assert goal_id == gid and msgs[0].message == stamps["result"]
+    return [k for k, _ in pairs if k in STAGES], stamps
 
 
-def assert_in_path_order(msg):
-    assert list(msg.stages) == [s for s in STAGES if s in msg.stages]
-    at = dict(zip(msg.stages, msg.stamps))
+def assert_in_path_order(timeline):
+    stages, at = timeline
+    assert stages == [s for s in STAGES if s in stages]
     for a, b in (("received", "picked"), ("picked", "checked"), ("checked", "snapshot"),
                  ("snapshot", "plan_start"), ("plan_start", "plan_end"), ("plan_end", "prepared"),
                  ("prepared", "answered")):
@@ -176,10 +180,9 @@ def test_timer_drive_gives_the_first_command_on_commit_without_a_tick(kinematics
     assert cmd.header.frame_id == ROBOT.legs["left"].sole      # kicking with the right foot
     assert index < first(node.log, ("accepted", "a")), "first the command, then the answer"
     assert not node.controller.first_command_due and node.session.goal_id == "a"
-    msg = timeline_of(node.log, "a")
-    assert msg.result == "accepted" and "first_command" in msg.stages and "committed" in msg.stages
-    assert_in_path_order(msg)
-    at = dict(zip(msg.stages, msg.stamps))
+    stages, at = timeline = timeline_of(node.log, "a")
+    assert at["result"] == "accepted" and "first_command" in stages and "committed" in stages
+    assert_in_path_order(timeline)
     assert at["committed"] <= at["first_command"] <= at["answered"]
 
 
@@ -189,9 +192,9 @@ def test_timer_drive_unreachable_goal_gives_no_command(kinematics):
     send(node, "far", *FAR)
     assert not commands(node.log) and not node.session.active
     assert any(e[:3] == ("rejected", "far", UNREACHABLE) for e in node.log)
-    msg = timeline_of(node.log, "far")
-    assert msg.result == "unreachable" and "first_command" not in msg.stages and "committed" not in msg.stages
-    assert_in_path_order(msg)
+    stages, at = timeline = timeline_of(node.log, "far")
+    assert at["result"] == "unreachable" and "first_command" not in stages and "committed" not in stages
+    assert_in_path_order(timeline)
 
 
 def tick_during_planning(node, stamp):
@@ -237,7 +240,7 @@ def test_lockstep_answers_the_held_tick_of_a_refused_goal(kinematics):
     answers = [e[1] for e in node.log[start:] if e[0] == "poses_pub"]
     assert [(m.header.stamp, m.header.frame_id) for m in answers] == [(rospy.Time(1.002), "")]
     assert any(e[:3] == ("rejected", "far", UNREACHABLE) for e in node.log) and not node.tick_held
-    assert timeline_of(node.log, "far").result == "unreachable"
+    assert timeline_of(node.log, "far")[1]["result"] == "unreachable"
 
 
 def test_a_cancel_while_the_goal_is_planned_moves_nothing(kinematics):

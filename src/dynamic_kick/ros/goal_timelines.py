@@ -1,12 +1,13 @@
 """The kick node's goal timelines (a mixin of scripts/kick_node's KickNode, beside GoalHandling): each
 goal's stages stamped as it goes (dynamic_kick.goal_timing), published once on kick/goal_timing
-(dynamic_kick/GoalTiming) when its path is over, for latency breakdowns (perf_benchmark). A few
+(a diagnostic_msgs/DiagnosticArray, one status: the goal, its result, each stage's stamp) when its path is over, for latency breakdowns (perf_benchmark). A few
 time.monotonic() calls per goal; nothing waits on them.
 
 Uses the node's `lock`, `timelines` (goal id -> GoalTimeline, made in on_goal) and `timing_pub`, and
 GoalHandling's `tell`."""
 from dynamic_kick.kick_session import UNREACHABLE
-from dynamic_kick.msg import GoalTiming
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 
 MAX_TIMELINES = 50     # goals whose path never ended (a kick that never stepped) are forgotten
 
@@ -53,6 +54,9 @@ class GoalTimelines:
             if timeline is None or not timeline.complete:
                 return
             del self.timelines[goal_id]
-        msg = GoalTiming(goal_id=goal_id, result=timeline.result)
-        msg.stages, msg.stamps = timeline.ordered()
+        status = DiagnosticStatus(level=DiagnosticStatus.OK, name="kick goal timing",
+                                  hardware_id=goal_id, message=timeline.result,
+                                  values=[KeyValue(k, v) for k, v in timeline.key_values()])
+        msg = DiagnosticArray(status=[status])
+        msg.header.stamp = rospy.Time.now()
         self.timing_pub.publish(msg)
