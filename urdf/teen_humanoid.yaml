@@ -4,7 +4,7 @@
 # TUNED: (none)  -- the kick keys changed by hand from make_robot_yaml's values, listed here (the
 # test test_teen_humanoid holds this line and the YAML to each other). None was needed: the maker's
 # YAML kicks in the simulation as it is (README, 'On a robot of your own'); what the robot needed
-# was general: the run-up check of the servos' speed (feasibility.run_up_verdict).
+# was general: the run-up check of the servos' speed (ServoChecks.run_up_verdict, servo_checks.py).
 # Measured: leg length (hip pitch axis to sole, straight) 0.5650 m, base_link 0.1050 m above the hip pitch
 # axes, hips 0.1600 m apart, mass 17.911 kg (URDF; the IK library's CoM model: 17.911 kg).
 frames:
