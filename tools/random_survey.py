@@ -7,6 +7,7 @@ to --sample planned goals of the quick grid (seeded). One line a seed, then a Ma
 
   python3 tools/random_survey.py --seeds 100-119 [--out DIR] [--sample N] [--json FILE]
   python3 tools/random_survey.py --robot URDF YAML [--sample N]     (a robot of its own, the same kicks)
+  python3 tools/random_survey.py --seeds 500-511 --plan-only          (the YAML and the quick grid, no kicks)
       (the workspace sourced; DIR holds each seed's URDF, meshes and YAML)
 
 A kick counts as up (the robot did not fall), within 15 deg (up, ball hit, its direction within 15 deg of
@@ -49,7 +50,7 @@ def load_script(name):
     return module
 
 
-def survey(seed, out, sample, workers):
+def survey(seed, out, sample, workers, plan_only=False):
     d = gen_random_humanoid.Draw(seed)
     row = dict(seed=seed, robot="%.2f m, %.1f kg, hips %.2f L, roll in %.2f rad, %s%s" % (
         d.height, d.mass, 2 * d.hip_y / d.leg, d.limits["roll_in"], d.names,
@@ -66,11 +67,12 @@ def survey(seed, out, sample, workers):
     yaml_path = os.path.join(out, "random_%d.yaml" % seed)
     with open(yaml_path, "w") as fh:
         fh.write(text)
-    return kicks(row, path, yaml_path, text, sample, workers, seed)
+    return kicks(row, path, yaml_path, text, sample, workers, seed, plan_only)
 
 
-def kicks(row, path, yaml_path, text, sample, workers, seed):
-    """The quick grid planned and the kicks simulated on the robot of URDF `path` and its YAML."""
+def kicks(row, path, yaml_path, text, sample, workers, seed, plan_only=False):
+    """The quick grid planned and the kicks simulated on the robot of URDF `path` and its YAML (plan_only:
+    the grid only)."""
     row["yaml"] = "ok"
     row["notes"] = [line[8:] for line in text.splitlines() if line.startswith("# NOTE:")]
     robot = load_robot_config(yaml.safe_load(text))
@@ -84,8 +86,8 @@ def kicks(row, path, yaml_path, text, sample, workers, seed):
     counted = [(g, r) for g, r in zip(goals, results) if r[0] != "rejected"]
     planned = [g for g, r in counted if r[0] == "planned"]
     row.update(planned=len(planned), goals=len(counted), max_kick_speed=places.max_kick_speed)
-    demo = [KickGoal(*places.goal(*k)) for k in DEMO]
-    kicks = demo + random.Random(seed).sample(planned, min(sample, len(planned)))
+    demo = [] if plan_only else [KickGoal(*places.goal(*k)) for k in DEMO]
+    kicks = [] if plan_only else demo + random.Random(seed).sample(planned, min(sample, len(planned)))
     tasks = [task("dynamic", (g.ball_x, g.ball_y, g.kick_yaw, g.kick_speed), seed=seed + i)
              for i, g in enumerate(kicks)]
     out_kicks = run_tasks(tasks, workers=workers, progress=False, worker_args=(yaml_path, path))
@@ -125,6 +127,7 @@ def main():
     ap.add_argument("--sample", type=int, default=4, help="planned quick-grid goals kicked a seed")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--json", help="every seed's rows here")
+    ap.add_argument("--plan-only", action="store_true", help="the YAML and the quick grid planned, no kicks")
     ap.add_argument("--robot", nargs=2, metavar=("URDF", "YAML"), help="a robot of its own instead of the seeds "
                     "(its YAML as it is; the sample's seed 1)")
     a = ap.parse_args()
@@ -132,7 +135,7 @@ def main():
         with open(a.robot[1]) as fh:
             text = fh.read()
         row = kicks(dict(seed=1, robot=os.path.basename(a.robot[0]), notes=[]), a.robot[0], a.robot[1], text,
-                    a.sample, a.workers, 1)
+                    a.sample, a.workers, 1, a.plan_only)
         s = summary(row)
         print("%s: planned %s; demo %s; sample %s; v got/asked %s" % (row["robot"], s["planned"], s["demo"],
                                                                     s["sample"], s["speeds"]))
@@ -145,7 +148,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     rows = []
     for seed in seeds:
-        row = survey(seed, a.out, a.sample, a.workers)
+        row = survey(seed, a.out, a.sample, a.workers, a.plan_only)
         rows.append(row)
         s = summary(row)
         print("seed %d (%s): yaml %s; planned %s; demo %s; sample %s; v got/asked %s%s" % (
