@@ -26,6 +26,7 @@ from .robot_config import RobotConfig, other_side
 from .feet_search import plan_feet
 from .search import SEARCHES, FootSearch, Start
 from .stop_plan import stop_plan
+from .trunk_lean import TrunkLean
 
 __all__ = ["KickEngine", "KickParams", "KickGoal", "KickPlan", "KickSample", "GoalRejected",
            "GoalUnreachable", "PHASES", "REPLANNABLE_PHASES", "stop_plan"]
@@ -60,6 +61,8 @@ class KickEngine:
         self.search = search
         # the legs' span from the model's forward kinematics (the default search's reach bound)
         self.reach = LegReach.from_kinematics(servos, robot) if servos is not None else None
+        # the trunk's lean over the support foot where its leg needs it (trunk_lean.py; max_trunk_lean)
+        self.lean = TrunkLean(servos, robot) if servos is not None and com_model is not None else None
 
     def feasibility(self, params=None) -> Feasibility:
         """The checks with the current parameters (they may change between kicks), or with `params`

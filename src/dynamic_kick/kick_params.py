@@ -18,6 +18,8 @@ class KickParams:
                                          # cannot reach otherwise (the search's last pass)
     max_trunk_turn: float = 0.3          # rad the support leg's hip yaw may turn the pelvis in that pass
                                          # (the flying leg's hip forward: the thighs pass each other)
+    max_trunk_lean: float = 0.2          # rad the trunk may roll toward the support foot in single support
+                                         # where the support leg's joints need it (trunk_lean.py); 0: upright
     foot_distance: float = 0.16
     windup_distance: float = 0.13
     follow_through: float = 0.03

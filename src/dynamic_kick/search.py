@@ -134,19 +134,29 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         denser when exhaustive)."""
         return windup_distances(self.params, self.engine.min_run_up, **SEARCHES[self.search]["windups"])
 
-    def balance(self, foot):
+    def balance(self, foot, lean=None):
         """The balanced trunk (pose, CoM bias) for a flying foot pose, computed once per pose; the
-        iteration starts where the trunk model expects the trunk (it then takes one or two steps)."""
-        key = tuple(np.round(np.asarray(foot, float), 7))
+        iteration starts where the trunk model expects the trunk (it then takes one or two steps). The
+        trunk leans toward the support foot by the least the support leg needs (trunk_lean.py; zero
+        where the upright trunk works), or by `lean` (rad of roll) when given."""
+        key = tuple(np.round(np.asarray(foot, float), 7)) + (() if lean is None else (lean,))
         if key not in self._balanced:
             p = self.params
-            over_support = np.array([0.0, 0.0, p.trunk_height, 0.0, p.trunk_pitch, self.trunk_yaw])
             bias = self.start.com_bias
             if self._trunk_model is not None:
                 base, gain, raised = self._trunk_model
                 expected = base[:2] + gain @ (np.asarray(foot[:2]) - raised[:2])
                 bias = self.engine.stabilizing_target(self.support) - expected
-            self._balanced[key] = self.engine.balanced_trunk(self.support, over_support, foot, bias)
+
+            def balanced(roll):
+                over_support = np.array([0.0, 0.0, p.trunk_height, roll, p.trunk_pitch, self.trunk_yaw])
+                return self.engine.balanced_trunk(self.support, over_support, foot, bias)
+            if lean is not None or self.engine.lean is None:
+                self._balanced[key] = balanced(lean or 0.0)
+            else:
+                trunk, bias, _roll = self.engine.lean.smallest(self.support, balanced, p.max_trunk_lean,
+                                                               p.joint_limit_margin)
+                self._balanced[key] = (trunk, bias)
         return self._balanced[key]
 
     def miss(self, candidate, verdict: Verdict, stage=0):
@@ -306,7 +316,7 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             for axis in (0, 1):
                 moved = raised.copy()
                 moved[axis] += 0.1
-                gain[:, axis] = (self.balance(moved)[0][:2] - base[:2]) / 0.1
+                gain[:, axis] = (self.balance(moved, lean=float(base[3]))[0][:2] - base[:2]) / 0.1
             self._trunk_model = (base, gain, raised)
         return self._trunk_model
 
