@@ -62,7 +62,7 @@ class KickEngine:
         # the legs' span from the model's forward kinematics (the default search's reach bound)
         self.reach = LegReach.from_kinematics(servos, robot) if servos is not None else None
         # the trunk's lean over the support foot where its leg needs it (trunk_lean.py; max_trunk_lean)
-        self.lean = TrunkLean(servos, robot) if servos is not None and com_model is not None else None
+        self.lean = TrunkLean(servos) if servos is not None and com_model is not None else None
 
     def feasibility(self, params=None) -> Feasibility:
         """The checks with the current parameters (they may change between kicks), or with `params`

@@ -56,6 +56,7 @@ class Kinematics:
         self.upper_limits = np.array(list(lower_upper[0][1]) + list(lower_upper[1][1]))
         # planning solves poses far from the running kick's: its own solver keeps their warm starts apart
         self._planning_ik = solver()
+        self._standing_soles = {}    # each sole in base_link at the standing pose (support_leg_angles)
 
     def leg_angles(self, side: str, joints: Dict[str, float]):
         return [joints.get(n, 0.0) for n in self.robot.legs[side].joints]
@@ -144,6 +145,19 @@ class Kinematics:
             return None
         com, _mass = self._planning_ik.centre_of_mass(dict(zip(self.joint_names, list(left) + list(right))))
         return (trunk @ np.array([com[0], com[1], com[2], 1.0]))[:3]
+
+    def support_leg_angles(self, support: str, trunk: np.ndarray) -> Optional[np.ndarray]:
+        """The support leg's 6 angles (hip to ankle) holding the trunk (4x4, support sole frame), or None
+        when it cannot within its joint limits; the other leg is put at its standing pose under the trunk,
+        so only the support leg is judged (IK only, the check's own warm start)."""
+        flying = "left" if support == "right" else "right"
+        if flying not in self._standing_soles:
+            self._standing_soles[flying] = self.sole_in_base(flying, self.robot.standing_joints)
+        ok, _index, _reason, angles, _kind, _collision = self._planning_ik.solve_trajectory(
+            [(support, trunk, trunk @ self._standing_soles[flying])], None)
+        if not ok:
+            return None
+        return np.asarray(angles)[0, :6] if support == "left" else np.asarray(angles)[0, 6:]
 
     def validate(self, samples: Sequence, min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
         """Planned samples checked in one pass with their own warm start: IK, joint limits, then the legs

@@ -15,16 +15,14 @@ the lean's mass shift counted). Plain Python."""
 import numpy as np
 
 from .geometry import pose_matrix
-from .kick_plan import KickSample
 
 BISECTIONS = 4       # the lean to max_trunk_lean / 2^4 (0.0125 rad at 0.2): the smallest feasible end kept
 
 
 class TrunkLean:
-    def __init__(self, servos, robot):
-        """servos: the robot model (kinematics.Kinematics); robot: its RobotConfig (the standing pose)."""
-        self.servos, self.robot = servos, robot
-        self._standing = {}
+    def __init__(self, servos):
+        """servos: the robot model (kinematics.Kinematics)."""
+        self.servos = servos
 
     def toward_support(self, support):
         """The roll's sign that leans the trunk's top toward the support foot: about base_link's x, a
@@ -33,19 +31,11 @@ class TrunkLean:
 
     def support_feasible(self, support, trunk, margin):
         """Whether the support leg reaches its sole from the trunk pose (6-vector, support sole frame)
-        within its joint limits, `margin` inside them. The flying sole is put where it stands under its
-        hip (the standing pose's), so that only the support leg is judged."""
-        T = pose_matrix(trunk)
-        flying = "left" if support == "right" else "right"
-        if flying not in self._standing:
-            self._standing[flying] = self.servos.sole_in_base(flying, self.robot.standing_joints)
-        sample = KickSample(t=0.0, phase="kick", support=support, trunk=T, flying_foot=T @ self._standing[flying],
-                            done=False)
-        angles = self.servos.trajectory_angles([sample])
-        if angles is None:
+        within its joint limits, `margin` inside them (Kinematics.support_leg_angles)."""
+        q = self.servos.support_leg_angles(support, pose_matrix(trunk))
+        if q is None:
             return False
         k = slice(0, 6) if support == "left" else slice(6, 12)
-        q = angles[0, k]
         return bool(np.all(q >= self.servos.lower_limits[k] + margin) and np.all(q <= self.servos.upper_limits[k] - margin))
 
     def smallest(self, support, balanced, max_lean, margin):
