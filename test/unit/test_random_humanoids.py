@@ -14,13 +14,14 @@ sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
 import gen_random_humanoid  # noqa: E402
 
 
-def generate(seed, out):
-    """(URDF path, the maker's YAML text) of the seed's robot written to `out`."""
+def generate(seed, out, **maker):
+    """(URDF path, the maker's YAML text) of the seed's robot written to `out` (maker: make_robot_yaml's
+    options)."""
     urdf, _draw = gen_random_humanoid.build(seed, os.path.join(str(out), "meshes_%d" % seed))
     path = os.path.join(str(out), "random_%d.urdf" % seed)
     with open(path, "w") as fh:
         fh.write(urdf.xml("gen_random_humanoid.py, seed %d" % seed, "test"))
-    return path, make_robot_yaml_file(path)
+    return path, make_robot_yaml_file(path, **maker)
 
 
 def test_generator_draws_what_it_says():
@@ -82,9 +83,10 @@ def test_a_small_robot_folding_beyond_its_ankle_gets_a_yaml_that_kicks(tmp_path)
 
 def test_a_robot_that_plans_no_straight_kick_is_told_why(tmp_path):
     """Seed 5 (hips 0.375 leg lengths apart, the hip roll 0.37 rad inward): standing on one foot with the
-    trunk upright needs more hip roll than its range, so no kick plans. The maker's YAML says so in a
-    NOTE naming the joint, instead of advertising a top speed nothing reaches."""
-    _urdf, text = generate(5, tmp_path)
+    trunk upright needs more hip roll than its range, so with the trunk kept upright (max_trunk_lean 0;
+    the maker's default lean plans its kicks) no kick plans. The maker's YAML says so in a NOTE naming
+    the joint, instead of advertising a top speed nothing reaches."""
+    _urdf, text = generate(5, tmp_path, max_trunk_lean=0.0)
     note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
     assert "HipRoll would need" in note
     assert "no straight kick plans at any speed with this YAML" in text
@@ -155,9 +157,10 @@ def test_an_unseen_humanoid_kicks_straight_with_its_made_yaml(seed, tmp_path):
 
 
 def test_the_note_names_the_refused_kick_not_a_ball_lying_on_the_foot(tmp_path):
-    """Seed 119 (hip roll 0.35 rad inward): no straight kick plans at all, and the maker's nearest straight
-    goal lies on the foot (the goal check refuses it where it lies): the NOTE named that ball ("would
-    overlap the right foot") instead of what the planner refused the kicks for."""
-    _urdf, text = generate(119, tmp_path)
+    """Seed 119 (hip roll 0.35 rad inward): with the trunk kept upright (max_trunk_lean 0) no straight kick
+    plans at all, and the maker's nearest straight goal lies on the foot (the goal check refuses it where
+    it lies): the NOTE named that ball ("would overlap the right foot") instead of what the planner refused
+    the kicks for."""
+    _urdf, text = generate(119, tmp_path, max_trunk_lean=0.0)
     note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
     assert "would overlap" not in note and "l_hip_roll would come within" in note

@@ -21,7 +21,8 @@ to tune from, not a tuned one.
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import known_kick_keys
 from .urdf_tree import RobotYamlError, UrdfTree
+from .kick_defaults import MAX_TRUNK_LEAN
 from .writer import DEFAULT_BALL_RADIUS, make_robot_yaml, make_robot_yaml_file
 
-__all__ = ["DEFAULT_BALL_RADIUS", "RobotFacts", "RobotYamlError", "UrdfTree", "known_kick_keys",
+__all__ = ["DEFAULT_BALL_RADIUS", "MAX_TRUNK_LEAN", "RobotFacts", "RobotYamlError", "UrdfTree", "known_kick_keys",
            "make_robot_yaml", "make_robot_yaml_file", "robot_facts"]

@@ -21,11 +21,17 @@ class Entry:
     comment: str
 
 
+# rad: the maker's bound of the trunk's lean over the support foot (trunk_lean.py), a third of fall_tilt
+MAX_TRUNK_LEAN = 0.2
+
+
 def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: float, servo_joint: str,
-                 pose_ahead: float = 0.0, top_speed: Optional[Tuple[float, str]] = None) -> List[Entry]:
+                 pose_ahead: float = 0.0, top_speed: Optional[Tuple[float, str]] = None,
+                 max_trunk_lean: float = MAX_TRUNK_LEAN) -> List[Entry]:
     """The kick section: every engine and stabilizer default, scaled from the robot, with its source.
     v_servo: servo_foot_speed's m/s, limited by servo_joint, with the flying sole pose_ahead m ahead;
-    top_speed: (max_kick_speed, its comment) instead of the rule's (kick_speed.top_straight_speed)."""
+    top_speed: (max_kick_speed, its comment) instead of the rule's (kick_speed.top_straight_speed);
+    max_trunk_lean: the bound of the trunk's lean over the support foot (0: always upright)."""
     L, foot = facts.leg_length, facts.legs["left"].foot
     S = foot.length
     T = math.sqrt(L / GRAVITY)     # the leg's pendulum time: the robot's natural time scale
@@ -43,8 +49,9 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("max_trunk_drop", _num(0.08 * L), "0.08 x leg length: the trunk may go this far below trunk_height "
         "for a kick out of reach otherwise")
     add("max_trunk_turn", 0.3, "rad the support hip's yaw may turn the pelvis for such a kick")
-    add("max_trunk_lean", 0.2, "rad (11 deg, a third of fall_tilt) the trunk may roll toward the support foot where "
-        "the support leg's hip and ankle roll cannot carry it upright")
+    add("max_trunk_lean", max_trunk_lean, "rad the trunk may roll toward the support foot where the support leg's "
+        "hip and ankle roll cannot carry it upright" + (" (11 deg, a third of fall_tilt)" if max_trunk_lean == MAX_TRUNK_LEAN
+                                                        else ""))
     add("foot_distance", _num(stance), "the standing stance (below)")
     add("windup_distance", _num(ball_radius + S / 3), "contact radius %.3f + a third of the sole length %.3f m"
         % (ball_radius, S))

@@ -7,7 +7,7 @@ from typing import Dict, List, Optional
 
 from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
-from .kick_defaults import Entry, kick_entries, known_kick_keys
+from .kick_defaults import MAX_TRUNK_LEAN, Entry, kick_entries, known_kick_keys
 from .kick_speed import LOWEST_FRACTION, top_straight_speed
 from .stance import (STANDING_CROUCH, hip_stance, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
                      plate_centre, soles_off_the_boxes, standing_stance, standing_trunk_height)
@@ -22,25 +22,26 @@ DEFAULT_BALL_RADIUS = 0.07  # m: RoboCup KidSize ball (size 1 FIFA ball's radius
 
 def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str] = None,
                     left_sole: Optional[str] = None, right_sole: Optional[str] = None,
-                    ball_radius: float = DEFAULT_BALL_RADIUS) -> str:
-    """The robot YAML's text, every value commented with where it came from. Where no straight kick plans
+                    ball_radius: float = DEFAULT_BALL_RADIUS, max_trunk_lean: float = MAX_TRUNK_LEAN) -> str:
+    """The robot YAML's text, every value commented with where it came from (max_trunk_lean: the trunk's
+    lean over the support foot, trunk_lean.py; 0 keeps it upright). Where no straight kick plans
     with the stance of the rule (hip distance + half the sole width) and the feet under the hips make a
     narrower one, the YAML has that stance (a NOTE says why): a wide-hipped robot's flying leg, a
     stance out, moves the centre of mass so far that the support leg runs out of hip and ankle roll."""
     f = robot_facts(urdf_xml, base_link, left_sole, right_sole)
     names = {"left": left_sole, "right": right_sole}
-    text, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, standing_stance(f))
+    text, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, standing_stance(f), (), max_trunk_lean)
     narrow = hip_stance(f)
     if kickable or narrow > standing_stance(f) - 1e-3:
         return text
     narrowed, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, narrow, [
         "the stance is the hip distance (the feet under the hips): with the rule's %.4f m (hip distance + half "
-        "the sole width) no straight kick plans" % standing_stance(f)])
+        "the sole width) no straight kick plans" % standing_stance(f)], max_trunk_lean)
     return narrowed if kickable else text
 
 
 def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_radius: float, stance: float,
-                    notes: List[str] = ()):
+                    notes: List[str] = (), max_trunk_lean: float = MAX_TRUNK_LEAN):
     """(the YAML's text with this standing stance, whether a straight kick plans with it)."""
     trunk_height = standing_trunk_height(f)
     joints, com, ik_mass = standing_pose(f, urdf_xml, stance, trunk_height)
@@ -55,7 +56,7 @@ def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_ra
         out = (_header(f, urdf_name, ik_mass, list(notes) + list(more_notes)) + _frames(f, UrdfTree(urdf_xml).root)
                + [""] + _legs(f, names) + [""] + _sole(f) + [""]
                + _standing(f, stance, trunk_height, joints, com) + [""]
-               + _kick(kick_entries(f, stance, ball_radius, v_servo, servo_joint, ahead, top_speed)))
+               + _kick(kick_entries(f, stance, ball_radius, v_servo, servo_joint, ahead, top_speed, max_trunk_lean)))
         return "\n".join(out) + "\n"
     rule = _num(1.25 * v_servo, 2)
     speed, refusal = top_straight_speed(lambda v: text((v, "")), urdf_xml, rule)
