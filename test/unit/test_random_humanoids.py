@@ -118,10 +118,9 @@ def test_a_wide_hipped_robot_stands_its_feet_under_the_hips(tmp_path):
 
 # drawn once for this test (session 9), never tuned on, not changed after a failure. Seed 302 (1.27 m, hips 0.42
 # leg lengths apart, the hip roll 0.40 rad inward) failed the first run: no straight kick plans (the support hip
-# roll within joint_limit_margin of its inward limit: the upright trunk's known limit, README 'Known limits');
-# it is expected to fail until the kick can lean the trunk over the support foot (strict: a pass is reported).
-UNSEEN_SEEDS = (301, pytest.param(302, marks=pytest.mark.xfail(
-    strict=True, reason="the upright trunk's single support needs more inward hip roll than the robot has")), 303)
+# roll within joint_limit_margin of its inward limit: the upright trunk's limit); it was a strict expected failure
+# until the trunk could lean over the support foot (session 10, trunk_lean.py).
+UNSEEN_SEEDS = (301, 302, 303)
 
 
 @pytest.mark.parametrize("seed", UNSEEN_SEEDS)
