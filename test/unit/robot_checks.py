@@ -82,6 +82,16 @@ def assert_kicked_as_asked(result, goal):
     assert r["leg_contacts"] == 0, r["leg_contact_links"]
 
 
+def assert_outcome_as_asked(o, goal):
+    """A simulated kick (sim_kick.run_kick's KickOutcome) of a KickGoal did what was asked: kicked, the
+    ball hit, the robot up, the legs never touching, the ball within 15 deg and 20 % of the goal's
+    direction and speed."""
+    assert o.status == "kicked" and not o.fell and o.ball_hit, (o.status, o.reason, o.fell)
+    assert o.leg_contacts == 0
+    assert o.direction_error <= 15.0
+    assert abs(o.ball_speed / goal.kick_speed - 1.0) <= 0.2, (o.ball_speed, goal.kick_speed)
+
+
 def assert_generator_output_is_committed(generator):
     """urdf/<generator> --check: the committed URDF is the generator's output."""
     r = subprocess.run([sys.executable, os.path.join(PACKAGE_ROOT, "urdf", generator), "--check"],

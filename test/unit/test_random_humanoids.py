@@ -12,6 +12,7 @@ from dynamic_kick.robot_yaml import make_robot_yaml_file
 
 sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
 import gen_random_humanoid  # noqa: E402
+from robot_checks import assert_outcome_as_asked  # noqa: E402
 
 
 def generate(seed, out, **maker):
@@ -149,10 +150,7 @@ def test_an_unseen_humanoid_kicks_straight_with_its_made_yaml(seed, tmp_path):
         o = run_kick(sim, KickController(robot, kinematics), goal, seed=seed)
     finally:
         sim.close()
-    assert o.status == "kicked" and not o.fell and o.ball_hit, (o.status, o.reason, o.fell)
-    assert o.leg_contacts == 0
-    assert o.direction_error <= 15.0
-    assert abs(o.ball_speed / goal.kick_speed - 1.0) <= 0.2, (o.ball_speed, goal.kick_speed)
+    assert_outcome_as_asked(o, goal)
 
 
 def test_the_note_names_the_refused_kick_not_a_ball_lying_on_the_foot(tmp_path):

@@ -22,6 +22,7 @@ from dynamic_kick.urdf_text import read_urdf
 
 sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
 import gen_random_humanoid  # noqa: E402
+from robot_checks import assert_outcome_as_asked  # noqa: E402
 
 SINGLE_SUPPORT = ("raise_foot", "windup", "kick", "move_back")
 # seed 114 of urdf/gen_random_humanoid.py (0.62 m, hips 0.44 leg lengths apart, the hip roll 0.39 rad
@@ -118,7 +119,4 @@ def test_a_leaning_kick_stays_up_in_the_simulation(leaning_robot):
         o = run_kick(sim, controller, goal, seed=LEANING_SEED)
     finally:
         sim.close()
-    assert o.status == "kicked" and not o.fell and o.ball_hit, (o.status, o.reason, o.fell)
-    assert o.leg_contacts == 0
-    assert o.direction_error <= 15.0
-    assert abs(o.ball_speed / goal.kick_speed - 1.0) <= 0.2, (o.ball_speed, goal.kick_speed)
+    assert_outcome_as_asked(o, goal)
