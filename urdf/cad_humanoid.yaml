@@ -3,7 +3,7 @@
 # cfg/DynamicKick.cfg); every value says where it came from.
 # Measured: leg length (hip pitch axis to sole, straight) 0.4330 m, base_link 0.1050 m above the hip pitch
 # axes, hips 0.1440 m apart, mass 9.613 kg (URDF; the IK library's CoM model: 9.613 kg).
-# NOTE: max_kick_speed 1.41 m/s, not the rule's 1.53, at which a straight kick is refused: ball (0.166, -0.116) m at 1.53 m/s: right foot: the servos would move the foot at only 72% of the 1.53 m/s the kick needs through the contact (leg_right_3_joint is at its speed limit) (closest: windup 0.13 m, contact 53 mm off the toe's middle, tilted -0.20 rad, foot up to 0.06 m, straight); left foot: the legs cannot reach the planned pose in phase windup: sample 0: support foot (right) outside j
+# NOTE: max_kick_speed 1.41 m/s, not the rule's 1.53, at which a straight kick is refused: ball (0.166, -0.116) m at 1.53 m/s: right foot: the servos would move the foot at only 72% of the 1.53 m/s the kick needs through the contact (leg_right_3_joint is at its speed limit) (closest: windup 0.13 m, contact 53 mm off the toe's middle, tilted -0.20 rad, foot up to 0.06 m, straight); left foot: the legs would collide in phase windup: sample 0: the legs would intersect by 0.015 m (leg_left_
 frames:
   base_link: body_link             # the URDF's root
   base_footprint: base_footprint  # published by base_footprint_publisher, not in the URDF
@@ -59,6 +59,7 @@ kick:
   max_run_up_turn: 0.6        # rad the run-up to the ball may turn from the kick direction
   max_trunk_drop: 0.0346      # 0.08 x leg length: the trunk may go this far below trunk_height for a kick out of reach otherwise
   max_trunk_turn: 0.3         # rad the support hip's yaw may turn the pelvis for such a kick
+  max_trunk_lean: 0.2         # rad the trunk may roll toward the support foot where the support leg's hip and ankle roll cannot carry it upright (11 deg, a third of fall_tilt)
   foot_distance: 0.2065       # the standing stance (below)
   windup_distance: 0.1417     # contact radius 0.070 + a third of the sole length 0.215 m
   follow_through: 0.0358      # a sixth of the sole length

@@ -66,6 +66,7 @@ kick:
   max_run_up_turn: 0.6        # rad the run-up to the ball may turn from the kick direction
   max_trunk_drop: 0.0452      # 0.08 x leg length: the trunk may go this far below trunk_height for a kick out of reach otherwise
   max_trunk_turn: 0.3         # rad the support hip's yaw may turn the pelvis for such a kick
+  max_trunk_lean: 0.2         # rad the trunk may roll toward the support foot where the support leg's hip and ankle roll cannot carry it upright (11 deg, a third of fall_tilt)
   foot_distance: 0.23         # the standing stance (below)
   windup_distance: 0.16       # contact radius 0.070 + a third of the sole length 0.270 m
   follow_through: 0.045       # a sixth of the sole length
