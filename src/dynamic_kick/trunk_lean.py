@@ -36,7 +36,8 @@ class TrunkLean:
         if q is None:
             return False
         k = slice(0, 6) if support == "left" else slice(6, 12)
-        return bool(np.all(q >= self.servos.lower_limits[k] + margin) and np.all(q <= self.servos.upper_limits[k] - margin))
+        lower, upper = self.servos.lower_limits[k] + margin, self.servos.upper_limits[k] - margin
+        return bool(np.all(q >= lower) and np.all(q <= upper))
 
     def smallest(self, support, balanced, max_lean, margin):
         """(trunk, bias, lean): balanced(roll) -> (trunk pose, CoM bias) with the trunk rolled by `roll`;

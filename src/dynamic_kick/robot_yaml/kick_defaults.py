@@ -49,9 +49,9 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("max_trunk_drop", _num(0.08 * L), "0.08 x leg length: the trunk may go this far below trunk_height "
         "for a kick out of reach otherwise")
     add("max_trunk_turn", 0.3, "rad the support hip's yaw may turn the pelvis for such a kick")
+    lean_bound = " (11 deg, a third of fall_tilt)" if max_trunk_lean == MAX_TRUNK_LEAN else ""
     add("max_trunk_lean", max_trunk_lean, "rad the trunk may roll toward the support foot where the support leg's "
-        "hip and ankle roll cannot carry it upright" + (" (11 deg, a third of fall_tilt)" if max_trunk_lean == MAX_TRUNK_LEAN
-                                                        else ""))
+        "hip and ankle roll cannot carry it upright" + lean_bound)
     add("foot_distance", _num(stance), "the standing stance (below)")
     add("windup_distance", _num(ball_radius + S / 3), "contact radius %.3f + a third of the sole length %.3f m"
         % (ball_radius, S))
