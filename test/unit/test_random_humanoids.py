@@ -12,15 +12,17 @@ from dynamic_kick.robot_yaml import make_robot_yaml_file
 
 sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
 import gen_random_humanoid  # noqa: E402
+from robot_checks import assert_outcome_as_asked  # noqa: E402
 
 
-def generate(seed, out):
-    """(URDF path, the maker's YAML text) of the seed's robot written to `out`."""
+def generate(seed, out, **maker):
+    """(URDF path, the maker's YAML text) of the seed's robot written to `out` (maker: make_robot_yaml's
+    options)."""
     urdf, _draw = gen_random_humanoid.build(seed, os.path.join(str(out), "meshes_%d" % seed))
     path = os.path.join(str(out), "random_%d.urdf" % seed)
     with open(path, "w") as fh:
         fh.write(urdf.xml("gen_random_humanoid.py, seed %d" % seed, "test"))
-    return path, make_robot_yaml_file(path)
+    return path, make_robot_yaml_file(path, **maker)
 
 
 def test_generator_draws_what_it_says():
@@ -82,9 +84,10 @@ def test_a_small_robot_folding_beyond_its_ankle_gets_a_yaml_that_kicks(tmp_path)
 
 def test_a_robot_that_plans_no_straight_kick_is_told_why(tmp_path):
     """Seed 5 (hips 0.375 leg lengths apart, the hip roll 0.37 rad inward): standing on one foot with the
-    trunk upright needs more hip roll than its range, so no kick plans. The maker's YAML says so in a
-    NOTE naming the joint, instead of advertising a top speed nothing reaches."""
-    _urdf, text = generate(5, tmp_path)
+    trunk upright needs more hip roll than its range, so with the trunk kept upright (max_trunk_lean 0;
+    the maker's default lean plans its kicks) no kick plans. The maker's YAML says so in a NOTE naming
+    the joint, instead of advertising a top speed nothing reaches."""
+    _urdf, text = generate(5, tmp_path, max_trunk_lean=0.0)
     note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
     assert "HipRoll would need" in note
     assert "no straight kick plans at any speed with this YAML" in text
@@ -116,10 +119,9 @@ def test_a_wide_hipped_robot_stands_its_feet_under_the_hips(tmp_path):
 
 # drawn once for this test (session 9), never tuned on, not changed after a failure. Seed 302 (1.27 m, hips 0.42
 # leg lengths apart, the hip roll 0.40 rad inward) failed the first run: no straight kick plans (the support hip
-# roll within joint_limit_margin of its inward limit: the upright trunk's known limit, README 'Known limits');
-# it is expected to fail until the kick can lean the trunk over the support foot (strict: a pass is reported).
-UNSEEN_SEEDS = (301, pytest.param(302, marks=pytest.mark.xfail(
-    strict=True, reason="the upright trunk's single support needs more inward hip roll than the robot has")), 303)
+# roll within joint_limit_margin of its inward limit: the upright trunk's limit); it was a strict expected failure
+# until the trunk could lean over the support foot (session 10, trunk_lean.py).
+UNSEEN_SEEDS = (301, 302, 303)
 
 
 @pytest.mark.parametrize("seed", UNSEEN_SEEDS)
@@ -148,16 +150,14 @@ def test_an_unseen_humanoid_kicks_straight_with_its_made_yaml(seed, tmp_path):
         o = run_kick(sim, KickController(robot, kinematics), goal, seed=seed)
     finally:
         sim.close()
-    assert o.status == "kicked" and not o.fell and o.ball_hit, (o.status, o.reason, o.fell)
-    assert o.leg_contacts == 0
-    assert o.direction_error <= 15.0
-    assert abs(o.ball_speed / goal.kick_speed - 1.0) <= 0.2, (o.ball_speed, goal.kick_speed)
+    assert_outcome_as_asked(o, goal)
 
 
 def test_the_note_names_the_refused_kick_not_a_ball_lying_on_the_foot(tmp_path):
-    """Seed 119 (hip roll 0.35 rad inward): no straight kick plans at all, and the maker's nearest straight
-    goal lies on the foot (the goal check refuses it where it lies): the NOTE named that ball ("would
-    overlap the right foot") instead of what the planner refused the kicks for."""
-    _urdf, text = generate(119, tmp_path)
+    """Seed 119 (hip roll 0.35 rad inward): with the trunk kept upright (max_trunk_lean 0) no straight kick
+    plans at all, and the maker's nearest straight goal lies on the foot (the goal check refuses it where
+    it lies): the NOTE named that ball ("would overlap the right foot") instead of what the planner refused
+    the kicks for."""
+    _urdf, text = generate(119, tmp_path, max_trunk_lean=0.0)
     note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
     assert "would overlap" not in note and "l_hip_roll would come within" in note
