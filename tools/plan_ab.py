@@ -6,23 +6,70 @@ max, and the goals B plans that A does not and the other way round.
 
   python3 tools/plan_ab.py REACH.json [--status unreachable,planned] [--every N]
                            [--a KEY=VALUE ...] [--b KEY=VALUE ...] [--gate-a 0|1] [--gate-b 0|1]
-                           [--urdf U --robot-yaml Y] [--json OUT]
-  (--a/--b: kick parameters other than the YAML's; --gate-a/--gate-b: search.CONTACT_GATE; the
-  workspace sourced)
+                           [--rev-a REV] [--urdf U --robot-yaml Y] [--json OUT]
+  (--a/--b: kick parameters other than the YAML's; --gate-a/--gate-b: search.CONTACT_GATE; --rev-a: A is
+  the planner of that git revision (e.g. main: its src/dynamic_kick, loaded beside this tree's as another
+  package, with this build's IK binding); the workspace sourced)
 """
 import argparse
+import importlib
 import json
+import os
 import statistics
+import subprocess
 import sys
+import tempfile
 import time
 from dataclasses import replace
 
-from dynamic_kick import search
-from dynamic_kick.controller import KickController, Sensors
-from dynamic_kick.engine import GoalUnreachable, KickGoal, KickParams
-from dynamic_kick.kinematics import Kinematics
-from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
-from dynamic_kick.urdf_text import read_urdf
+import dynamic_kick
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def package_of(rev):
+    """The dynamic_kick package of git revision `rev` as package `dynamic_kick_a` (its planning modules
+    import each other relatively), with this build's IK binding; None: this tree's."""
+    if rev is None:
+        return dynamic_kick
+    where = tempfile.mkdtemp(prefix="plan_ab_")
+    archive = subprocess.run(["git", "-C", ROOT, "archive", rev, "src/dynamic_kick"], check=True,
+                             stdout=subprocess.PIPE).stdout
+    subprocess.run(["tar", "-x", "-C", where], input=archive, check=True)
+    name = "dynamic_kick_a"
+    os.rename(os.path.join(where, "src", "dynamic_kick"), os.path.join(where, name))
+    sys.path.insert(0, where)
+    package = importlib.import_module(name)
+    # one binding per process (pybind11 registers its types once): the revision's modules use this one's
+    sys.modules[name + "._leg_ik"] = importlib.import_module("dynamic_kick._leg_ik")
+    return package
+
+
+class Planner:
+    """One setting: the package's controller with the parameters `sets`, its gate, the robot standing."""
+
+    def __init__(self, package, urdf, robot_yaml, sets, gate):
+        mod = {m: importlib.import_module("%s.%s" % (package.__name__, m)) for m in (
+            "search", "controller", "engine", "kinematics", "robot_config", "urdf_text")}
+        self.search, self.engine, self.gate = mod["search"], mod["engine"], gate
+        robot = mod["robot_config"].load_robot_yaml(robot_yaml)
+        kinematics = mod["kinematics"].Kinematics(robot, mod["urdf_text"].read_urdf(urdf))
+        values = {k: float(v) for k, v in (i.split("=", 1) for i in sets)}
+        params = replace(self.engine.KickParams.from_dict(robot.kick_defaults), **values)
+        self.controller = mod["controller"].KickController(robot, kinematics, params)
+        self.sensors = mod["controller"].Sensors(t=0.0, joints=dict(robot.standing_joints))
+
+    def plan(self, goal):
+        """(status, CPU ms) of one goal (a dict of KickGoal's fields)."""
+        g = self.engine.KickGoal(**{k: v for k, v in goal.items() if k in self.engine.KickGoal.__dataclass_fields__})
+        self.search.CONTACT_GATE = self.gate
+        t = time.process_time()
+        try:
+            self.controller.plan_kick(g, self.sensors)
+            status = "planned"
+        except self.engine.GoalUnreachable:
+            status = "unreachable"
+        return status, 1000.0 * (time.process_time() - t)
 
 
 def main():
@@ -34,32 +81,20 @@ def main():
     ap.add_argument("--b", nargs="*", default=[], metavar="KEY=VALUE")
     ap.add_argument("--gate-a", type=int, default=1)
     ap.add_argument("--gate-b", type=int, default=1)
+    ap.add_argument("--rev-a", default=None, help="A: the planner of this git revision (default: this tree's)")
+    from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
     ap.add_argument("--urdf", default=DEFAULT_URDF)
     ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
-    ap.add_argument("--json", help="the goals gained and lost by B here")
+    ap.add_argument("--json", help="every goal's outcomes and CPU ms under A and B here, and the goals gained and lost")
     a = ap.parse_args()
-    robot = load_robot_yaml(a.robot_yaml)
-    kinematics = Kinematics(robot, read_urdf(a.urdf))
-
-    def controller(sets):
-        values = {k: float(v) for k, v in (i.split("=", 1) for i in sets)}
-        return KickController(robot, kinematics, replace(KickParams.from_dict(robot.kick_defaults), **values))
-    settings = {"A": (controller(a.a), a.gate_a == 1), "B": (controller(a.b), a.gate_b == 1)}
-    sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
+    settings = {"A": Planner(package_of(a.rev_a), a.urdf, a.robot_yaml, a.a, a.gate_a == 1),
+                "B": Planner(dynamic_kick, a.urdf, a.robot_yaml, a.b, a.gate_b == 1)}
     rows = [r for r in json.load(open(a.reach_json)) if r["status"] in a.status.split(",")][::a.every]
     results = {"A": [], "B": []}
     for i, r in enumerate(rows):
-        goal = KickGoal(**{k: v for k, v in r["goal"].items() if k in KickGoal.__dataclass_fields__})
         for name in ("A", "B") if i % 2 == 0 else ("B", "A"):
-            c, gate = settings[name]
-            search.CONTACT_GATE = gate
-            t = time.process_time()
-            try:
-                c.plan_kick(goal, sensors)
-                status = "planned"
-            except GoalUnreachable:
-                status = "unreachable"
-            results[name].append((status, 1000.0 * (time.process_time() - t), r["goal"]))
+            status, ms = settings[name].plan(r["goal"])
+            results[name].append((status, ms, r["goal"]))
     for name, rs in results.items():
         for status in ("planned", "unreachable"):
             ts = sorted(x[1] for x in rs if x[0] == status)
@@ -69,9 +104,15 @@ def main():
     gained = [b[2] for a_, b in zip(results["A"], results["B"]) if b[0] == "planned" and a_[0] != "planned"]
     lost = [b[2] for a_, b in zip(results["A"], results["B"]) if b[0] != "planned" and a_[0] == "planned"]
     print("B plans %d goals A does not, A %d that B does not (of %d)" % (len(gained), len(lost), len(rows)))
+    for label, goals in (("gained", gained), ("lost", lost)):
+        for g in goals:
+            print("  %s: ball (%.3f, %+.3f) m, %+.0f deg, %.1f m/s" % (
+                label, g["ball_x"], g["ball_y"], g["kick_yaw"] * 57.29577951308232, g["kick_speed"]))
     if a.json:
         with open(a.json, "w") as f:
-            json.dump(dict(gained=gained, lost=lost), f, indent=1)
+            json.dump(dict(gained=gained, lost=lost,
+                           goals=[dict(goal=ra[2], a=ra[:2], b=rb[:2]) for ra, rb in zip(results["A"], results["B"])]),
+                      f, indent=1)
     return 0
 
 
