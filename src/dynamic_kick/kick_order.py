@@ -71,20 +71,22 @@ class KickOrder:
         i = int(np.argmax(excess == excess.min()))     # the configured order's first, least stretched
         for n in range(len(kept)):
             untried[i] = False
-            yield kept[i][0]
+            alive = self.family_possible(kept[i][0])
+            if alive:
+                yield kept[i][0]
             if not untried.any():
                 break
             nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
             if n + 1 >= EXPLORE:
                 break
-            for _ in range(PROBES_PER_KICK if n + 1 >= PROBE_AFTER else 0):
+            for _ in range(PROBES_PER_KICK if alive and n + 1 >= PROBE_AFTER else 0):
                 # the easy kicks did not pass: the next one's kick-ready pose through the robot model
                 # first (the trunk where the trunk model puts it); a kick it fails goes to the back
                 i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
                 if probed[i]:
                     break
                 probed[i] = True
-                if not self.probe(kept[i][0]):
+                if not self.probe(kept[i][0])[0]:
                     penalty[i] += 2.0
             i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
         # then near the closest miss so far, by turns between the grid's points (what stops it there is
@@ -101,7 +103,7 @@ class KickOrder:
             between = not between
             if c is not None:
                 tried.add(kick_key(c))
-                if self.kick_spans([c])[0].max() <= reach.span_max + REACH_TOLERANCE:
+                if self.kick_spans([c])[0].max() <= reach.span_max + REACH_TOLERANCE and self.family_possible(c):
                     yield c
                 continue
             if not untried.any():
@@ -111,7 +113,8 @@ class KickOrder:
             i = int(np.argmax(np.where(untried, score, -np.inf)))
             untried[i] = False
             tried.add(kick_key(kept[i][0]))
-            yield kept[i][0]
+            if self.family_possible(kept[i][0]):
+                yield kept[i][0]
 
     def grid_steps(self, kicks):
         """The grid's spacing in windup, contact point and tilt."""
@@ -140,17 +143,28 @@ class KickOrder:
                         return c
         return None
 
-    def probe(self, c: Candidate) -> bool:
-        """Whether the kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
-        with the trunk the trunk model expects (no balancing: a few mm off, so only for the order)."""
-        p = self.params
-        base, gain, raised = self.trunk_model()
-        ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(c.windup, p, c.approach)["ready"]
-        trunk = np.array(base, float)
-        trunk[:2] += gain @ (ready[:2] - raised[:2])
-        return self.check.servos.validate(
-            [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
-                        flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
+    def probe(self, c: Candidate, apart=None):
+        """(passes, TrajectoryCheck): whether the kick's kick-ready pose passes the robot model (IK,
+        limits, the legs min_leg_distance or `apart` apart) with the trunk the trunk model expects (no
+        balancing: a few mm off, so for the order, or with the legs merely apart as a screen:
+        kick_retries.READY_SCREEN). One call per kick: the check at min_leg_distance says it for any
+        lesser distance (a collision names how near the legs came)."""
+        cache = self.__dict__.setdefault("_probes", {})
+        key = kick_key(c)
+        if key not in cache:
+            p = self.params
+            base, gain, raised = self.trunk_model()
+            ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(
+                c.windup, p, c.approach)["ready"]
+            trunk = np.array(base, float)
+            trunk[:2] += gain @ (ready[:2] - raised[:2])
+            cache[key] = self.check.servos.validate(
+                [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
+                            flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance)
+        check = cache[key]
+        if check.ok or apart is None:
+            return check.ok, check
+        return check.kind == "collision" and check.distance is not None and check.distance >= apart, check
 
     def contact_possible(self) -> bool:
         """Whether any kick of this pass (face, contact point, tilt of the mode's grid) can have the flying

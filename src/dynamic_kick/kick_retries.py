@@ -7,10 +7,14 @@ from dataclasses import replace
 import numpy as np
 
 from .candidates import Candidate, approaches
+from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry
 
 TURNS_TRIED = 2                         # turned run-ups tried per kick whose kick-ready pose failed
+# a kick whose kick-ready pose fails with the trunk model's trunk and the legs merely apart is refused
+# without stage 2's balanced trunk (screened_kick_poses)
+READY_SCREEN = True
 
 
 class RunUpRetries:
@@ -18,12 +22,12 @@ class RunUpRetries:
         """Stage 2 for one kick, with its retries: (kick, geometry, verdict) — the run-up turned where
         the kick-ready pose fails, lengthened where the legs' torque cannot drive it."""
         geometry = KickGeometry.of(self.goal, base, self.start.footprint, self.robot, self.params)
-        verdict = self.kick_poses(base, geometry)
+        verdict = self.screened_kick_poses(base, geometry)
         if not verdict.ok and verdict.phase == "windup":
             # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up
             # turned, the turn that brings the kick-ready point nearest the hip first
             for turned in self.turned_run_ups(base, geometry):
-                again = self.kick_poses(turned, geometry)
+                again = self.screened_kick_poses(turned, geometry)
                 if again.ok:
                     return turned, geometry, again
                 self.miss(turned, again, 1)
@@ -36,6 +40,17 @@ class RunUpRetries:
                 return longer, geometry, again
             self.miss(longer, again, 1)
         return base, geometry, verdict
+
+    def screened_kick_poses(self, c: Candidate, g: KickGeometry):
+        """kick_poses, unless the kick-ready pose fails the robot model with the trunk model's trunk and
+        the legs merely apart (READY_SCREEN: no balanced trunk, no other pose, no servos for a kick whose
+        kick-ready pose the leg cannot take or the legs cannot pass)."""
+        if READY_SCREEN and self.check.servos is not None and self.engine.reach is not None and self.mode["reach_prune"]:
+            passes, probe = self.probe(c, apart=0.0)
+            if not passes:
+                return Verdict(False, probe.reason.replace(" (t=0.00 s)", ""), probe.kind, 0.0, "windup",
+                               badness=max(0.0, -(probe.distance or 0.0)))
+        return self.kick_poses(c, g)
 
     def longer_run_up(self, c: Candidate, pace):
         """The kick with the run-up (kick-ready point to the constant-speed stretch) long enough for the

@@ -31,6 +31,7 @@ from .candidates import Candidate, back_paths, paths, shortest_stretch, windup_d
 from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry, kick_times
+from .kick_families import KickFamilies
 from .kick_order import REACH_TOLERANCE, KickOrder
 from .kick_retries import RunUpRetries
 from .path_stage import PathStage
@@ -94,7 +95,7 @@ def describe(c: Candidate):
                                                                         stretch)
 
 
-class FootSearch(KickOrder, RunUpRetries, PathStage):
+class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
     def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None):
         """variant: one of a search's passes (PASSES): run_up_turns overrides the mode's, crouch plans
         the kick with the trunk max_trunk_drop below trunk_height, stretch runs the foot at constant
@@ -210,9 +211,7 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         the contact's may not, again on the shorter stretch with the same run-up, the kick-ready point
         nearer the ball; STRETCH_BUDGET of the pass's kicks and whole plans. A generator as steps()."""
         share = STRETCH_BUDGET
-        kicks = self.deferred
-        if self.mode["kick_checks"] is not None:
-            kicks = kicks[:int(self.mode["kick_checks"] * share)]
+        kicks = self.deferred[:self.stretched_budget()]
         if self.mode["full_checks"] is not None:
             self.full_checks = self.mode["full_checks"] - max(1, int(self.mode["full_checks"] * share))
         search = self.stretched() if kicks else None
@@ -221,12 +220,18 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             # leg's span is not brought nearer by a shorter stretch
             spans = search.kick_spans([search.shortened(b) for b in kicks])
             kicks = [b for b, span in zip(kicks, spans)
-                     if span.max() <= self.engine.reach.span_max + REACH_TOLERANCE]
+                     if span.max() <= self.engine.reach.span_max + REACH_TOLERANCE
+                     and search.family_possible(search.shortened(b))]
         for base in kicks:
             result = yield from self.try_kick(search, search.shortened(base))
             if result is not None:
                 return result or None
         return None
+
+    def stretched_budget(self):
+        """How many of the kept kicks stretched_steps tries (STRETCH_BUDGET of the pass's kicks)."""
+        k = self.mode["kick_checks"]
+        return len(self.deferred) + 1 if k is None else int(k * STRETCH_BUDGET)
 
     def try_kick(self, search, base, keep=False):
         """One kick through stage 2 (with `search`'s parameters), then stages 3 and 4: as paths_of
@@ -270,9 +275,13 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         """Whether the kick's poses failed before the contact (the kick-ready pose or the constant-speed
         stretch's start: stage 2 checks ready, contact in, contact out, end) in the robot model, so
         that a shorter stretch may pass (default search only: the exhaustive one has it as a pass)."""
+        return (not c.stretch and verdict.kind in ("ik", "collision", "limits") and verdict.progress < 0.5
+                and self.may_shorten())
+
+    def may_shorten(self):
+        """Whether this goal's kicks may be retried on a shorter stretch (default search only)."""
         p = self.engine.params
-        return (self.mode["reach_prune"] and not c.stretch and verdict.kind in ("ik", "collision", "limits")
-                and verdict.progress < 0.5
+        return (self.mode["reach_prune"]
                 and shortest_stretch(p, self.goal.kick_speed, STRETCH_FRACTION) < p.contact_margin - 0.002)
 
     def stretched(self):

@@ -1,0 +1,108 @@
+"""A family of kicks: the kicks of one foot, face, contact point and tilt, which differ only in the windup and
+the run-up's turn. Every kick of a family has the same poses from the constant-speed stretch on (the
+sole at the ball, entering and leaving the stretch, the follow-through's end: KickGeometry.kick_poses
+but the kick-ready pose); only the trunk, which the plan holds balanced for the kick-ready pose through
+the kick, differs between them. A mixin of search.FootSearch (the goal, the robot, the parameters, the
+checks, the trunk model, the misses).
+
+FootSearch.family_verdict puts those shared poses through the robot model once per family (IK, joint
+limits, the legs merely apart: looser than the plan's min_leg_distance) with the trunk the trunk model
+puts where it helps the leg most among the family's windups and run-up turns (the hip nearest the
+farthest of those poses); a family that fails there cannot be kicked at any windup or turn, so
+kick_order.py leaves its kicks out and a foot whose every family fails stops searching. Cached per
+family: the shared poses cost one call for all of a family's kicks."""
+import numpy as np
+
+from .candidates import Candidate, approaches
+from .feasibility import Verdict
+from .geometry import pose_matrix
+from .keyframes import KickGeometry
+from .kick_plan import KickSample
+
+SHARED_POSES = ("contact", "contact_in", "contact_out", "end")
+FAMILY_PRUNE = True         # kick_order.py leaves out the kicks of a family whose shared poses fail
+
+
+def family_key(c: Candidate):
+    """What the kicks of one family share (their poses from the constant-speed stretch on)."""
+    return (c.face, round(c.along, 9), round(c.tilt, 9))
+
+
+class KickFamilies:
+    def family_verdict(self, c: Candidate) -> Verdict:
+        """The robot model on the poses every kick of c's family shares, with the trunk most favourable
+        to the leg among the family's windups and run-up turns (the trunk model's trunk for each of
+        their kick-ready poses). Cached per family and pass."""
+        cache = self.__dict__.setdefault("_families", {})
+        key = family_key(c)
+        if key not in cache:
+            cache[key] = self._shared_poses_verdict(c)
+        return cache[key]
+
+    def family_possible(self, c: Candidate) -> bool:
+        """Whether c's family may have a kick (always without a robot model or the reach bound): its
+        shared poses pass, on this pass's stretch or on the shorter one where a kick failing before the
+        contact is retried on it (FootSearch.may_shorten, stretched_steps). A family that cannot is
+        named once among the misses (its first pose that fails)."""
+        if not self.pruning():
+            return True
+        verdict = self.family_verdict(c)
+        if verdict.ok:
+            return True
+        if self.only_shorter(c):
+            # its kicks cannot pass stage 2 here and may on the shorter stretch: kept for that
+            # (FootSearch.deferred, as a kick whose poses before the contact failed) unscreened
+            if len(self.deferred) < self.stretched_budget():
+                self.deferred.append(c)
+            return False
+        missed = self.__dict__.setdefault("_families_missed", set())
+        if family_key(c) not in missed:
+            missed.add(family_key(c))
+            self.miss(c, verdict, 0)
+        return False
+
+    def only_shorter(self, c: Candidate) -> bool:
+        """Whether c's family's shared poses fail on this pass's stretch but pass on the shorter one (its
+        kicks cannot pass stage 2 here; retried there, they may)."""
+        if not self.pruning() or self.stretch or not self.may_shorten() or self.family_verdict(c).ok:
+            return False
+        shorter = self.stretched()
+        return shorter.family_verdict(shorter.shortened(c)).ok
+
+    def pruning(self) -> bool:
+        return FAMILY_PRUNE and self.check.servos is not None and self.engine.reach is not None and self.mode["reach_prune"]
+
+    def _shared_poses_verdict(self, c: Candidate) -> Verdict:
+        p, reach = self.params, self.engine.reach
+        g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+        four = g.kick_poses(0.0, p)
+        shared = np.array([g.foot_at(g.contact_point, p.kick_height), four["contact_in"], four["contact_out"],
+                           four["end"]])
+        base, gain, raised = self.trunk_model()
+        # the trunk for each of the family's kick-ready poses (windups x run-up turns, the longest windup
+        # the pass may lengthen a run-up to included): the one whose hip lies nearest the farthest
+        # shared pose's ankle
+        windups = self.windup_candidates()
+        readies = np.array([g.ready_surface_point(w, p, u) for w in (min(windups), max(windups))
+                            for u in approaches(p, self.mode.get("run_up_turns", 1))])
+        readies = readies - g.contact_offset[None, :2]
+        trunks = np.repeat(np.asarray(base, float)[None, :], len(readies), 0)
+        trunks[:, :2] += (readies - raised[None, :2]) @ gain.T
+        rotation = pose_matrix(base)[:3, :3]
+        hips = trunks[:, :3] + (rotation @ reach.hip[self.kicking])[None, :]
+        ankles = []
+        for pose in shared:
+            m = pose_matrix(pose)
+            ankles.append(m[:3, :3] @ reach.ankle[self.kicking] + m[:3, 3])
+        ankles = np.array(ankles)
+        worst = np.max(np.linalg.norm(hips[:, None, :] - ankles[None, :, :], axis=2), axis=1)
+        trunk = pose_matrix(trunks[int(np.argmin(worst))])
+        samples = [KickSample(t=0.0, phase="kick", support=self.support, trunk=trunk, flying_foot=pose_matrix(pose),
+                              done=False) for pose in shared]
+        v = self.check.servos.validate(samples, 0.0)
+        if v.ok:
+            return Verdict(True)
+        name = SHARED_POSES[min(int(v.index), len(SHARED_POSES) - 1)]
+        reason = v.reason.replace(" (t=0.00 s)", "").replace("sample %d" % v.index, "the %s pose" % name)
+        return Verdict(False, reason + " at every windup and run-up turn", v.kind,
+                       0.25 * (1 + SHARED_POSES.index(name)), "kick")
