@@ -71,15 +71,13 @@ class KickOrder:
         i = int(np.argmax(excess == excess.min()))     # the configured order's first, least stretched
         for n in range(len(kept)):
             untried[i] = False
-            alive = self.family_possible(kept[i][0])
-            if alive:
-                yield kept[i][0]
+            yield kept[i][0]
             if not untried.any():
                 break
             nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
             if n + 1 >= EXPLORE:
                 break
-            for _ in range(PROBES_PER_KICK if alive and n + 1 >= PROBE_AFTER else 0):
+            for _ in range(PROBES_PER_KICK if n + 1 >= PROBE_AFTER else 0):
                 # the easy kicks did not pass: the next one's kick-ready pose through the robot model
                 # first (the trunk where the trunk model puts it); a kick it fails goes to the back
                 i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
@@ -103,7 +101,7 @@ class KickOrder:
             between = not between
             if c is not None:
                 tried.add(kick_key(c))
-                if self.kick_spans([c])[0].max() <= reach.span_max + REACH_TOLERANCE and self.family_possible(c):
+                if self.kick_spans([c])[0].max() <= reach.span_max + REACH_TOLERANCE:
                     yield c
                 continue
             if not untried.any():
@@ -113,8 +111,7 @@ class KickOrder:
             i = int(np.argmax(np.where(untried, score, -np.inf)))
             untried[i] = False
             tried.add(kick_key(kept[i][0]))
-            if self.family_possible(kept[i][0]):
-                yield kept[i][0]
+            yield kept[i][0]
 
     def grid_steps(self, kicks):
         """The grid's spacing in windup, contact point and tilt."""
@@ -211,22 +208,28 @@ class KickOrder:
     def kick_spans(self, kicks):
         """Hip-to-ankle distances (candidates, 4) of the kick's poses (KickGeometry.kick_poses: ready,
         contact in, contact out, end) with the trunk where the trunk model puts it for the kick-ready
-        pose; all candidates at once (numpy)."""
+        pose; all candidates at once (numpy). The four poses' ankles are computed once per family
+        (kick_families.py: face, contact point, tilt); a kick's windup and run-up turn only move its
+        kick-ready pose, and so its ankle, horizontally."""
         p, reach = self.params, self.engine.reach
-        contact = {}                              # (face, along, tilt) -> the four poses at windup 0
-        rows, windups = [], np.array([c.windup for c in kicks])
+        families, index = {}, []                  # (face, along, tilt) -> row; the four poses at windup 0
+        direction = None
         for c in kicks:
             key = (c.face, c.along, c.tilt)
-            if key not in contact:
+            if key not in families:
                 g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
                 four = g.kick_poses(0.0, p)
-                contact[key] = (np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]]),
-                                g.direction)
-            rows.append(contact[key][0])
-        poses = np.array(rows)                                          # (n, 4, 6)
+                families[key] = (len(families), np.array([four["ready"], four["contact_in"], four["contact_out"],
+                                                          four["end"]]))
+                direction = g.direction
+            index.append(families[key][0])
+        four = np.array([f for _, f in families.values()])              # (families, 4, 6)
+        feet = pose_matrices(four.reshape(-1, 6)).reshape(len(four), 4, 4, 4)
+        ankles = (np.einsum("fkij,j->fki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3])[index]
+        ready = four[index, 0, :2]
+        windups = np.array([c.windup for c in kicks])
         # the kick-ready pose lies `windup` behind the ball: Eq. (2), its run-up turned by approach;
         # with the default search's turned run-ups (search.turned_run_ups) the nearest of them counts
-        direction = next(iter(contact.values()))[1]
         entry = p.contact_radius + p.contact_margin
         base, gain, raised = self.trunk_model()
         trunk = pose_matrix(base)
@@ -237,12 +240,13 @@ class KickOrder:
             turns = np.array([c.approach if turn is None else turn for c in kicks])
             run_up = np.column_stack([np.cos(turns) * direction[0] - np.sin(turns) * direction[1],
                                       np.sin(turns) * direction[0] + np.cos(turns) * direction[1]])
-            moved = poses.copy()
-            moved[:, 0, :2] -= entry * direction[None, :] + (windups - entry)[:, None] * run_up
-            feet = pose_matrices(moved.reshape(-1, 6)).reshape(len(kicks), 4, 4, 4)
-            ankles = np.einsum("nkij,j->nki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3]
+            shift = -(entry * direction[None, :] + (windups - entry)[:, None] * run_up)
+            moved = ankles.copy()
+            moved[:, 0, :2] += shift
             hips = hip[None, :].repeat(len(kicks), 0)
-            hips[:, :2] += (moved[:, 0, :2] - raised[None, :2]) @ gain.T
-            d = np.linalg.norm(ankles - hips[:, None, :], axis=2)
-            spans = d if spans is None else np.concatenate([np.minimum(spans[:, :1], d[:, :1]), spans[:, 1:]], axis=1)
+            hips[:, :2] += (ready + shift - raised[None, :2]) @ gain.T
+            if spans is None:
+                spans = np.linalg.norm(moved - hips[:, None, :], axis=2)
+            else:
+                spans[:, 0] = np.minimum(spans[:, 0], np.linalg.norm(moved[:, 0] - hips, axis=1))
         return spans

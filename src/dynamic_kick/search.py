@@ -199,6 +199,9 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
             if self.kick_checks == GATE_AFTER and CONTACT_GATE and not self.contact_possible():
                 break       # the first kicks failed and no contact pose of this foot passes: no kick can
             self.kick_checks += 1
+            if not self.family_possible(base):
+                yield       # its family's shared poses fail (kick_families.py): no windup or turn of it passes
+                continue
             result = yield from self.try_kick(self.searching(base), base, keep=True)
             if result is not None:
                 return result or None
