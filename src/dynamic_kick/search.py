@@ -2,7 +2,12 @@
 them cost a whole trajectory, tried in the order kick_order.py gives.
 
   1. reach: the kick's poses (kick-ready, through the contact, the follow-through) against the leg's
-     span hip-to-ankle (reach.py), no inverse kinematics (default search only);
+     span hip-to-ankle (reach.py), no inverse kinematics (default search only); then, once per family
+     of kicks (kick_families.py: one face, contact point and tilt, every windup and run-up turn), the
+     poses they share from the constant-speed stretch on through the robot model with the trunk most
+     favourable to the leg and the legs merely apart, and the kick-ready pose with the trunk model's
+     trunk and the legs merely apart (kick_retries.READY_SCREEN): a kick either refuses costs no
+     balanced trunk (the first pass's first kick, which mostly passes, goes straight to stage 2);
   2. the kick's poses with the trunk balanced for the kick-ready pose (as the plan holds it through
      the kick) in one call to the robot model: IK, joint limits, the legs' self-collision, room at the
      limits; then the servos' speed along the straight stretch through the contact (exact: the plan
@@ -199,8 +204,11 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
             if self.kick_checks == GATE_AFTER and CONTACT_GATE and not self.contact_possible():
                 break       # the first kicks failed and no contact pose of this foot passes: no kick can
             self.kick_checks += 1
-            if not self.family_possible(base):
-                yield       # its family's shared poses fail (kick_families.py): no windup or turn of it passes
+            if not self.first_kick() and not self.family_possible(base):
+                # its family's shared poses fail (kick_families.py): no windup or turn of it passes. It
+                # counts against the budget as a kick tried (the order and the budgets are as without
+                # the screen: the same kicks tried, the same plans), at the cost of a cached look-up
+                yield
                 continue
             result = yield from self.try_kick(self.searching(base), base, keep=True)
             if result is not None:
@@ -231,6 +239,12 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
                 return result or None
         return None
 
+    def first_kick(self):
+        """Whether this is the first pass's first kick, the configured order's most comfortable: it mostly
+        passes, so the cheaper screens before stage 2 and the path's robot model are left to the checks
+        after them."""
+        return not self.variant and self.kick_checks == 1
+
     def stretched_budget(self):
         """How many of the kept kicks stretched_steps tries (STRETCH_BUDGET of the pass's kicks)."""
         k = self.mode["kick_checks"]
@@ -256,8 +270,7 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
             # the first pass's first kick and path, the configured order's most comfortable: it mostly
             # passes, so the whole plan's check is its screen too (the path's robot-model poses would
             # be checked twice); the ball along its way is checked as for every path
-            first = not self.variant and self.kick_checks == 1 and self.full_checks == 0
-            verdict, c = search.path(c, geometry, screen=not first)
+            verdict, c = search.path(c, geometry, screen=not (self.first_kick() and self.full_checks == 0))
             if not verdict.ok:
                 self.miss(c, verdict, 2)
                 continue

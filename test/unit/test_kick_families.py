@@ -14,6 +14,7 @@ from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import GoalUnreachable, KickGoal
 from dynamic_kick.geometry import inverse
 from dynamic_kick.goal_places import GoalPlaces
+from dynamic_kick.keyframes import KickGeometry
 from dynamic_kick.kick_families import family_key
 from dynamic_kick.kick_params import KickParams
 from dynamic_kick.robot_config import load_robot_yaml
@@ -57,9 +58,10 @@ def test_no_kick_of_a_pruned_family_passes_its_poses(kinematics, place):
             if fs.family_possible(members[0]):
                 continue
             pruned += 1
-            # every windup of the grid and every run-up turn the passes have, each with stage 2's retries
+            # every windup of the grid, straight and turned as far as the passes turn, each with stage 2's
+            # retries (the run-up turned between, lengthened for the torque)
             for c in members:
-                for turn in approaches(p, 5):
+                for turn in approaches(p, 3):
                     kick, _g, verdict = fs.screen(replace(c, approach=turn))
                     assert not verdict.ok, "pruned family %s: %s passes (%s)" % (key, kick, fs.variant)
     assert pruned > 0        # the goals have families the bound prunes
@@ -93,3 +95,24 @@ def test_the_prune_gives_the_same_answers_for_fewer_screens(kinematics, monkeypa
     if place == GOALS[0]:
         # the far ball: the follow-through's pose is beyond the leg for most families of the later passes
         assert n_with < 0.8 * n_without, (n_with, n_without)
+
+
+@pytest.mark.parametrize("place", GOALS)
+def test_no_kick_the_ready_screen_refuses_passes_its_poses(kinematics, place):
+    """kick_retries.READY_SCREEN: a kick whose kick-ready pose fails with the trunk model's trunk and the legs
+    merely apart is refused without stage 2's balanced trunk; stage 2 refuses it too."""
+    goal = KickGoal(*PLACES.goal(*place))
+    refused = 0
+    for fs in searches(kinematics, goal):
+        for n, c in enumerate(fs.ranked_kicks()):
+            if n == 40:
+                break
+            for turn in approaches(fs.params, 5):
+                k = replace(c, approach=turn)
+                passes, _check = fs.probe(k, apart=0.0)
+                if passes:
+                    continue
+                refused += 1
+                g = KickGeometry.of(goal, k, fs.start.footprint, fs.robot, fs.params)
+                assert not fs.kick_poses(k, g).ok, "the screen refused %s, stage 2 passes it" % (k,)
+    assert refused > 0
