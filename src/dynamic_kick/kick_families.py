@@ -6,9 +6,9 @@ the kick, differs between them. A mixin of search.FootSearch (the goal, the robo
 checks, the trunk model, the misses).
 
 FootSearch.family_verdict puts those shared poses through the robot model once per family (IK, joint
-limits, the legs merely apart: looser than the plan's min_leg_distance) with the trunk the trunk model
-puts where it helps the leg most among the family's windups and run-up turns (the hip nearest the
-farthest of those poses); a family that fails there cannot be kicked at any windup or turn, so
+limits, the legs merely apart: looser than the plan's min_leg_distance) with each trunk the trunk model
+puts at the corners of the family's windups and run-up turns (and at the contact), until one passes; a
+family that fails at every one cannot be kicked at any windup or turn, so
 kick_order.py leaves its kicks out and a foot whose every family fails stops searching. Cached per
 family: the shared poses cost one call for all of a family's kicks."""
 import numpy as np
@@ -30,9 +30,9 @@ def family_key(c: Candidate):
 
 class KickFamilies:
     def family_verdict(self, c: Candidate) -> Verdict:
-        """The robot model on the poses every kick of c's family shares, with the trunk most favourable
-        to the leg among the family's windups and run-up turns (the trunk model's trunk for each of
-        their kick-ready poses). Cached per family and pass."""
+        """The robot model on the poses every kick of c's family shares, with the trunks the trunk model
+        puts at the corners of the family's windups and run-up turns (the first failure's verdict when
+        none passes). Cached per family and pass."""
         cache = self.__dict__.setdefault("_families", {})
         key = family_key(c)
         if key not in cache:
@@ -79,12 +79,16 @@ class KickFamilies:
         shared = np.array([g.foot_at(g.contact_point, p.kick_height), four["contact_in"], four["contact_out"],
                            four["end"]])
         base, gain, raised = self.trunk_model()
-        # the trunk for each of the family's kick-ready poses (windups x run-up turns, the longest windup
-        # the pass may lengthen a run-up to included): the one whose hip lies nearest the farthest
-        # shared pose's ankle
+        # the trunk for the family's kick-ready poses at the corners of its windups and run-up turns
+        # (the shortest and the longest windup the pass tries, straight and turned both ways as far as
+        # it turns) and for the contact pose itself: the trunk model moves the trunk linearly with the
+        # kick-ready point, so these span where the plan may hold it; the one whose hip lies nearest
+        # the farthest shared pose's ankle first. The family fails only if every one fails
         windups = self.windup_candidates()
-        readies = np.array([g.ready_surface_point(w, p, u) for w in (min(windups), max(windups))
-                            for u in approaches(p, self.mode.get("run_up_turns", 1))])
+        turns = approaches(p, self.mode.get("run_up_turns", 1))
+        corners = sorted({0.0, min(turns), max(turns)})
+        readies = np.array([g.ready_surface_point(w, p, u) for w in (min(windups), max(windups)) for u in corners]
+                           + [g.contact_point])
         readies = readies - g.contact_offset[None, :2]
         trunks = np.repeat(np.asarray(base, float)[None, :], len(readies), 0)
         trunks[:, :2] += (readies - raised[None, :2]) @ gain.T
@@ -96,12 +100,16 @@ class KickFamilies:
             ankles.append(m[:3, :3] @ reach.ankle[self.kicking] + m[:3, 3])
         ankles = np.array(ankles)
         worst = np.max(np.linalg.norm(hips[:, None, :] - ankles[None, :, :], axis=2), axis=1)
-        trunk = pose_matrix(trunks[int(np.argmin(worst))])
-        samples = [KickSample(t=0.0, phase="kick", support=self.support, trunk=trunk, flying_foot=pose_matrix(pose),
-                              done=False) for pose in shared]
-        v = self.check.servos.validate(samples, 0.0)
-        if v.ok:
-            return Verdict(True)
+        first = None
+        for k in np.argsort(worst):
+            trunk = pose_matrix(trunks[k])
+            samples = [KickSample(t=0.0, phase="kick", support=self.support, trunk=trunk,
+                                  flying_foot=pose_matrix(pose), done=False) for pose in shared]
+            v = self.check.servos.validate(samples, 0.0)
+            if v.ok:
+                return Verdict(True)
+            first = first or v
+        v = first
         name = SHARED_POSES[min(int(v.index), len(SHARED_POSES) - 1)]
         reason = v.reason.replace(" (t=0.00 s)", "").replace("sample %d" % v.index, "the %s pose" % name)
         return Verdict(False, reason + " at every windup and run-up turn", v.kind,
