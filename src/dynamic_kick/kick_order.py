@@ -84,7 +84,7 @@ class KickOrder:
                 if probed[i]:
                     break
                 probed[i] = True
-                if not self.probe(kept[i][0]):
+                if not self.probe(kept[i][0])[0]:
                     penalty[i] += 2.0
             i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
         # then near the closest miss so far, by turns between the grid's points (what stops it there is
@@ -140,17 +140,28 @@ class KickOrder:
                         return c
         return None
 
-    def probe(self, c: Candidate) -> bool:
-        """Whether the kick's kick-ready pose passes the robot model (IK, limits, the legs' collision)
-        with the trunk the trunk model expects (no balancing: a few mm off, so only for the order)."""
-        p = self.params
-        base, gain, raised = self.trunk_model()
-        ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(c.windup, p, c.approach)["ready"]
-        trunk = np.array(base, float)
-        trunk[:2] += gain @ (ready[:2] - raised[:2])
-        return self.check.servos.validate(
-            [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
-                        flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance).ok
+    def probe(self, c: Candidate, apart=None):
+        """(passes, TrajectoryCheck): whether the kick's kick-ready pose passes the robot model (IK,
+        limits, the legs min_leg_distance or `apart` apart) with the trunk the trunk model expects (no
+        balancing: a few mm off, so for the order, or with the legs merely apart as a screen:
+        kick_retries.READY_SCREEN). One call per kick: the check at min_leg_distance says it for any
+        lesser distance (a collision names how near the legs came)."""
+        cache = self.__dict__.setdefault("_probes", {})
+        key = kick_key(c)
+        if key not in cache:
+            p = self.params
+            base, gain, raised = self.trunk_model()
+            ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(
+                c.windup, p, c.approach)["ready"]
+            trunk = np.array(base, float)
+            trunk[:2] += gain @ (ready[:2] - raised[:2])
+            cache[key] = self.check.servos.validate(
+                [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
+                            flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance)
+        check = cache[key]
+        if check.ok or apart is None:
+            return check.ok, check
+        return check.kind == "collision" and check.distance is not None and check.distance >= apart, check
 
     def contact_possible(self) -> bool:
         """Whether any kick of this pass (face, contact point, tilt of the mode's grid) can have the flying
@@ -197,22 +208,28 @@ class KickOrder:
     def kick_spans(self, kicks):
         """Hip-to-ankle distances (candidates, 4) of the kick's poses (KickGeometry.kick_poses: ready,
         contact in, contact out, end) with the trunk where the trunk model puts it for the kick-ready
-        pose; all candidates at once (numpy)."""
+        pose; all candidates at once (numpy). The four poses' ankles are computed once per family
+        (kick_families.py: face, contact point, tilt); a kick's windup and run-up turn only move its
+        kick-ready pose, and so its ankle, horizontally."""
         p, reach = self.params, self.engine.reach
-        contact = {}                              # (face, along, tilt) -> the four poses at windup 0
-        rows, windups = [], np.array([c.windup for c in kicks])
+        families, index = {}, []                  # (face, along, tilt) -> row; the four poses at windup 0
+        direction = None
         for c in kicks:
             key = (c.face, c.along, c.tilt)
-            if key not in contact:
+            if key not in families:
                 g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
                 four = g.kick_poses(0.0, p)
-                contact[key] = (np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]]),
-                                g.direction)
-            rows.append(contact[key][0])
-        poses = np.array(rows)                                          # (n, 4, 6)
+                families[key] = (len(families), np.array([four["ready"], four["contact_in"], four["contact_out"],
+                                                          four["end"]]))
+                direction = g.direction
+            index.append(families[key][0])
+        four = np.array([f for _, f in families.values()])              # (families, 4, 6)
+        feet = pose_matrices(four.reshape(-1, 6)).reshape(len(four), 4, 4, 4)
+        ankles = (np.einsum("fkij,j->fki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3])[index]
+        ready = four[index, 0, :2]
+        windups = np.array([c.windup for c in kicks])
         # the kick-ready pose lies `windup` behind the ball: Eq. (2), its run-up turned by approach;
         # with the default search's turned run-ups (search.turned_run_ups) the nearest of them counts
-        direction = next(iter(contact.values()))[1]
         entry = p.contact_radius + p.contact_margin
         base, gain, raised = self.trunk_model()
         trunk = pose_matrix(base)
@@ -223,12 +240,13 @@ class KickOrder:
             turns = np.array([c.approach if turn is None else turn for c in kicks])
             run_up = np.column_stack([np.cos(turns) * direction[0] - np.sin(turns) * direction[1],
                                       np.sin(turns) * direction[0] + np.cos(turns) * direction[1]])
-            moved = poses.copy()
-            moved[:, 0, :2] -= entry * direction[None, :] + (windups - entry)[:, None] * run_up
-            feet = pose_matrices(moved.reshape(-1, 6)).reshape(len(kicks), 4, 4, 4)
-            ankles = np.einsum("nkij,j->nki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3]
+            shift = -(entry * direction[None, :] + (windups - entry)[:, None] * run_up)
+            moved = ankles.copy()
+            moved[:, 0, :2] += shift
             hips = hip[None, :].repeat(len(kicks), 0)
-            hips[:, :2] += (moved[:, 0, :2] - raised[None, :2]) @ gain.T
-            d = np.linalg.norm(ankles - hips[:, None, :], axis=2)
-            spans = d if spans is None else np.concatenate([np.minimum(spans[:, :1], d[:, :1]), spans[:, 1:]], axis=1)
+            hips[:, :2] += (ready + shift - raised[None, :2]) @ gain.T
+            if spans is None:
+                spans = np.linalg.norm(moved - hips[:, None, :], axis=2)
+            else:
+                spans[:, 0] = np.minimum(spans[:, 0], np.linalg.norm(moved[:, 0] - hips, axis=1))
         return spans

@@ -2,7 +2,12 @@
 them cost a whole trajectory, tried in the order kick_order.py gives.
 
   1. reach: the kick's poses (kick-ready, through the contact, the follow-through) against the leg's
-     span hip-to-ankle (reach.py), no inverse kinematics (default search only);
+     span hip-to-ankle (reach.py), no inverse kinematics (default search only); then, once per family
+     of kicks (kick_families.py: one face, contact point and tilt, every windup and run-up turn), the
+     poses they share from the constant-speed stretch on through the robot model with the trunk most
+     favourable to the leg and the legs merely apart, and the kick-ready pose with the trunk model's
+     trunk and the legs merely apart (kick_retries.READY_SCREEN): a kick either refuses costs no
+     balanced trunk (the first pass's first kick, which mostly passes, goes straight to stage 2);
   2. the kick's poses with the trunk balanced for the kick-ready pose (as the plan holds it through
      the kick) in one call to the robot model: IK, joint limits, the legs' self-collision, room at the
      limits; then the servos' speed along the straight stretch through the contact (exact: the plan
@@ -31,6 +36,7 @@ from .candidates import Candidate, back_paths, paths, shortest_stretch, windup_d
 from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry, kick_times
+from .kick_families import KickFamilies
 from .kick_order import REACH_TOLERANCE, KickOrder
 from .kick_retries import RunUpRetries
 from .path_stage import PathStage
@@ -94,7 +100,7 @@ def describe(c: Candidate):
                                                                         stretch)
 
 
-class FootSearch(KickOrder, RunUpRetries, PathStage):
+class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
     def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None):
         """variant: one of a search's passes (PASSES): run_up_turns overrides the mode's, crouch plans
         the kick with the trunk max_trunk_drop below trunk_height, stretch runs the foot at constant
@@ -208,6 +214,12 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             if self.kick_checks == GATE_AFTER and CONTACT_GATE and not self.contact_possible():
                 break       # the first kicks failed and no contact pose of this foot passes: no kick can
             self.kick_checks += 1
+            if not self.first_kick() and not self.family_possible(base):
+                # its family's shared poses fail (kick_families.py): no windup or turn of it passes. It
+                # counts against the budget as a kick tried (the order and the budgets are as without
+                # the screen: the same kicks tried, the same plans), at the cost of a cached look-up
+                yield
+                continue
             result = yield from self.try_kick(self.searching(base), base, keep=True)
             if result is not None:
                 return result or None
@@ -220,9 +232,7 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         the contact's may not, again on the shorter stretch with the same run-up, the kick-ready point
         nearer the ball; STRETCH_BUDGET of the pass's kicks and whole plans. A generator as steps()."""
         share = STRETCH_BUDGET
-        kicks = self.deferred
-        if self.mode["kick_checks"] is not None:
-            kicks = kicks[:int(self.mode["kick_checks"] * share)]
+        kicks = self.deferred[:self.stretched_budget()]
         if self.mode["full_checks"] is not None:
             self.full_checks = self.mode["full_checks"] - max(1, int(self.mode["full_checks"] * share))
         search = self.stretched() if kicks else None
@@ -231,12 +241,24 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             # leg's span is not brought nearer by a shorter stretch
             spans = search.kick_spans([search.shortened(b) for b in kicks])
             kicks = [b for b, span in zip(kicks, spans)
-                     if span.max() <= self.engine.reach.span_max + REACH_TOLERANCE]
+                     if span.max() <= self.engine.reach.span_max + REACH_TOLERANCE
+                     and search.family_possible(search.shortened(b))]
         for base in kicks:
             result = yield from self.try_kick(search, search.shortened(base))
             if result is not None:
                 return result or None
         return None
+
+    def first_kick(self):
+        """Whether this is the first pass's first kick, the configured order's most comfortable: it mostly
+        passes, so the cheaper screens before stage 2 and the path's robot model are left to the checks
+        after them."""
+        return not self.variant and self.kick_checks == 1
+
+    def stretched_budget(self):
+        """How many of the kept kicks stretched_steps tries (STRETCH_BUDGET of the pass's kicks)."""
+        k = self.mode["kick_checks"]
+        return len(self.deferred) + 1 if k is None else int(k * STRETCH_BUDGET)
 
     def try_kick(self, search, base, keep=False):
         """One kick through stage 2 (with `search`'s parameters), then stages 3 and 4: as paths_of
@@ -258,8 +280,7 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
             # the first pass's first kick and path, the configured order's most comfortable: it mostly
             # passes, so the whole plan's check is its screen too (the path's robot-model poses would
             # be checked twice); the ball along its way is checked as for every path
-            first = not self.variant and self.kick_checks == 1 and self.full_checks == 0
-            verdict, c = search.path(c, geometry, screen=not first)
+            verdict, c = search.path(c, geometry, screen=not (self.first_kick() and self.full_checks == 0))
             if not verdict.ok:
                 self.miss(c, verdict, 2)
                 continue
@@ -280,9 +301,13 @@ class FootSearch(KickOrder, RunUpRetries, PathStage):
         """Whether the kick's poses failed before the contact (the kick-ready pose or the constant-speed
         stretch's start: stage 2 checks ready, contact in, contact out, end) in the robot model, so
         that a shorter stretch may pass (default search only: the exhaustive one has it as a pass)."""
+        return (not c.stretch and verdict.kind in ("ik", "collision", "limits") and verdict.progress < 0.5
+                and self.may_shorten())
+
+    def may_shorten(self):
+        """Whether this goal's kicks may be retried on a shorter stretch (default search only)."""
         p = self.engine.params
-        return (self.mode["reach_prune"] and not c.stretch and verdict.kind in ("ik", "collision", "limits")
-                and verdict.progress < 0.5
+        return (self.mode["reach_prune"]
                 and shortest_stretch(p, self.goal.kick_speed, STRETCH_FRACTION) < p.contact_margin - 0.002)
 
     def stretched(self):
