@@ -4,7 +4,9 @@
 //   ik = LegIK(urdf_xml, "base_link", "l_sole", "r_sole", left_joints, right_joints)
 //   ok, left, right, reason = ik.solve("left", trunk_in_support_4x4, flying_in_support_4x4)
 //   ok, index, reason, angles, kind, collision = ik.solve_trajectory(samples, min_leg_distance=0.01)
+//   ok, index, reason, angles, kind, collision = ik.check_arrays("left", trunks_Nx4x4, flying_Nx4x4, 0.01)
 //   distance, left_link, right_link = ik.leg_distance(joint_map_or_12_angles)
+//   distances, left_links, right_links = ik.leg_distances(angles_Mx12)
 //
 // One LegTrajectoryChecker (leg IK + the legs' collision model) per object. The trajectory check
 // releases the GIL around its C++ work (a kick of ~175 samples takes about a millisecond); a mutex
@@ -87,8 +89,7 @@ py::object toNumpy(const Eigen::Matrix4d& m) {
   return py::module_::import("numpy").attr("array")(rows);
 }
 
-Eigen::Isometry3d toIsometry(const py::handle& obj, const char* what) {
-  const Eigen::Matrix4d m = toMatrix4(obj, what);
+Eigen::Isometry3d rigid(const Eigen::Matrix4d& m, const char* what) {
   const Eigen::Matrix3d R = m.topLeftCorner<3, 3>();
   if (!(R.transpose() * R).isApprox(Eigen::Matrix3d::Identity(), 1e-6) || R.determinant() < 0 ||
       !m.row(3).isApprox(Eigen::RowVector4d(0, 0, 0, 1)))
@@ -97,6 +98,21 @@ Eigen::Isometry3d toIsometry(const py::handle& obj, const char* what) {
   T.linear() = R;
   T.translation() = m.topRightCorner<3, 1>();
   return T;
+}
+
+Eigen::Isometry3d toIsometry(const py::handle& obj, const char* what) { return rigid(toMatrix4(obj, what), what); }
+
+using Matrices = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// (N, 4, 4) rigid transforms from one array (row-major 4x4 each).
+std::vector<Eigen::Isometry3d> toIsometries(const Matrices& a, const char* what) {
+  if (a.ndim() != 3 || a.shape(1) != 4 || a.shape(2) != 4)
+    throw py::value_error(std::string(what) + " must be an (N, 4, 4) array");
+  std::vector<Eigen::Isometry3d> out(a.shape(0));
+  const double* d = a.data();
+  for (size_t i = 0; i < out.size(); ++i)
+    out[i] = rigid(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(d + 16 * i), what);
+  return out;
 }
 
 std::vector<double> toList(const LegIK::LegJoints& q) { return std::vector<double>(q.begin(), q.end()); }
@@ -141,6 +157,25 @@ LegAngles legAngles(const PyLegIK& s, const py::object& joints) {
                                                   std::to_string(v.size()));
   std::copy(v.begin(), v.end(), q.begin());
   return q;
+}
+
+// The trajectory check of solve_trajectory and check_arrays: (ok, first_bad, reason, angles, kind, collision).
+py::tuple checkSamples(PyLegIK& s, const std::vector<TrajectorySample>& in, const py::object& min_leg_distance) {
+  const double min_distance = min_leg_distance.is_none() ? -1.0 : py::cast<double>(min_leg_distance);
+  if (!std::isfinite(min_distance)) throw py::value_error("min_leg_distance must be finite or None");
+  py::array_t<double> angles({static_cast<py::ssize_t>(in.size()), py::ssize_t{12}});
+  double* a = angles.mutable_data();
+  TrajectoryVerdict v;
+  {
+    py::gil_scoped_release release;  // before the lock: a waiting thread must not hold the GIL
+    std::lock_guard<std::mutex> lock(s.check_mutex);
+    s.checker.check(in, min_distance, v, *s.check_state);
+    std::fill(a, a + 12 * in.size(), std::numeric_limits<double>::quiet_NaN());
+    for (size_t i = 0; i < v.angles.size(); ++i) std::copy(v.angles[i].begin(), v.angles[i].end(), a + 12 * i);
+  }
+  const py::object collision =
+      v.failure == dynamic_kick::TrajectoryFailure::Collision ? py::object(distanceTuple(v.collision)) : py::none();
+  return py::make_tuple(v.ok, v.first_bad, v.reason, angles, dynamic_kick::failureName(v.failure), collision);
 }
 
 }  // namespace
@@ -221,21 +256,7 @@ PYBIND11_MODULE(_leg_ik, m) {
               in[i].trunk = toIsometry(trunk, "trunk_in_support");
               in[i].flying = toIsometry(flying, "flying_in_support");
             }
-            const double min_distance = min_leg_distance.is_none() ? -1.0 : py::cast<double>(min_leg_distance);
-            if (!std::isfinite(min_distance)) throw py::value_error("min_leg_distance must be finite or None");
-            py::array_t<double> angles({static_cast<py::ssize_t>(samples.size()), py::ssize_t{12}});
-            double* a = angles.mutable_data();
-            TrajectoryVerdict v;
-            {
-              py::gil_scoped_release release;  // before the lock: a waiting thread must not hold the GIL
-              std::lock_guard<std::mutex> lock(s.check_mutex);
-              s.checker.check(in, min_distance, v, *s.check_state);
-              std::fill(a, a + 12 * samples.size(), std::numeric_limits<double>::quiet_NaN());
-              for (size_t i = 0; i < v.angles.size(); ++i) std::copy(v.angles[i].begin(), v.angles[i].end(), a + 12 * i);
-            }
-            const py::object collision =
-                v.failure == dynamic_kick::TrajectoryFailure::Collision ? py::object(distanceTuple(v.collision)) : py::none();
-            return py::make_tuple(v.ok, v.first_bad, v.reason, angles, dynamic_kick::failureName(v.failure), collision);
+            return checkSamples(s, in, min_leg_distance);
           },
           py::arg("samples"), py::arg("min_leg_distance") = 0.0,
           "Samples [(support, trunk4x4, flying4x4), ...] checked in order with their own warm start (the live "
@@ -244,6 +265,52 @@ PYBIND11_MODULE(_leg_ik, m) {
           "failure. -> (ok, first_bad_index or -1, reason, angles (N, 12) left then right, hip to ankle, NaN "
           "for samples not solved, kind '' / 'ik' / 'collision', (distance, left_link, right_link) for a "
           "collision else None).")
+      .def(
+          "check_arrays",
+          [](PyLegIK& s, const std::string& support, const Matrices& trunks, const Matrices& flying,
+             const py::object& min_leg_distance) {
+            const Side sup = side(support);
+            const auto T = toIsometries(trunks, "trunks_in_support"), F = toIsometries(flying, "flying_in_support");
+            if (T.size() != F.size()) throw py::value_error("check_arrays: as many trunk poses as flying sole poses needed");
+            std::vector<TrajectorySample> in(T.size());
+            for (size_t i = 0; i < in.size(); ++i) {
+              in[i].support = sup;
+              in[i].trunk = T[i];
+              in[i].flying = F[i];
+            }
+            return checkSamples(s, in, min_leg_distance);
+          },
+          py::arg("support"), py::arg("trunks_in_support"), py::arg("flying_in_support"), py::arg("min_leg_distance") = 0.0,
+          "solve_trajectory for samples of one support foot given as two (N, 4, 4) arrays (trunk, flying sole in "
+          "the support sole frame): the same check and the same answer, without a Python object per sample.")
+      .def(
+          "leg_distances",
+          [](PyLegIK& s, const Matrices& angles) {
+            if (angles.ndim() != 2 || angles.shape(1) != 12)
+              throw py::value_error("leg_distances: an (M, 12) array of leg angles needed");
+            const size_t n = angles.shape(0);
+            std::vector<LegDistance> d(n);
+            {
+              py::gil_scoped_release release;
+              std::lock_guard<std::mutex> lock(s.check_mutex);
+              for (size_t i = 0; i < n; ++i) {
+                LegAngles q;
+                std::copy(angles.data() + 12 * i, angles.data() + 12 * (i + 1), q.begin());
+                d[i] = s.checker.selfCollision().distance(q, *s.check_state->collision);
+              }
+            }
+            py::array_t<double> distance(static_cast<py::ssize_t>(n));
+            py::list left, right;
+            for (size_t i = 0; i < n; ++i) {
+              distance.mutable_data()[i] = d[i].distance;
+              left.append(d[i].left_link);
+              right.append(d[i].right_link);
+            }
+            return py::make_tuple(distance, left, right);
+          },
+          py::arg("angles"),
+          "leg_distance for M poses at once (an (M, 12) array of leg angles), the GIL released: (distances (M,), "
+          "left links, right links).")
       .def(
           "leg_distance",
           [](PyLegIK& s, const py::object& joints) {

@@ -112,7 +112,11 @@ class Kinematics:
 
     def _solve_trajectory(self, samples: Sequence, min_leg_distance: Optional[float]):
         """The binding's (ok, index, reason, angles, kind, collision) with the planning solver's own warm
-        start; min_leg_distance None: IK only."""
+        start; min_leg_distance None: IK only. Samples of one support foot go in as two (N, 4, 4) arrays
+        (check_arrays: the same check, no Python object per sample)."""
+        if samples and all(s.support == samples[0].support for s in samples):
+            return self._planning_ik.check_arrays(samples[0].support, np.array([s.trunk for s in samples], float),
+                                                  np.array([s.flying_foot for s in samples], float), min_leg_distance)
         return self._planning_ik.solve_trajectory(
             [(s.support, np.ascontiguousarray(s.trunk), np.ascontiguousarray(s.flying_foot))
              for s in samples], min_leg_distance)
@@ -127,6 +131,11 @@ class Kinematics:
         """(distance m, left link, right link): the legs' closest pair for 12 leg angles (joint_names
         order), through the planning solver's collision model."""
         return self._planning_ik.leg_distance(np.ascontiguousarray(angles, dtype=float))
+
+    def leg_distances(self, angles):
+        """leg_distance for M poses (M, 12) in one call of the binding: (distances (M,), left links,
+        right links)."""
+        return self._planning_ik.leg_distances(np.asarray(angles, float).reshape(-1, 12))
 
     def flying_in_support(self, support: str, angles) -> np.ndarray:
         """The flying sole in the support sole's frame for 12 leg angles (joint_names order)."""

@@ -102,28 +102,36 @@ class LegDynamics:
         q = np.atleast_2d(np.asarray(q, float))
         n = len(q)
         g = np.broadcast_to(np.asarray(gravity, float), (n, 3))
-        T = np.broadcast_to(np.eye(4), (n, 4, 4))
+        R, p = np.broadcast_to(np.eye(3), (n, 3, 3)), np.zeros((n, 3))
         points, axes, turned = np.empty((n, 6, 3)), np.empty((n, 6, 3)), np.empty((n, 6, 3, 3))
-        for k in range(6):
-            T = T @ leg["offsets"][k]
-            points[:, k] = T[:, :3, 3]
-            axes[:, k] = T[:, :3, :3] @ leg["axes"][k]
-            T = T @ _rotations(leg["axes"][k], q[:, k])
-            turned[:, k] = T[:, :3, :3]
+        for k in range(6):           # the chain in rotations and points (3x3 and 3-vectors, not 4x4)
+            offset = leg["offsets"][k]
+            p = p + R @ offset[:3, 3]
+            R = R @ offset[:3, :3]
+            points[:, k] = p
+            axes[:, k] = R @ leg["axes"][k]
+            K, KK = leg["screws"][k]    # Rodrigues: the turn about the joint's axis
+            s, c = np.sin(q[:, k])[:, None, None], np.cos(q[:, k])[:, None, None]
+            R = R @ (np.eye(3)[None] + s * K[None] + (1 - c) * KK[None])
+            turned[:, k] = R
         moves_with = leg["moves_with"]                                   # (B,) the joint each body moves with
         R = turned[:, moves_with]                                        # (N, B, 3, 3)
         # each body's CoM in base_link: its joint's child frame (rotation R, origin at that joint's point)
         coms = (R @ leg["com_all"][None, :, :, None])[..., 0] + points[:, moves_with]     # (N, B, 3)
         r = coms[:, None, :, :] - points[:, :, None, :]                  # (N, 6, B, 3)
-        a = axes[:, :, None, :]                                          # (N, 6, 1, 3)
-        along = (r * a).sum(axis=3)
-        world = R @ leg["inertia_all"][None] @ np.swapaxes(R, 2, 3)      # each body's inertia in base_link
-        own = ((axes[:, :, :, None] * axes[:, :, None, :])[:, :, None] * world[:, None]).sum(axis=(3, 4))
+        along = (r @ axes[:, :, :, None])[..., 0]                        # (N, 6, B)
+        # each body's own inertia about each axis, a . W a = sum_ij a_i a_j W_ij (W: in base_link)
+        world = (R @ leg["inertia_all"][None] @ np.swapaxes(R, 2, 3)).reshape(n, -1, 9)
+        own = (axes[:, :, :, None] * axes[:, :, None, :]).reshape(n, 6, 9) @ np.swapaxes(world, 1, 2)   # (N, 6, B)
         below = leg["below"]                                             # (6, B): body moves with joint >= k
         m = leg["mass_all"]
-        inertia = ((m * ((r * r).sum(axis=3) - along ** 2) + own) * below).sum(axis=2)
-        w = np.cross(g[:, None, :], axes)[:, :, None, :]                 # torque of m g at r about a: m r . (g x a)
-        torque = ((r * w).sum(axis=3) * (m * below)).sum(axis=2)
+        square = (r[..., None, :] @ r[..., :, None])[..., 0, 0]
+        inertia = ((m * (square - along ** 2) + own) * below).sum(axis=2)
+        # torque of m g at r about a: m r . (g x a)
+        gx, gy, gz = g[:, None, 0], g[:, None, 1], g[:, None, 2]
+        ax, ay, az = axes[..., 0], axes[..., 1], axes[..., 2]
+        w = np.stack([gy * az - gz * ay, gz * ax - gx * az, gx * ay - gy * ax], axis=2)
+        torque = ((r @ w[:, :, :, None])[..., 0] * (m * below)).sum(axis=2)
         room = np.maximum(self.efforts[side][None, :] - np.abs(torque), 0.0)
         return room / np.maximum(inertia, 1e-9)
 
@@ -138,18 +146,15 @@ class LegDynamics:
             leg["inertia_all"] = np.array([b.inertia for b in bodies]).reshape(-1, 3, 3)
             leg["moves_with"] = np.array([b.joint for b in bodies], int)
             leg["below"] = (leg["moves_with"][None, :] >= np.arange(6)[:, None]).astype(float)
+            leg["screws"] = [_screw(axis) for axis in leg["axes"]]
         return leg
 
 
-def _rotations(axis, angles):
-    """(N, 4, 4) rotations about a unit axis (Rodrigues)."""
+def _screw(axis):
+    """(K, K @ K) of a unit axis: its rotations are I + sin K + (1 - cos) K K (Rodrigues)."""
     x, y, z = axis
     K = np.array([[0, -z, y], [z, 0, -x], [-y, x, 0]])
-    s, c = np.sin(angles)[:, None, None], np.cos(angles)[:, None, None]
-    R = np.eye(3)[None] + s * K[None] + (1 - c) * (K @ K)[None]
-    out = np.broadcast_to(np.eye(4), (len(angles), 4, 4)).copy()
-    out[:, :3, :3] = R
-    return out
+    return K, K @ K
 
 
 def torque_pace(dynamics: LegDynamics, side: str, q, trunks, step: float):

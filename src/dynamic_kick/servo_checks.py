@@ -99,17 +99,22 @@ class ServoChecks:
             return Verdict(True)
         steps = np.asarray(self.servos.speed_limits, float)[None, :] * \
             np.maximum(np.diff([samples[i].t for i in window]), 0.0)[:, None]
-        path = servo_path(np.asarray(angles)[window], steps)
-        for k, tracked in zip(window[1:], path[1:]):
-            if np.max(np.abs(tracked - angles[k])) < 1e-3:
-                continue              # the servos keep up here: the commanded path's check holds
-            d, left, right = distance(tracked)
+        commanded = np.asarray(angles)[window]
+        path = servo_path(commanded, steps)
+        # where the servos keep up the commanded path's check holds: the legs' distance where they lag
+        lagging = [i for i in np.flatnonzero(~(np.abs(path - commanded).max(axis=1) < 1e-3)).tolist() if i > 0]
+        if not lagging:
+            return Verdict(True)
+        many = getattr(self.servos, "leg_distances", None)    # one call of the model for all of them
+        found = many(path[lagging]) if many is not None else list(zip(*[distance(path[i]) for i in lagging]))
+        for i, d, left, right in zip(lagging, *found):
             if d < self.params.min_leg_distance:
+                k = window[i]
                 return Verdict(False, "the servos, behind the plan at their speed limits, would bring %s and %s "
                                "within %.3f m of each other in phase %s (t=%.2f s)"
                                % (left, right, d, samples[k].phase, samples[k].t - samples[0].t), "collision",
                                k / max(len(samples), 1), phase=samples[k].phase,
-                               badness=self.params.min_leg_distance - d)
+                               badness=self.params.min_leg_distance - float(d))
         return Verdict(True)
 
     def contact_speed(self, support, trunk, contact_in, contact_out, speed, step=0.004):
@@ -272,8 +277,11 @@ def servo_path(angles, steps):
     steps (J,) or (N-1, J) rad a step (its speed limit x the step's time), from the first."""
     steps = np.broadcast_to(np.asarray(steps, float), (len(angles) - 1, np.shape(angles)[1]))
     tracked = np.array(angles, float)
-    for k in range(1, len(tracked)):
-        tracked[k] = tracked[k - 1] + np.clip(tracked[k] - tracked[k - 1], -steps[k - 1], steps[k - 1])
+    over = (np.abs(np.diff(tracked, axis=0)) > steps).any(axis=1)
+    if not over.any():
+        return tracked            # every joint keeps up: the commanded path itself
+    for k in range(int(np.argmax(over)) + 1, len(tracked)):     # up to the first step too large, exact
+        tracked[k] = tracked[k - 1] + np.minimum(np.maximum(tracked[k] - tracked[k - 1], -steps[k - 1]), steps[k - 1])
     return tracked
 
 
@@ -290,6 +298,7 @@ def kick_window(support, trunk, poses, velocity, times, step=0.004):
     for t0, a, va, b, vb, T in segments:
         c = np.array([quintic_coefficients(a[i], va[i], 0.0, b[i], vb[i], 0.0, T) for i in range(6)])
         on = ts >= t0 - 1e-12
-        feet[on] = np.stack([np.polyval(row[::-1], ts[on] - t0) for row in c], axis=1)
+        s = (ts[on] - t0)[:, None]        # the six axes at once, Horner's rule (as numpy.polyval)
+        feet[on] = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * (c[:, 3] + s * (c[:, 4] + s * c[:, 5]))))
     return ts, [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
                 for t, f in zip(ts, pose_matrices(feet))]
