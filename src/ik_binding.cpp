@@ -7,6 +7,7 @@
 //   ok, index, reason, angles, kind, collision = ik.check_arrays("left", trunks_Nx4x4, flying_Nx4x4, 0.01)
 //   distance, left_link, right_link = ik.leg_distance(joint_map_or_12_angles)
 //   distances, left_links, right_links = ik.leg_distances(angles_Mx12)
+//   (x, y, z), mass = ik.centre_of_mass_at("left", trunk_in_support_4x4, flying_in_support_4x4)  # or None
 //
 // One LegTrajectoryChecker (leg IK + the legs' collision model) per object. The trajectory check
 // releases the GIL around its C++ work (a kick of ~175 samples takes about a millisecond); a mutex
@@ -245,6 +246,24 @@ PYBIND11_MODULE(_leg_ik, m) {
           },
           py::arg("joint_positions"),
           "((x, y, z) in base_link, total mass) over the whole URDF; missing joints stand at 0.")
+      .def(
+          "centre_of_mass_at",
+          [](PyLegIK& s, const std::string& support, const py::object& trunk, const py::object& flying) {
+            const Side sup = side(support);
+            const auto T = toIsometry(trunk, "trunk_in_support"), F = toIsometry(flying, "flying_in_support");
+            if (!s.ik->solve(sup, T, F, s.result)) return py::object(py::none());
+            std::map<std::string, double> q;
+            for (int leg = 0; leg < 2; ++leg) {
+              const auto& names = s.ik->jointNames(leg ? Side::Right : Side::Left);
+              const auto& angles = leg ? s.result.right : s.result.left;
+              for (int i = 0; i < LegIK::kLegJoints; ++i) q[names[i]] = angles[i];
+            }
+            const auto c = s.ik->centreOfMass(q);
+            return py::object(py::make_tuple(py::make_tuple(c.position.x(), c.position.y(), c.position.z()), c.mass));
+          },
+          py::arg("support"), py::arg("trunk_in_support"), py::arg("flying_in_support"),
+          "solve (the live warm start) then centre_of_mass with the legs there, the other joints at 0, in one "
+          "call: ((x, y, z) in base_link, total mass), or None when the legs cannot reach the poses.")
       .def(
           "solve_trajectory",
           [](PyLegIK& s, const std::vector<std::tuple<std::string, py::object, py::object>>& samples,

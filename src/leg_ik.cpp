@@ -566,13 +566,14 @@ inline void weightedError(const KDL::Frame& f, const KDL::Frame& target, Vector6
 
 // Damped Newton (Levenberg-Marquardt) on the KDL chain, clamped to the joint limits. q in/out.
 void refine(LegWork& w, const KDL::Frame& target, LegIK::LegJoints& q, int max_iter, double& perr,
-            double& rerr) {
+            double& rerr, KDL::Frame& at) {
   const LegIK::Leg& L = *w.leg;
   KDL::Frame f;
   Vector6d e, e_try;
   Matrix6d Jw;
   for (int i = 0; i < LegIK::kLegJoints; ++i) w.q(i) = q[i];
   w.fk.JntToCart(w.q, f);
+  at = f;  // the sole at w.q, kept with it (verify needs no second forward kinematics)
   weightedError(f, target, e, perr, rerr);
   double cost = e.squaredNorm();
   double lambda = 1e-8;
@@ -597,6 +598,7 @@ void refine(LegWork& w, const KDL::Frame& target, LegIK::LegJoints& q, int max_i
     const double cost_try = e_try.squaredNorm();
     if (cost_try < cost) {
       w.q = w.q_try;
+      at = f;
       e = e_try;
       perr = p_try;
       rerr = r_try;
@@ -613,20 +615,27 @@ void refine(LegWork& w, const KDL::Frame& target, LegIK::LegJoints& q, int max_i
   for (int i = 0; i < LegIK::kLegJoints; ++i) q[i] = w.q(i);
 }
 
-// KDL forward kinematics check: residual and limits.
-bool verify(LegWork& w, const KDL::Frame& target, const LegIK::LegJoints& q, double& perr, double& rerr) {
+// The check of q whose sole frame f is known (refine's): residual and limits.
+bool verifyAt(LegWork& w, const KDL::Frame& target, const LegIK::LegJoints& q, const KDL::Frame& f, double& perr,
+              double& rerr) {
   const LegIK::Leg& L = *w.leg;
   bool in_limits = true;
   for (int i = 0; i < LegIK::kLegJoints; ++i) {
     w.q(i) = q[i];
     if (q[i] < L.lower[i] - 1e-9 || q[i] > L.upper[i] + 1e-9) in_limits = false;
   }
-  KDL::Frame f;
-  if (w.fk.JntToCart(w.q, f) < 0) return false;
   const KDL::Twist d = KDL::diff(f, target);
   perr = d.vel.Norm();
   rerr = d.rot.Norm();
   return in_limits && perr <= L.position_tolerance && rerr <= L.orientation_tolerance;
+}
+
+// KDL forward kinematics check: residual and limits.
+bool verify(LegWork& w, const KDL::Frame& target, const LegIK::LegJoints& q, double& perr, double& rerr) {
+  for (int i = 0; i < LegIK::kLegJoints; ++i) w.q(i) = q[i];
+  KDL::Frame f;
+  if (w.fk.JntToCart(w.q, f) < 0) return false;
+  return verifyAt(w, target, q, f, perr, rerr);
 }
 
 }  // namespace
@@ -660,10 +669,11 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
   SeedInfo info;
   LegJoints q;
   double p, r;
+  KDL::Frame at;
   if (L.closed_form) {
     closedFormSeed(L, target_eigen, ref, q, info);
-    refine(w, target, q, 20, p, r);
-    if (verify(w, target, q, p, r)) return accept(q, p, r);
+    refine(w, target, q, 20, p, r, at);
+    if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
     consider(q, p, r);
     // The closed form enumerates every solution: out of reach, or all branches outside the joint
     // limits, means there is none. Only one iterative try (from the warm start) for degenerate
@@ -671,27 +681,27 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
     if (!info.reachable) goto failed;
     if (info.limit_joint >= 0) {
       q = ref;
-      refine(w, target, q, 30, p, r);
-      if (verify(w, target, q, p, r)) return accept(q, p, r);
+      refine(w, target, q, 30, p, r, at);
+      if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
       consider(q, p, r);
       goto failed;
     }
   }
   // Iterative: warm start, neutral, then spread seeds.
   q = ref;
-  refine(w, target, q, 60, p, r);
-  if (verify(w, target, q, p, r)) return accept(q, p, r);
+  refine(w, target, q, 60, p, r, at);
+  if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
   consider(q, p, r);
   if (w.has_last) {
     q = L.neutral;
-    refine(w, target, q, 60, p, r);
-    if (verify(w, target, q, p, r)) return accept(q, p, r);
+    refine(w, target, q, 60, p, r, at);
+    if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
     consider(q, p, r);
   }
   for (const auto& s : L.extra_seeds) {
     q = s;
-    refine(w, target, q, 60, p, r);
-    if (verify(w, target, q, p, r)) return accept(q, p, r);
+    refine(w, target, q, 60, p, r, at);
+    if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
     consider(q, p, r);
   }
 

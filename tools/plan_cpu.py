@@ -4,13 +4,14 @@ simulation's stance (KidSim stood 0.3 s, as perf_benchmark's choose_kicks), as t
 plans them: KickController.plan_kick, thread CPU time, medians over the rounds.
 
   python3 tools/plan_cpu.py [--rounds 20] [--profile OUT.prof] [--src-a DIR --src-b DIR]
-                            [--json OUT] [--no-unreachable]
+                            [--json OUT] [--no-unreachable] [--goals REACH.json]
 
 With --src-a / --src-b (two trees' src/ folders, each with its built _leg_ik next to the package, e.g.
 TREE/build/ws/devel/lib/python3/dist-packages/dynamic_kick), the same goals are planned by two child
 processes, one per tree, alternating which goes first each round (so the machine's load falls on both
 alike), and each plan's outcome is compared goal by goal (planned or not, its phases and contact, its
-samples). --profile: cProfile of the rounds in this process, to OUT.prof (and the top of it printed).
+samples); --goals: every goal of a reach_benchmark --json file instead, from the YAML's standing pose
+as reach_benchmark plans them (with --src-a/--src-b: the same plans and refusals goal by goal). --profile: cProfile of the rounds in this process, to OUT.prof (and the top of it printed).
 The workspace sourced.
 """
 import argparse
@@ -104,6 +105,7 @@ def main():
     ap.add_argument("--src-b")
     ap.add_argument("--json")
     ap.add_argument("--no-unreachable", action="store_true")
+    ap.add_argument("--goals", help="a reach_benchmark --json file: its goals, from the standing pose")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
     if a.child:
@@ -121,6 +123,14 @@ def main():
             goal_list.append(g)
             names.append("UNREACHABLE %.2f %+.2f" % (g.ball_x, g.ball_y))
     sensors = stance()
+    if a.goals:
+        from dynamic_kick.controller import Sensors
+        rows = json.load(open(a.goals))
+        goal_list = [KickGoal(**{k: v for k, v in r["goal"].items() if k in KickGoal.__dataclass_fields__})
+                     for r in rows]
+        names = ["goal %.3f %+.3f %+.0fdeg %.2f m/s" % (g.ball_x, g.ball_y, math.degrees(g.kick_yaw), g.kick_speed)
+                 for g in goal_list]
+        sensors = Sensors(t=0.0, joints=dict(bench.robot().config.standing_joints))
     print("load %.2f %.2f %.2f" % os.getloadavg())
     if a.src_a and a.src_b:
         return ab(a, goal_list, names, sensors)
@@ -177,10 +187,10 @@ def ab(a, goal_list, names, sensors):
         mb = statistics.median(r[i][0] for r in results["B"])
         report[n] = (ma, mb)
         print("%-40s CPU ms median A %.2f  B %.2f  (%s)" % (n, ma, mb, results["A"][0][i][1][0]))
-    k = len([n for n in names if n.startswith("kick")])
+    k = len([n for n in names if n.startswith("kick")]) or len(names)
     for name in ("A", "B"):
-        print("%s: the four kicks, median over rounds of the rounds' medians %.2f ms CPU" % (
-            name, statistics.median(statistics.median(r[i][0] for i in range(k)) for r in results[name])))
+        print("%s: the %s, median over rounds of the rounds' medians %.2f ms CPU" % (
+            name, "four kicks" if k < len(names) or not a.goals else "goals", statistics.median(statistics.median(r[i][0] for i in range(k)) for r in results[name])))
     print("the same outcome goal by goal, every round: %s" % same)
     if not same:
         for i, n in enumerate(names):

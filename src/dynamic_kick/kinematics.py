@@ -147,11 +147,10 @@ class Kinematics:
     def com_for_poses(self, support: str, trunk: np.ndarray, flying: np.ndarray):
         """The CoM (x, y, z) in the support sole frame with the legs at these poses (support sole
         frame), or None when the legs cannot reach them."""
-        ok, left, right, _reason = self._planning_ik.solve(support, np.ascontiguousarray(trunk),
-                                                           np.ascontiguousarray(flying))
-        if not ok:
+        at = self._planning_ik.centre_of_mass_at(support, np.ascontiguousarray(trunk), np.ascontiguousarray(flying))
+        if at is None:
             return None
-        com, _mass = self._planning_ik.centre_of_mass(dict(zip(self.joint_names, list(left) + list(right))))
+        com, _mass = at
         return (trunk @ np.array([com[0], com[1], com[2], 1.0]))[:3]
 
     def validate(self, samples: Sequence, min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
