@@ -13,9 +13,10 @@
 // releases the GIL around its C++ work (a kick of ~175 samples takes about a millisecond); a mutex
 // keeps two threads from sharing its warm start.
 //
-// Matrices go in through the buffer protocol (or any 4x4 nested sequence) and come out as
-// numpy.array(nested list), not through pybind11/eigen.h: pybind11 2.10's numpy C-API casters crash
-// with NumPy 2 (seen with a pyenv python3 + numpy 2.4 on PATH), this way works with any NumPy.
+// Matrices go in through the buffer protocol (or any 4x4 nested sequence) and come out as numpy
+// arrays filled element by element (pybind11/numpy.h's array_t, as the trajectory angles), not
+// through pybind11/eigen.h: pybind11 2.10's Eigen casters crash with NumPy 2 (seen with a pyenv
+// python3 + numpy 2.4 on PATH), this way works with any NumPy.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -81,13 +82,11 @@ Eigen::Matrix4d toMatrix4(const py::handle& obj, const char* what) {
 }
 
 py::object toNumpy(const Eigen::Matrix4d& m) {
-  py::list rows;
-  for (int i = 0; i < 4; ++i) {
-    py::list row;
-    for (int j = 0; j < 4; ++j) row.append(m(i, j));
-    rows.append(row);
-  }
-  return py::module_::import("numpy").attr("array")(rows);
+  py::array_t<double> out({py::ssize_t{4}, py::ssize_t{4}});  // row-major, filled here
+  double* d = out.mutable_data();
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) d[4 * i + j] = m(i, j);
+  return std::move(out);
 }
 
 Eigen::Isometry3d rigid(const Eigen::Matrix4d& m, const char* what) {
