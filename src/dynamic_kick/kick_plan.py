@@ -134,10 +134,11 @@ class KickPlan:
         feet = pose_matrices(self.foot.sample_array(ts))
         ends = np.array([t1 for _name, _t0, t1 in self.phases])
         names = [name for name, _t0, _t1 in self.phases] + ["done"]
-        phase_index = np.searchsorted(ends, ts, side="right")
-        return [KickSample(t=float(t), phase=names[i], support=self.support, trunk=trunk, flying_foot=foot,
-                           done=t >= self.end_time)
-                for t, i, trunk, foot in zip(ts, phase_index, trunks, feet)]
+        phase_index = np.searchsorted(ends, ts, side="right").tolist()
+        end, support = self.end_time, self.support
+        # Python floats and ints (tolist), not a numpy scalar per sample
+        return [KickSample(t, names[i], support, trunk, foot, t >= end)
+                for t, i, trunk, foot in zip(ts.tolist(), phase_index, trunks, feet)]
 
 
 def dedupe(frames):
