@@ -104,15 +104,16 @@ class LegDynamics:
         g = np.broadcast_to(np.asarray(gravity, float), (n, 3))
         R, p = np.broadcast_to(np.eye(3), (n, 3, 3)), np.zeros((n, 3))
         points, axes, turned = np.empty((n, 6, 3)), np.empty((n, 6, 3)), np.empty((n, 6, 3, 3))
+        K, KK = leg["screws"]            # Rodrigues: each joint's turn about its axis, all at once
+        s, c = np.sin(q)[:, :, None, None], np.cos(q)[:, :, None, None]
+        turns = np.eye(3) + s * K + (1 - c) * KK                         # (N, 6, 3, 3)
         for k in range(6):           # the chain in rotations and points (3x3 and 3-vectors, not 4x4)
             offset = leg["offsets"][k]
             p = p + R @ offset[:3, 3]
             R = R @ offset[:3, :3]
             points[:, k] = p
             axes[:, k] = R @ leg["axes"][k]
-            K, KK = leg["screws"][k]    # Rodrigues: the turn about the joint's axis
-            s, c = np.sin(q[:, k])[:, None, None], np.cos(q[:, k])[:, None, None]
-            R = R @ (np.eye(3)[None] + s * K[None] + (1 - c) * KK[None])
+            R = R @ turns[:, k]
             turned[:, k] = R
         moves_with = leg["moves_with"]                                   # (B,) the joint each body moves with
         R = turned[:, moves_with]                                        # (N, B, 3, 3)
@@ -146,7 +147,8 @@ class LegDynamics:
             leg["inertia_all"] = np.array([b.inertia for b in bodies]).reshape(-1, 3, 3)
             leg["moves_with"] = np.array([b.joint for b in bodies], int)
             leg["below"] = (leg["moves_with"][None, :] >= np.arange(6)[:, None]).astype(float)
-            leg["screws"] = [_screw(axis) for axis in leg["axes"]]
+            screws = [_screw(axis) for axis in leg["axes"]]
+            leg["screws"] = (np.array([k for k, _ in screws]), np.array([kk for _, kk in screws]))   # (6, 3, 3) each
         return leg
 
 
