@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Trace one simulated kick (in-process, as kick_demo runs it): the flying foot's cells loaded while the
 foot is up before the ball moves (the foot stubbing the ground), and at the first touch of the ball the
-soles' yaw in the world against the plan (the support foot turning on the ground). The README's traced
+soles' yaw in the world against the plan (the support foot turning on the ground) and the flying sole's speed
+just before and at the touch (the impact), the ball's top speed against it. The README's traced
 figures come from it.
 
   python3 tools/trace_kick.py X Y DEG SPEED [--seed S] [--set KEY=VALUE ...] [--urdf U --robot-yaml Y]
@@ -94,6 +95,7 @@ def main():
     t0, ball0 = sim.time, np.array(sim.ball_state()[0])
     support0 = yaw_deg(sim.link_pose(support)[1])
     touched, stub, fell, peak, legs_met = None, (0.0, 0.0, ""), False, 0.0, 0
+    sole_at, sole_speed, before = np.array(sim.link_pose(flying)[0]), 0.0, None   # the flying sole's speed
     leg_pairs = {}     # (phase, left link, right link) -> [ticks, first time]
     next_line = t0
     while sim.time < t0 + duration + 0.5:
@@ -105,6 +107,8 @@ def main():
             sim.set_joint_goals(goals)
         sim.step()
         phase = plan.phase_at(plan.start_time + sim.time - t0)
+        here = np.array(sim.link_pose(flying)[0])
+        last_speed, sole_speed, sole_at = sole_speed, float(np.linalg.norm((here - sole_at)[:2])) / sim.time_step, here
         pairs = sim.leg_contacts()
         legs_met += bool(pairs)
         for pair in pairs:
@@ -116,7 +120,9 @@ def main():
             if load > stub[0]:
                 stub = (load, sim.time - t0, phase)
         if touched is None and speed > 0.05:
-            touched = sim.time
+            touched, before = sim.time, last_speed
+            print("the flying sole at %.2f m/s the tick before the touch (planned %.2f), %.2f the tick of it (the "
+                  "impact), the ball %.2f" % (last_speed, plan.foot_velocity, sole_speed, speed))
             print("first touch of the ball at %.3f s (%s; %+.0f ms after the planned contact): flying sole yaw "
                   "%.1f deg, support sole yaw %.1f deg (%.1f at the start), links %s"
                   % (touched - t0, phase, 1000 * (touched - t0 - (plan.t_contact - plan.start_time)),
@@ -126,8 +132,10 @@ def main():
     print("largest load on the flying foot's cells while up before the ball moved: %.0f N at %.3f s (%s)"
           % stub)
     d = np.array(sim.ball_state()[0]) - ball0
-    print("ball: %.1f deg, %.2f m/s at most, rolled %.2f m; robot %s; the legs touched in %d ticks" % (
-        math.degrees(math.atan2(d[1], d[0])), peak, math.hypot(*d[:2]), "fell" if fell else "up", legs_met))
+    print("ball: %.1f deg, %.2f m/s at most (%.2f of the asked, %s of the sole's speed before the touch), rolled "
+          "%.2f m; robot %s; the legs touched in %d ticks" % (
+              math.degrees(math.atan2(d[1], d[0])), peak, peak / goal.kick_speed,
+              "%.2f" % (peak / before) if before else "-", math.hypot(*d[:2]), "fell" if fell else "up", legs_met))
     for (phase, a_link, b_link), (ticks, first) in sorted(leg_pairs.items(), key=lambda kv: kv[1][1]):
         print("  legs met: %s - %s in %s, %d ticks from %.3f s" % (a_link, b_link, phase, ticks, first))
     return 0
