@@ -53,7 +53,7 @@ def straight_goal(robot, controller):
 
 def test_the_trunk_stays_upright_where_the_upright_trunk_works():
     """The kid humanoid's kicks (straight, diagonal, to the side, both feet) keep the trunk upright (the
-    standing start's roll, 1e-9 rad, aside), each the very plan the trunk kept upright by max_trunk_lean 0
+    standing start's roll, 1e-9 rad, aside), each the plan (to rounding) the trunk kept upright by max_trunk_lean 0
     gives: the lean is only where the support leg needs it."""
     robot = load_robot_yaml(DEFAULT_YAML)
     kinematics = Kinematics(robot, read_urdf(DEFAULT_URDF))
@@ -69,7 +69,10 @@ def test_the_trunk_stays_upright_where_the_upright_trunk_works():
         samples = plan.samples(0.01)
         assert max(abs(roll_of(s.trunk)) for s in samples) < 1e-6
         assert plan.end_time == same.end_time
-        assert all(np.array_equal(a.trunk, b.trunk) and np.array_equal(a.flying_foot, b.flying_foot)
+        # the same plan to rounding: the lean's check of the support leg moves the IK's warm start, so
+        # a later solve may differ in the last bit (1e-16)
+        assert all(np.allclose(a.trunk, b.trunk, rtol=0, atol=1e-12) and
+                   np.allclose(a.flying_foot, b.flying_foot, rtol=0, atol=1e-12)
                    for a, b in zip(samples, same.samples(0.01)))
 
 
