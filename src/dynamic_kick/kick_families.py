@@ -15,7 +15,7 @@ import numpy as np
 
 from .candidates import Candidate, approaches
 from .feasibility import Verdict
-from .geometry import pose_matrix
+from .geometry import pose_matrices, pose_matrix
 from .keyframes import KickGeometry
 from .kick_plan import KickSample
 
@@ -70,7 +70,12 @@ class KickFamilies:
         return shorter.family_verdict(shorter.shortened(c)).ok
 
     def pruning(self) -> bool:
-        return FAMILY_PRUNE and self.check.servos is not None and self.engine.reach is not None and self.mode["reach_prune"]
+        return FAMILY_PRUNE and self.screening()
+
+    def screening(self) -> bool:
+        """Whether the cheap screens before stage 2 run (families, the kick-ready screen): the default
+        search, with a robot model and the reach bound."""
+        return self.check.servos is not None and self.engine.reach is not None and self.mode["reach_prune"]
 
     def _shared_poses_verdict(self, c: Candidate) -> Verdict:
         p, reach = self.params, self.engine.reach
@@ -94,11 +99,7 @@ class KickFamilies:
         trunks[:, :2] += (readies - raised[None, :2]) @ gain.T
         rotation = pose_matrix(base)[:3, :3]
         hips = trunks[:, :3] + (rotation @ reach.hip[self.kicking])[None, :]
-        ankles = []
-        for pose in shared:
-            m = pose_matrix(pose)
-            ankles.append(m[:3, :3] @ reach.ankle[self.kicking] + m[:3, 3])
-        ankles = np.array(ankles)
+        ankles = reach.ankles(self.kicking, pose_matrices(shared))
         worst = np.max(np.linalg.norm(hips[:, None, :] - ankles[None, :, :], axis=2), axis=1)
         first = None
         for k in np.argsort(worst):

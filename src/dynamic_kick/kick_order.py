@@ -225,7 +225,7 @@ class KickOrder:
             index.append(families[key][0])
         four = np.array([f for _, f in families.values()])              # (families, 4, 6)
         feet = pose_matrices(four.reshape(-1, 6)).reshape(len(four), 4, 4, 4)
-        ankles = (np.einsum("fkij,j->fki", feet[:, :, :3, :3], reach.ankle[self.kicking]) + feet[:, :, :3, 3])[index]
+        ankles = reach.ankles(self.kicking, feet)[index]
         ready = four[index, 0, :2]
         windups = np.array([c.windup for c in kicks])
         # the kick-ready pose lies `windup` behind the ball: Eq. (2), its run-up turned by approach;

@@ -45,8 +45,7 @@ class RunUpRetries:
         """kick_poses, unless the kick-ready pose fails the robot model with the trunk model's trunk and
         the legs merely apart (READY_SCREEN: no balanced trunk, no other pose, no servos for a kick whose
         kick-ready pose the leg cannot take or the legs cannot pass)."""
-        if (READY_SCREEN and self.check.servos is not None and self.engine.reach is not None and self.mode["reach_prune"]
-                and not self.first_kick()):
+        if READY_SCREEN and self.screening() and not self.first_kick():
             passes, probe = self.probe(c, apart=0.0)
             if not passes:
                 return Verdict(False, probe.reason.replace(" (t=0.00 s)", ""), probe.kind, 0.0, "windup",

@@ -81,6 +81,9 @@ class LegReach:
         """Hip-to-ankle distances of the `side` leg for the trunk (4x4, base_link in the support frame)
         and flying sole poses (N, 4, 4), all in the support sole's frame."""
         hip = trunk[:3, :3] @ self.hip[side] + trunk[:3, 3]
+        return np.linalg.norm(self.ankles(side, feet) - hip, axis=1)
+
+    def ankles(self, side, feet):
+        """The `side` ankle's centre for sole poses (..., 4, 4), in their frame: (..., 3)."""
         feet = np.asarray(feet)
-        ankles = np.einsum("nij,j->ni", feet[:, :3, :3], self.ankle[side]) + feet[:, :3, 3]
-        return np.linalg.norm(ankles - hip, axis=1)
+        return np.einsum("...ij,j->...i", feet[..., :3, :3], self.ankle[side]) + feet[..., :3, 3]
