@@ -24,7 +24,7 @@ from actionlib_msgs.msg import GoalStatus
 from dynamic_reconfigure.client import Client as ReconfigureClient
 from geometry_msgs.msg import Point, PointStamped, Pose2D, TransformStamped, Vector3
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState
+from sensor_msgs.msg import JointState
 from std_msgs.msg import Header, UInt32
 
 from dynamic_kick.foot_selection import select_kicking_foot
@@ -32,7 +32,7 @@ from dynamic_kick.geometry import yaw_of_quaternion
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.msg import KickAction, KickGoal, KickResult
 from dynamic_kick.robot_config import load_robot_config
-from dynamic_kick.srv import ResetSim
+from graph_client import connect, tilt_of
 
 AHEAD = 1.25        # the ball a quarter of `reach` past the toes (goal_places units)
 ASIDE = 1.125       # in front of a foot, a little outside its centre line
@@ -55,23 +55,10 @@ def collect(errors, label):
         errors.append("%s: %s" % (label, e))
 
 
-def tilt_of(q):
-    # angle between the torso's z axis and the world's z axis
-    x, y = q.x, q.y
-    return math.acos(max(-1.0, min(1.0, 1 - 2 * (x * x + y * y))))
-
-
 class KickActionTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("test_kick_action")
-        cls.client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
-        assert cls.client.wait_for_server(rospy.Duration(120)), "no dynamic_kick action server"
-        rospy.wait_for_service("sim/reset", 60)
-        # the node answers "no imu/data received yet" until its sensors come: wait until they flow
-        rospy.wait_for_message("imu/data", Imu, 60)
-        rospy.wait_for_message("joint_states", JointState, 60)
-        cls.reset_srv = rospy.ServiceProxy("sim/reset", ResetSim)
+        cls.client, cls.reset_srv = connect("test_kick_action")
         cls.ball = cls.robot = None
         cls.peak_speed = 0.0
         cls.leg_contacts = 0

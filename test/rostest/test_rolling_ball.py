@@ -10,42 +10,29 @@ import math
 import time
 import unittest
 
-import actionlib
 import numpy as np
 import rospy
 import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import Point, Pose2D, Vector3
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import UInt32
 
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.msg import KickAction, KickFeedback, KickGoal  # noqa: F401
 from dynamic_kick.robot_config import load_robot_config
 from dynamic_kick.rolling_set import passing, RollingCase
-from dynamic_kick.srv import ResetSim
+from graph_client import connect, tilt_of
 
 DIRECTION_TOLERANCE = 20.0   # deg, the ball's direction after the contact
 UPRIGHT = 20.0               # deg of torso tilt
 RESEND = 0.1                 # s (sim time) between re-sends of the goal
 
 
-def tilt_of(q):
-    return math.acos(max(-1.0, min(1.0, 1 - 2 * (q.x * q.x + q.y * q.y))))
-
-
 class RollingBallTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("test_rolling_ball")
-        cls.client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
-        assert cls.client.wait_for_server(rospy.Duration(120)), "no dynamic_kick action server"
-        rospy.wait_for_service("sim/reset", 60)
-        # the node answers "no imu/data received yet" until its sensors come: wait until they flow
-        rospy.wait_for_message("imu/data", Imu, 60)
-        rospy.wait_for_message("joint_states", JointState, 60)
-        cls.reset_srv = rospy.ServiceProxy("sim/reset", ResetSim)
+        cls.client, cls.reset_srv = connect("test_rolling_ball")
         cls.balls = []            # (t, position xy, velocity xy) of every sim/ball message
         cls.max_tilt = 0.0
         cls.leg_contacts = 0

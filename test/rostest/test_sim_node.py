@@ -1,7 +1,6 @@
 #!/usr/bin/env python3
 """rostest for sim_node: equal stamps, reset, refusing bad goals, lockstep. Waits use wall time (the
 node drives /clock, which stops while the lockstep waits)."""
-import math
 import threading
 import time
 import unittest
@@ -10,7 +9,6 @@ import xml.etree.ElementTree as ET
 import rospy
 import rostest
 from nav_msgs.msg import Odometry
-from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import UInt32
 from std_srvs.srv import Trigger

@@ -3,7 +3,6 @@
 sent, with the foot Eq. (1) picks, the control loop runs at engine_rate on the wall clock, a change of
 engine_rate takes effect at once, and a goal re-aimed in the windup is planned beside the running loop."""
 import math
-import subprocess
 import threading
 import time
 import unittest
@@ -16,13 +15,12 @@ from actionlib_msgs.msg import GoalStatus
 from dynamic_reconfigure.client import Client as ReconfigureClient
 from geometry_msgs.msg import Point, Pose2D, Vector3
 from nav_msgs.msg import Odometry
-from sensor_msgs.msg import Imu, JointState
 
 from dynamic_kick.foot_selection import select_kicking_foot
 from dynamic_kick.goal_places import GoalPlaces
 from dynamic_kick.msg import KickAction, KickGoal, KickResult, LegPoses, SupportState
 from dynamic_kick.robot_config import load_robot_config
-from dynamic_kick.srv import ResetSim
+from graph_client import connect, tilt_of
 
 # the ball in front of the left foot, in the robot's own units (goal_places; the kid humanoid: (0.20,
 # 0.09) m, 1.2 m/s)
@@ -31,24 +29,13 @@ BALL = None
 SPEED = None
 
 
-def tilt_of(q):
-    return math.acos(max(-1.0, min(1.0, 1 - 2 * (q.x * q.x + q.y * q.y))))
-
-
 class TimerDriveTest(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
-        rospy.init_node("test_timer_drive")
+        cls.client, cls.reset_srv = connect("test_timer_drive")
         global PLACES, BALL, SPEED
         PLACES = GoalPlaces.of(load_robot_config(rospy.get_param("/robot_config")))
         BALL, SPEED = (PLACES.x(1.25), PLACES.y(1.125)), PLACES.speed(0.8)
-        cls.client = actionlib.SimpleActionClient("dynamic_kick", KickAction)
-        assert cls.client.wait_for_server(rospy.Duration(120)), "no dynamic_kick action server"
-        rospy.wait_for_service("sim/reset", 60)
-        # the node answers "no imu/data received yet" until its sensors come: wait until they flow
-        rospy.wait_for_message("imu/data", Imu, 60)
-        rospy.wait_for_message("joint_states", JointState, 60)
-        cls.reset_srv = rospy.ServiceProxy("sim/reset", ResetSim)
         cls.lock = threading.Lock()
         cls.ball = None
         cls.stamps, cls.max_tilt, cls.peak_speed = [], 0.0, 0.0
