@@ -205,7 +205,7 @@ struct LegSelfCollision::Model {
   std::vector<Pair> pairs;
   std::vector<ExcludedPair> excluded;
   LegAngles standing{};
-  fcl::DistanceRequestd request;
+  fcl::DistanceRequestd request, mesh_request;  // signed (primitive pairs), unsigned (pairs with a mesh)
   int checked_link_pairs = 0;
 
   const std::string& linkName(int geometry) const {
@@ -226,10 +226,13 @@ struct LegSelfCollision::Model {
     const Geometry& a = geometries[p.left];
     const Geometry& b = geometries[p.right];
     fcl::DistanceResultd result;
-    fcl::distance(a.shape.get(), poses[p.left], b.shape.get(), poses[p.right], request, result);
-    // FCL's signed distance (the penetration depth) is for primitive shapes; a mesh pair in contact
-    // reports 0 or -1, which means "touching", not a depth.
-    return (a.mesh || b.mesh) ? std::max(0.0, result.min_distance) : result.min_distance;
+    // FCL's signed distance (the penetration depth) is for primitive shapes; for a pair with a mesh it
+    // falls back on a collision query whose contacts it asserts (an abort where a touching mesh gives
+    // none), and its answer would mean "touching", not a depth: such a pair gets the unsigned distance.
+    const bool mesh = a.mesh || b.mesh;
+    fcl::distance(a.shape.get(), poses[p.left], b.shape.get(), poses[p.right], mesh ? mesh_request : request,
+                  result);
+    return mesh ? std::max(0.0, result.min_distance) : result.min_distance;
   }
 };
 
@@ -279,6 +282,8 @@ LegSelfCollision::LegSelfCollision(const std::string& urdf_xml, const LegIKConfi
     throw std::runtime_error("LegSelfCollision: base link '" + config.base_link + "' is not in the URDF");
   m.request.enable_signed_distance = true;  // a depth for intersecting primitives, for the reasons
   m.request.enable_nearest_points = false;
+  m.mesh_request.enable_signed_distance = false;
+  m.mesh_request.enable_nearest_points = false;
 
   const auto standingOf = [&](const std::string& joint) {
     const auto it = options.standing_joints.find(joint);

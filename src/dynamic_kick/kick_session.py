@@ -113,8 +113,8 @@ class KickSession:
         return self.inputs.on_pressure(left, right, stamp)
 
     def on_imu(self, orientation: Sequence[float], angular_velocity: Sequence[float],
-               stamp: float) -> Optional[str]:
-        return self.inputs.on_imu(orientation, angular_velocity, stamp)
+               stamp: float, frame: str = "") -> Optional[str]:
+        return self.inputs.on_imu(orientation, angular_velocity, stamp, frame)
 
     # ------------------------------------------------------------------ goals
     @property

@@ -34,6 +34,8 @@ class SensorInputs:
                              for n, lo, hi in zip(names, low, high)} if names is not None and low is not None
                             else {})
         self.imu_mount = getattr(kinematics, "imu_mount", None)    # the IMU frame turned in base_link
+        self.imu_frame = robot.imu_frame or robot.base_link       # the frame the mount is for
+        self.imu_frames_seen = set()          # frame_ids of imu/data that are not imu_frame (warned once each)
         mass = kinematics.total_mass() if hasattr(kinematics, "total_mass") else None
         self.max_load = MAX_LOAD_FACTOR * mass * GRAVITY if mass else float("inf")
         self.joints: Dict[str, float] = {}
@@ -92,9 +94,18 @@ class SensorInputs:
         return None
 
     def on_imu(self, orientation: Sequence[float], angular_velocity: Sequence[float],
-               stamp: float) -> Optional[str]:
+               stamp: float, frame: str = "") -> Optional[str]:
         """An IMU reading: orientation (x, y, z, w) in the world, angular velocity in the IMU frame (the
-        readings kept are base_link's: a turned IMU frame is turned back, imu_mount.py)."""
+        readings kept are base_link's: a turned IMU frame is turned back, imu_mount.py). frame: the
+        reading's frame_id; one that is not the robot YAML's IMU frame gets a warning (once a frame): the
+        reading is turned by the YAML's frame's mount, which may not be the board's."""
+        frame = frame.lstrip("/")
+        if frame and frame != self.imu_frame and frame not in self.imu_frames_seen:
+            self.imu_frames_seen.add(frame)
+            warning = self.on_imu(orientation, angular_velocity, stamp)
+            return "imu/data comes in the frame %s, the robot YAML's frames.imu is %s: its readings are taken as " \
+                   "that frame's (its mount in base_link from the URDF); set frames.imu: %s if that is the IMU " \
+                   "board's link%s" % (frame, self.imu_frame, frame, "; " + warning if warning else "")
         values = [float(v) for v in list(orientation) + list(angular_velocity)]
         if len(values) != 7 or not all(math.isfinite(v) for v in values):
             return self._drop("imu/data", "not finite")

@@ -71,3 +71,45 @@ def test_the_maker_takes_no_imu_on_a_moving_link():
     text = make_robot_yaml(ET.tostring(root, encoding="unicode"))
     assert yaml.safe_load(text)["frames"]["imu"] == "base_link"
     assert "NOTE: the IMU link body_imu moves against base_link" in text
+
+
+def _small_with_imu_renamed(name, gazebo):
+    """The small humanoid with its IMU link renamed (and, if gazebo, declared as a Gazebo IMU sensor)."""
+    import xml.etree.ElementTree as ET
+    from dynamic_kick.robot_config import PACKAGE_ROOT
+    root = ET.fromstring(read(os.path.join(PACKAGE_ROOT, "urdf", "small_humanoid.urdf")))
+    next(l for l in root.iter("link") if l.get("name") == "body_imu").set("name", name)
+    next(j for j in root.iter("joint") if j.get("name") == "body_imu_joint").find("child").set("link", name)
+    if gazebo:
+        g = ET.SubElement(root, "gazebo", reference=name)
+        ET.SubElement(g, "sensor", name="trunk_imu_sensor", type="imu")
+    return ET.tostring(root, encoding="unicode")
+
+
+def test_the_maker_finds_the_imu_by_its_gazebo_sensor_whatever_its_name():
+    import yaml
+    from dynamic_kick.robot_yaml import make_robot_yaml
+    text = make_robot_yaml(_small_with_imu_renamed("mpu6050_board", gazebo=True))
+    assert yaml.safe_load(text)["frames"]["imu"] == "mpu6050_board"
+    assert "<gazebo> IMU sensor" in text and "NOTE: no IMU link" not in text
+
+
+def test_the_maker_says_when_it_finds_no_imu():
+    """A board named after its chip, undeclared: base_link, and a note saying what that means."""
+    import yaml
+    from dynamic_kick.robot_yaml import make_robot_yaml
+    text = make_robot_yaml(_small_with_imu_renamed("mpu6050_board", gazebo=False))
+    assert yaml.safe_load(text)["frames"]["imu"] == "base_link"
+    assert "NOTE: no IMU link in the URDF" in text and "set frames.imu" in text
+
+
+def test_an_imu_reading_in_another_frame_is_named_once():
+    inputs = SensorInputs(ROBOT, _Kinematics(None))
+    upright = (0.0, 0.0, 0.0, 1.0)
+    assert inputs.on_imu(upright, (0.0, 0.0, 0.0), stamp=1.0, frame=ROBOT.imu_frame) is None
+    warning = inputs.on_imu(upright, (0.1, 0.0, 0.0), stamp=2.0, frame="/mpu6050_board")
+    assert warning and "mpu6050_board" in warning and ROBOT.imu_frame in warning
+    assert inputs.imu_stamp == 2.0 and inputs.imu_rates == (0.1, 0.0, 0.0)     # the reading is still used
+    assert inputs.on_imu(upright, (0.0, 0.0, 0.0), stamp=3.0, frame="mpu6050_board") is None
+    bad = inputs.on_imu((0.0, 0.0, 0.0, float("nan")), (0.0, 0.0, 0.0), stamp=4.0, frame="other_board")
+    assert "other_board" in bad and "not finite" in bad and inputs.imu_stamp == 3.0

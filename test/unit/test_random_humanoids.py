@@ -161,3 +161,34 @@ def test_the_note_names_the_refused_kick_not_a_ball_lying_on_the_foot(tmp_path):
     _urdf, text = generate(119, tmp_path, max_trunk_lean=0.0)
     note = next(line for line in text.splitlines() if line.startswith("# NOTE: no straight kick"))
     assert "would overlap" not in note and "l_hip_roll would come within" in note
+
+
+def test_mesh_legs_that_touch_get_an_answer_not_an_abort(tmp_path):
+    """Seed 903: STL leg meshes. FCL's signed distance of a pair with a mesh falls back on a collision query
+    and asserts its contacts; a grazing pair gave none and the assertion killed the process (the survey; on
+    a robot, the kick node) while planning 30 deg kicks of a ball between the feet. Planned in a child
+    process: the answer must come back."""
+    import subprocess
+    urdf, text = generate(903, tmp_path)
+    with open(os.path.join(str(tmp_path), "robot.yaml"), "w") as fh:
+        fh.write(text)
+    code = ("import math, yaml\n"
+            "from dynamic_kick.controller import KickController, Sensors\n"
+            "from dynamic_kick.engine import KickGoal, KickParams\n"
+            "from dynamic_kick.kinematics import Kinematics\n"
+            "from dynamic_kick.robot_config import load_robot_config\n"
+            "from dynamic_kick.urdf_text import read_urdf\n"
+            "robot = load_robot_config(yaml.safe_load(open(%r)))\n"
+            "c = KickController(robot, Kinematics(robot, read_urdf(%r)), KickParams.from_dict(robot.kick_defaults))\n"
+            "for x, y in ((0.105, 0.023), (0.107, 0.024), (0.108, 0.0234)):\n"
+            "    try:\n"
+            "        c.plan_kick(KickGoal(x, y, math.radians(30), 0.6), Sensors(t=0.0, joints=dict(robot.standing_joints)))\n"
+            "        print('answer: planned')\n"
+            "    except Exception as e:\n"
+            "        print('answer: %%s %%s' %% (type(e).__name__, e))\n"
+            % (os.path.join(str(tmp_path), "robot.yaml"), urdf))
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr[-600:]
+    answers = [line for line in done.stdout.splitlines() if line.startswith("answer: ")]
+    assert len(answers) == 3 and all(a in ("answer: planned",) or a.startswith("answer: GoalUnreachable")
+                                     for a in answers), done.stdout + done.stderr[-600:]

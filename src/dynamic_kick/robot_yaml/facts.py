@@ -60,6 +60,7 @@ class RobotFacts:
     base_link: str
     footprint: str                # the kick's frame between the soles (base_footprint unless the URDF has one)
     imu: str
+    imu_from: str                 # how the IMU link was found (the YAML's comment)
     torso: str
     torso_mass: float
     urdf_mass: float
@@ -247,6 +248,30 @@ def _sole_turn(tree: UrdfTree, base: str, sole: str, side: str) -> List[str]:
     return notes
 
 
+IMU_WORDS = ("imu", "gyro", "ahrs")   # a link named with one of these (any case) is taken for the IMU's
+
+
+def _imu(tree: UrdfTree, base: str) -> Tuple[str, str, List[str]]:
+    """(the IMU's link, how it was found, notes): the link the URDF's <gazebo> elements put an IMU sensor
+    on, else a link named like an IMU (IMU_WORDS), fixed to base; else base itself, with a note (the kick
+    turns each IMU reading by the IMU frame's mount in base: a board mounted turned needs its link)."""
+    declared = [n for n in tree.imu_sensors if n in tree.links]
+    named = [n for n in sorted(tree.links) if any(w in n.lower() for w in IMU_WORDS) and n not in declared]
+    for found, how in ((declared, "the URDF's <gazebo> IMU sensor"), (named, "the link named like an IMU")):
+        fixed = [n for n in found if _fixed_to(tree, n, base)]
+        if fixed:
+            return fixed[0], how, []
+    found = declared + named
+    if found:
+        return base, "the IMU link %s moves against it: base_link" % found[0], [
+            "the IMU link%s %s move%s against %s (the kick's IMU feedback is the trunk's): imu is %s"
+            % ("s" if len(found) > 1 else "", ", ".join(found), "" if len(found) > 1 else "s", base, base)]
+    return base, "no IMU link found: base_link", [
+        "no IMU link in the URDF (no <gazebo> IMU sensor, no link named with %s): imu is %s, so the kick takes "
+        "imu/data as %s's own orientation and rates; if the IMU board is mounted turned against it, set "
+        "frames.imu to the board's link (a fixed link with the board's axes)" % ("/".join(IMU_WORDS), base, base)]
+
+
 def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optional[str] = None,
                 right_sole: Optional[str] = None) -> RobotFacts:
     """Everything the YAML needs that the URDF says, or RobotYamlError naming what is missing."""
@@ -300,18 +325,16 @@ def robot_facts(urdf_xml: str, base_link: Optional[str] = None, left_sole: Optio
     leg_length = float(np.mean([lg.hip[2] - lg.sole[2] for lg in (L, R)]))
     hip_drop = float(-np.mean([L.hip[2], R.hip[2]]))
     hip_distance = float(L.hip[1] - R.hip[1])
-    imus = [n for n in sorted(tree.links) if "imu" in n.lower()]
-    imu = next((n for n in imus if _fixed_to(tree, n, base)), base)
-    if imus and imu == base:
-        notes.append("the IMU link%s %s move%s against %s (the kick's IMU feedback is the trunk's): imu is %s"
-                     % ("s" if len(imus) > 1 else "", ", ".join(imus), "" if len(imus) > 1 else "s", base, base))
+    imu, imu_from, imu_notes = _imu(tree, base)
+    notes += imu_notes
     torso = max(tree.links.values(), key=lambda l: (l.mass, l.name))
     footprint = FOOTPRINT
     if footprint in tree.links:
         footprint = FOOTPRINT_RENAMED
         notes.append("the URDF has a link %s: the kick's frame between the soles is %s (base_footprint_publisher "
                      "publishes it)" % (FOOTPRINT, footprint))
-    return RobotFacts(urdf_name=tree.name, base_link=base, footprint=footprint, imu=imu, torso=torso.name,
+    return RobotFacts(urdf_name=tree.name, base_link=base, footprint=footprint, imu=imu, imu_from=imu_from,
+                      torso=torso.name,
                       torso_mass=torso.mass,
                       urdf_mass=tree.total_mass(), legs=legs, leg_length=leg_length, hip_drop=hip_drop,
                       hip_distance=hip_distance, notes=notes)

@@ -106,6 +106,19 @@ def _joint(j) -> Joint:
     return joint
 
 
+def _imu_sensors(root) -> List[str]:
+    """The links the URDF's <gazebo> elements put an IMU on: <gazebo reference="LINK"> holding a
+    <sensor type="imu"> or an IMU plugin, or an IMU plugin's <bodyName>/<frameName> (gazebo_ros_imu)."""
+    out = []
+    for g in root.iter("gazebo"):
+        plugins = [p for p in g.iter("plugin") if "imu" in (p.get("filename", "") + p.get("name", "")).lower()]
+        if g.get("reference") and (any(s.get("type") == "imu" for s in g.iter("sensor")) or plugins):
+            out.append(g.get("reference"))
+        for p in plugins:
+            out += [e.text.strip() for e in list(p.iter("bodyName")) + list(p.iter("frameName")) if e.text]
+    return list(dict.fromkeys(out))
+
+
 class UrdfTree:
     """The URDF's links and joints with forward kinematics of any link (joints at given angles)."""
 
@@ -127,6 +140,7 @@ class UrdfTree:
             self.joints[joint.name] = joint
             self.parent_joint[joint.child] = joint
             self.child_joints.setdefault(joint.parent, []).append(joint)
+        self.imu_sensors = _imu_sensors(root)
         roots = [n for n in self.links if n not in self.parent_joint]
         if len(roots) != 1:
             raise RobotYamlError("the URDF must have one root link, it has %d (%s)" % (len(roots), ", ".join(roots)))

@@ -100,7 +100,7 @@ def _frames(f: RobotFacts, urdf_root: str) -> List[str]:
         "  base_footprint: %s%s# published by base_footprint_publisher, not in the URDF" % (
             f.footprint, " " * max(1, 16 - len(f.footprint))),
         "  imu: %s%s# %s" % (f.imu, " " * max(1, 28 - len(f.imu)),
-                             "the link named like an IMU" if f.imu != f.base_link else "no IMU link fixed to it found: base_link"),
+                             f.imu_from),
         "  torso: %s%s# the URDF's heaviest link (%.3f kg): pushes and extra mass in the simulation" % (
             f.torso, " " * max(1, 26 - len(f.torso)), f.torso_mass)]
 
