@@ -192,3 +192,26 @@ def test_mesh_legs_that_touch_get_an_answer_not_an_abort(tmp_path):
     answers = [line for line in done.stdout.splitlines() if line.startswith("answer: ")]
     assert len(answers) == 3 and all(a in ("answer: planned",) or a.startswith("answer: GoalUnreachable")
                                      for a in answers), done.stdout + done.stderr[-600:]
+
+
+def test_a_robot_whose_flying_leg_cannot_reach_a_stance_out_stands_its_feet_under_the_hips(tmp_path):
+    """Seed 511 (0.50 m, hips 0.42 leg lengths apart): with the rule's stance the flying leg cannot hold its
+    sole level a stance beside the support foot (its ankle roll beyond its range), and the maker refused
+    the robot ("the IK cannot reach the kick pose") instead of trying the feet under the hips, as it does
+    where no straight kick plans. Now the YAML stands them there, says why, and its straight kicks in front
+    of each foot plan (planning only)."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.goal_places import GoalPlaces
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(511, tmp_path)
+    assert "the flying leg cannot hold its sole level beside the support foot" in text
+    assert "no straight kick plans" not in text
+    robot = load_robot_config(yaml.safe_load(text))
+    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
+    places = GoalPlaces.of(robot)
+    for aside in (-1.125, 1.125):
+        plan = controller.plan_kick(KickGoal(*places.goal(1.25, aside, 0.0, 14 / 15)),
+                                    Sensors(t=0.0, joints=dict(robot.standing_joints)))
+        assert plan.kicking_foot == ("right" if aside < 0 else "left")

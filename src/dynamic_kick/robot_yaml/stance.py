@@ -84,6 +84,10 @@ def standing_pose(facts: RobotFacts, urdf_xml: str, stance: float, trunk_height:
     return joints, np.array(com) - np.array([0.0, 0.0, -trunk_height]), mass
 
 
+class KickPoseUnreachable(RobotYamlError):
+    """The flying leg cannot hold its sole level beside the support foot at the stance (servo_foot_speed)."""
+
+
 KICK_POSE_AHEAD = (0.0, 0.25, 0.5)   # sole lengths: where the kick pose's flying sole is tried, in turn
 
 
@@ -113,7 +117,7 @@ def servo_foot_speed(facts: RobotFacts, urdf_xml: str, stance: float, trunk_heig
         except IKError as e:
             first_error = first_error or e
     else:
-        raise RobotYamlError("the IK cannot reach the kick pose (trunk %.3f m up, flying sole %.3f m up, %.3f m "
+        raise KickPoseUnreachable("the IK cannot reach the kick pose (trunk %.3f m up, flying sole %.3f m up, %.3f m "
                              "aside, up to %.2f sole lengths ahead): %s"
                              % (trunk_height, kick_height, stance, KICK_POSE_AHEAD[-1], first_error)) from None
     best, joint = math.inf, ""

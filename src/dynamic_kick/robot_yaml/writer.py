@@ -9,8 +9,9 @@ from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import MAX_TRUNK_LEAN, Entry, kick_entries, known_kick_keys
 from .kick_speed import LOWEST_FRACTION, top_straight_speed
-from .stance import (STANDING_CROUCH, hip_stance, kick_height, kick_trunk_height, servo_foot_speed, standing_pose,
-                     plate_centre, soles_off_the_boxes, standing_stance, standing_trunk_height)
+from .stance import (STANDING_CROUCH, KickPoseUnreachable, hip_stance, kick_height, kick_trunk_height,
+                     servo_foot_speed, standing_pose, plate_centre, soles_off_the_boxes, standing_stance,
+                     standing_trunk_height)
 from ..urdf_text import read_urdf
 from .standing_torque import standing_verdict
 from .urdf_tree import RobotYamlError, UrdfTree
@@ -30,14 +31,20 @@ def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str]
     stance out, moves the centre of mass so far that the support leg runs out of hip and ankle roll."""
     f = robot_facts(urdf_xml, base_link, left_sole, right_sole)
     names = {"left": left_sole, "right": right_sole}
-    text, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, standing_stance(f), (), max_trunk_lean)
-    narrow = hip_stance(f)
-    if kickable or narrow > standing_stance(f) - 1e-3:
+    wide, narrow = standing_stance(f), hip_stance(f)
+    try:
+        text, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, wide, (), max_trunk_lean)
+        why = "no straight kick plans"
+    except KickPoseUnreachable as e:   # a wide-hipped robot's flying leg, a stance out, runs out of hip roll
+        if narrow > wide - 1e-3:
+            raise
+        text, kickable, why = None, False, "the flying leg cannot hold its sole level beside the support foot (%s)" % e
+    if kickable or narrow > wide - 1e-3:
         return text
-    narrowed, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, narrow, [
+    narrowed, narrow_kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, narrow, [
         "the stance is the hip distance (the feet under the hips): with the rule's %.4f m (hip distance + half "
-        "the sole width) no straight kick plans" % standing_stance(f)], max_trunk_lean)
-    return narrowed if kickable else text
+        "the sole width) %s" % (wide, why)], max_trunk_lean)
+    return narrowed if narrow_kickable or text is None else text
 
 
 def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_radius: float, stance: float,
