@@ -25,6 +25,25 @@ def generate(seed, out, **maker):
     return path, make_robot_yaml_file(path, **maker)
 
 
+def assert_straight_kicks_plan(urdf, text, aheads=(1.25,)):
+    """The YAML's straight kicks in front of each foot (these reaches ahead, 14/15 of max_kick_speed)
+    plan, each with the foot it lies in front of (planning only)."""
+    from dynamic_kick.controller import KickController, Sensors
+    from dynamic_kick.engine import KickGoal
+    from dynamic_kick.goal_places import GoalPlaces
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.urdf_text import read_urdf
+    robot = load_robot_config(yaml.safe_load(text))
+    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
+    places = GoalPlaces.of(robot)
+    for ahead in aheads:
+        for aside in (-1.125, 1.125):
+            plan = controller.plan_kick(KickGoal(*places.goal(ahead, aside, 0.0, 14 / 15)),
+                                        Sensors(t=0.0, joints=dict(robot.standing_joints)))
+            assert plan.kicking_foot == ("right" if aside < 0 else "left")
+    return robot
+
+
 def test_generator_draws_what_it_says():
     """Seeds differ in what the docstring promises: names, feet, meshes, sole frames, proportions."""
     draws = [gen_random_humanoid.Draw(s) for s in range(1, 41)]
@@ -66,20 +85,9 @@ def test_a_small_robot_folding_beyond_its_ankle_gets_a_yaml_that_kicks(tmp_path)
     foot needs more ankle pitch than its range, and the maker refused the robot ("the IK cannot reach the
     kick pose"). The kick pose is tried further ahead, where the foot meets the ball anyway; the YAML's
     straight kicks plan at 14/15 of its max_kick_speed (planning only)."""
-    from dynamic_kick.controller import KickController, Sensors
-    from dynamic_kick.engine import KickGoal
-    from dynamic_kick.goal_places import GoalPlaces
-    from dynamic_kick.kinematics import Kinematics
-    from dynamic_kick.urdf_text import read_urdf
     urdf, text = generate(3, tmp_path)
     assert "the sole 0.028 m ahead: the IK reaches it there" in text
-    robot = load_robot_config(yaml.safe_load(text))
-    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
-    places = GoalPlaces.of(robot)
-    for aside in (-1.125, 1.125):
-        plan = controller.plan_kick(KickGoal(*places.goal(1.25, aside, 0.0, 14 / 15)),
-                                    Sensors(t=0.0, joints=dict(robot.standing_joints)))
-        assert plan.kicking_foot == ("right" if aside < 0 else "left")
+    assert_straight_kicks_plan(urdf, text)
 
 
 def test_a_robot_that_plans_no_straight_kick_is_told_why(tmp_path):
@@ -99,22 +107,10 @@ def test_a_wide_hipped_robot_stands_its_feet_under_the_hips(tmp_path):
     the support leg runs out of hip and ankle roll, and no kick planned (0 of the quick grid's 84). The
     maker stands the feet under the hips instead and says so; straight kicks in front of each foot plan
     (planning only)."""
-    from dynamic_kick.controller import KickController, Sensors
-    from dynamic_kick.engine import KickGoal
-    from dynamic_kick.goal_places import GoalPlaces
-    from dynamic_kick.kinematics import Kinematics
-    from dynamic_kick.urdf_text import read_urdf
     urdf, text = generate(6, tmp_path)
     assert "# NOTE: the stance is the hip distance (the feet under the hips)" in text
-    robot = load_robot_config(yaml.safe_load(text))
+    robot = assert_straight_kicks_plan(urdf, text, aheads=(0.9375, 1.25))
     assert robot.foot_distance < 0.19
-    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
-    places = GoalPlaces.of(robot)
-    for ahead in (0.9375, 1.25):
-        for aside in (-1.125, 1.125):
-            plan = controller.plan_kick(KickGoal(*places.goal(ahead, aside, 0.0, 14 / 15)),
-                                        Sensors(t=0.0, joints=dict(robot.standing_joints)))
-            assert plan.kicking_foot == ("right" if aside < 0 else "left")
 
 
 # drawn once for this test (session 9), never tuned on, not changed after a failure. Seed 302 (1.27 m, hips 0.42
@@ -200,18 +196,7 @@ def test_a_robot_whose_flying_leg_cannot_reach_a_stance_out_stands_its_feet_unde
     the robot ("the IK cannot reach the kick pose") instead of trying the feet under the hips, as it does
     where no straight kick plans. Now the YAML stands them there, says why, and its straight kicks in front
     of each foot plan (planning only)."""
-    from dynamic_kick.controller import KickController, Sensors
-    from dynamic_kick.engine import KickGoal
-    from dynamic_kick.goal_places import GoalPlaces
-    from dynamic_kick.kinematics import Kinematics
-    from dynamic_kick.urdf_text import read_urdf
     urdf, text = generate(511, tmp_path)
     assert "the flying leg cannot hold its sole level beside the support foot" in text
     assert "no straight kick plans" not in text
-    robot = load_robot_config(yaml.safe_load(text))
-    controller = KickController(robot, Kinematics(robot, read_urdf(urdf)))
-    places = GoalPlaces.of(robot)
-    for aside in (-1.125, 1.125):
-        plan = controller.plan_kick(KickGoal(*places.goal(1.25, aside, 0.0, 14 / 15)),
-                                    Sensors(t=0.0, joints=dict(robot.standing_joints)))
-        assert plan.kicking_foot == ("right" if aside < 0 else "left")
+    assert_straight_kicks_plan(urdf, text)
