@@ -50,7 +50,7 @@ def load_script(name):
     return module
 
 
-def survey(seed, out, sample, workers, plan_only=False, measure_speed=False):
+def survey(seed, out, sample, workers, plan_only=False):
     d = gen_random_humanoid.Draw(seed)
     row = dict(seed=seed, robot="%.2f m, %.1f kg, hips %.2f L, roll in %.2f rad, %s%s" % (
         d.height, d.mass, 2 * d.hip_y / d.leg, d.limits["roll_in"], d.names,
@@ -60,7 +60,7 @@ def survey(seed, out, sample, workers, plan_only=False, measure_speed=False):
     with open(path, "w") as fh:
         fh.write(urdf.xml("gen_random_humanoid.py, seed %d" % seed, d.describe()))
     try:
-        text = make_robot_yaml_file(path, measure_speed=measure_speed)
+        text = make_robot_yaml_file(path)
     except (RobotYamlError, OSError) as e:
         row.update(yaml="error: %s" % e)
         return row
@@ -128,8 +128,6 @@ def main():
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--json", help="every seed's rows here")
     ap.add_argument("--plan-only", action="store_true", help="the YAML and the quick grid planned, no kicks")
-    ap.add_argument("--measure-speed", action="store_true", help="make_robot_yaml --measure-speed (the ball's "
-                    "speed measured in the simulation)")
     ap.add_argument("--robot", nargs=2, metavar=("URDF", "YAML"), help="a robot of its own instead of the seeds "
                     "(its YAML as it is; the sample's seed 1)")
     a = ap.parse_args()
@@ -150,7 +148,7 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     rows = []
     for seed in seeds:
-        row = survey(seed, a.out, a.sample, a.workers, a.plan_only, a.measure_speed)
+        row = survey(seed, a.out, a.sample, a.workers, a.plan_only)
         rows.append(row)
         s = summary(row)
         print("seed %d (%s): yaml %s; planned %s; demo %s; sample %s; v got/asked %s%s" % (

@@ -81,14 +81,8 @@ def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_ra
                  % (top, rule, refusal[:REASON_CHARS])]), True
 
 
-def make_robot_yaml_file(urdf_path: str, measure_speed: bool = False, **kw) -> str:
-    """make_robot_yaml of the URDF file; measure_speed: kick_speed_gain and max_kick_speed from straight kicks
-    in the simulation (sim_speed.py)."""
-    text = make_robot_yaml(read_urdf(urdf_path), urdf_name=kw.pop("urdf_name", os.path.basename(urdf_path)), **kw)
-    if measure_speed:
-        from .sim_speed import with_measured_speed
-        text = with_measured_speed(text, urdf_path)
-    return text
+def make_robot_yaml_file(urdf_path: str, **kw) -> str:
+    return make_robot_yaml(read_urdf(urdf_path), urdf_name=kw.pop("urdf_name", os.path.basename(urdf_path)), **kw)
 
 
 def _header(f: RobotFacts, urdf_name: str, ik_mass: float, notes=()) -> List[str]:
