@@ -110,6 +110,7 @@ def main():
     ap.add_argument("--min-leg-distance", type=float, default=None, help="default: the YAML's")
     ap.add_argument("--json", help="every gap goal's stage here")
     ap.add_argument("--limit", type=int, default=None, help="only the first N gap goals (a sample)")
+    ap.add_argument("--every", type=int, default=1, help="only every N-th refused goal (a sample over the region)")
     a = ap.parse_args()
     robot = load_robot_yaml(a.robot_yaml)
     controller = KickController(robot, Kinematics(robot, read_urdf(a.urdf)))
@@ -119,7 +120,7 @@ def main():
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
     left, right = controller.kinematics.soles_in_base(sensors.joints)
     bias = controller.kinematics.com_in_support("left", sensors.joints)[:2] - inverse(left)[:2, 3]
-    rows = [r for r in json.load(open(a.reach_json)) if r["status"] == "unreachable"]
+    rows = [r for r in json.load(open(a.reach_json)) if r["status"] == "unreachable"][::max(a.every, 1)]
     counts, out, impossible = collections.Counter(), [], 0
     for r in rows:
         goal = KickGoal(**{k: v for k, v in r["goal"].items() if k in KickGoal.__dataclass_fields__})
@@ -133,7 +134,10 @@ def main():
         for foot, cs in found.items():
             fb = (0, "no contact")
             for variant, fs, c in cs:
-                fb = max(fb, follow(fs, c))
+                stage = follow(fs, c)
+                if stage[0] >= 5:
+                    stage = (stage[0], stage[1] + " %s" % (variant or "first pass"))
+                fb = max(fb, stage)
                 if fb[0] >= 5:
                     break
             per_foot[foot] = fb

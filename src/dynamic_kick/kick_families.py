@@ -11,13 +11,14 @@ puts at the corners of the family's windups and run-up turns (and at the contact
 family that fails at every one cannot be kicked at any windup or turn, so
 kick_order.py leaves its kicks out and a foot whose every family fails stops searching. Cached per
 family: the shared poses cost one call for all of a family's kicks."""
+from dataclasses import replace
+
 import numpy as np
 
 from .candidates import Candidate, approaches
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
 from .keyframes import KickGeometry
-from .kick_plan import KickSample
 
 SHARED_POSES = ("contact", "contact_in", "contact_out", "end")
 FAMILY_PRUNE = True         # kick_order.py leaves out the kicks of a family whose shared poses fail
@@ -69,6 +70,21 @@ class KickFamilies:
         shorter = self.stretched()
         return shorter.family_verdict(shorter.shortened(c)).ok
 
+    def geometry(self, c: Candidate) -> KickGeometry:
+        """KickGeometry.of for c: the family's (the ball, the direction, the contact; computed once per
+        family and pass) with c's kick-ready point (its windup and run-up turn)."""
+        g = self.family_geometry(c)
+        return replace(g, ready_point=g.ready_surface_point(c.windup, self.params, c.approach))
+
+    def family_geometry(self, c: Candidate) -> KickGeometry:
+        """The KickGeometry c's family shares (its ready_point that of c's family's first kick asked for:
+        use ready_surface_point or geometry() for a kick's own)."""
+        cache = self.__dict__.setdefault("_geometries", {})
+        key = family_key(c)
+        if key not in cache:
+            cache[key] = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, self.params)
+        return cache[key]
+
     def pruning(self) -> bool:
         return FAMILY_PRUNE and self.screening()
 
@@ -79,7 +95,7 @@ class KickFamilies:
 
     def _shared_poses_verdict(self, c: Candidate) -> Verdict:
         p, reach = self.params, self.engine.reach
-        g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+        g = self.family_geometry(c)
         four = g.kick_poses(0.0, p)
         shared = np.array([g.foot_at(g.contact_point, p.kick_height), four["contact_in"], four["contact_out"],
                            four["end"]])
@@ -102,11 +118,10 @@ class KickFamilies:
         ankles = reach.ankles(self.kicking, pose_matrices(shared))
         worst = np.max(np.linalg.norm(hips[:, None, :] - ankles[None, :, :], axis=2), axis=1)
         first = None
+        feet, trunk_matrices = pose_matrices(shared), pose_matrices(trunks)
         for k in np.argsort(worst):
-            trunk = pose_matrix(trunks[k])
-            samples = [KickSample(t=0.0, phase="kick", support=self.support, trunk=trunk,
-                                  flying_foot=pose_matrix(pose), done=False) for pose in shared]
-            v = self.check.servos.validate(samples, 0.0)
+            v = self.check.servos.validate_poses(self.support, np.repeat(trunk_matrices[k][None], len(feet), 0), feet,
+                                                 "kick", 0.0)
             if v.ok:
                 return Verdict(True)
             first = first or v

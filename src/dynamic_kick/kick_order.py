@@ -16,7 +16,6 @@ from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
 from .keyframes import KickGeometry
-from .kick_plan import KickSample
 
 REACH_TOLERANCE = 0.02    # m beyond the leg's span that the reach bound lets through (the trunk model errs by mm)
 PROBE_AFTER = 3   # kicks tried before the next ones are probed first (KickOrder.probe)
@@ -151,13 +150,12 @@ class KickOrder:
         if key not in cache:
             p = self.params
             base, gain, raised = self.trunk_model()
-            ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(
-                c.windup, p, c.approach)["ready"]
+            g = self.family_geometry(c)
+            ready = g.foot_at(g.ready_surface_point(c.windup, p, c.approach), p.kick_height)
             trunk = np.array(base, float)
             trunk[:2] += gain @ (ready[:2] - raised[:2])
-            cache[key] = self.check.servos.validate(
-                [KickSample(t=0.0, phase="windup", support=self.support, trunk=pose_matrix(trunk),
-                            flying_foot=pose_matrix(ready), done=False)], p.min_leg_distance)
+            cache[key] = self.check.servos.validate_poses(self.support, pose_matrix(trunk)[None],
+                                                          pose_matrix(ready)[None], "windup", p.min_leg_distance)
         check = cache[key]
         if check.ok or apart is None:
             return check.ok, check
@@ -182,13 +180,12 @@ class KickOrder:
                     if (c.face, c.along, c.tilt) in seen:
                         continue
                     seen.add((c.face, c.along, c.tilt))
-                    g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+                    g = self.family_geometry(c)
                     contact = g.foot_at(g.contact_point, p.kick_height)
                     trunk = np.array(base, float)
                     trunk[:2] += gain @ (contact[:2] - raised[:2])
-                    if self.check.servos.validate(
-                            [KickSample(t=0.0, phase="kick", support=self.support, trunk=pose_matrix(trunk),
-                                        flying_foot=pose_matrix(contact), done=False)], 0.0).ok:
+                    if self.check.servos.validate_poses(self.support, pose_matrix(trunk)[None],
+                                                        pose_matrix(contact)[None], "kick", 0.0).ok:
                         self._contact_possible = True
                         break
         return self._contact_possible
@@ -217,7 +214,7 @@ class KickOrder:
         for c in kicks:
             key = (c.face, c.along, c.tilt)
             if key not in families:
-                g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+                g = self.family_geometry(c)
                 four = g.kick_poses(0.0, p)
                 families[key] = (len(families), np.array([four["ready"], four["contact_in"], four["contact_out"],
                                                           four["end"]]))

@@ -21,7 +21,7 @@ class RunUpRetries:
     def screen(self, base: Candidate):
         """Stage 2 for one kick, with its retries: (kick, geometry, verdict) — the run-up turned where
         the kick-ready pose fails, lengthened where the legs' torque cannot drive it."""
-        geometry = KickGeometry.of(self.goal, base, self.start.footprint, self.robot, self.params)
+        geometry = self.geometry(base)
         verdict = self.screened_kick_poses(base, geometry)
         if not verdict.ok and verdict.phase == "windup":
             # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up

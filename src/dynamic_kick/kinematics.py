@@ -170,12 +170,23 @@ class Kinematics:
     def validate(self, samples: Sequence, min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
         """Planned samples checked in one pass with their own warm start: IK, joint limits, then the legs
         at least min_leg_distance apart (default: the class's). Stops at the first failing sample."""
-        ok, index, reason, angles, kind, collision = self._solve_trajectory(
-            samples, self.min_leg_distance if min_leg_distance is None else min_leg_distance)
+        result = self._solve_trajectory(samples, self.min_leg_distance if min_leg_distance is None else min_leg_distance)
+        return self._verdict(result, lambda i: (samples[i].phase, samples[i].t - samples[0].t))
+
+    def validate_poses(self, support: str, trunks: np.ndarray, feet: np.ndarray, phase: str,
+                       min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
+        """validate() for poses given as two (N, 4, 4) arrays (trunk and flying sole in the support sole's
+        frame) of one phase at one instant: the same check and verdict, without a sample object each
+        (the search's screens check a few poses per call, thousands of calls per UNREACHABLE answer)."""
+        result = self._planning_ik.check_arrays(support, trunks, feet, self.min_leg_distance
+                                                if min_leg_distance is None else min_leg_distance)
+        return self._verdict(result, lambda i: (phase, 0.0))
+
+    def _verdict(self, result, when_of) -> TrajectoryCheck:
+        ok, index, reason, angles, kind, collision = result
         if ok:
             return TrajectoryCheck(True, -1, "", "", np.asarray(angles))
-        s = samples[index]
-        when = "in phase %s (t=%.2f s)" % (s.phase, s.t - samples[0].t)
+        when = "in phase %s (t=%.2f s)" % when_of(index)
         if kind == "collision":
             distance, left_link, right_link = collision
             return TrajectoryCheck(False, index, kind, "the legs would collide %s: %s" % (when, reason), None,
