@@ -6,7 +6,7 @@ max, and the goals B plans that A does not and the other way round.
 
   python3 tools/plan_ab.py REACH.json [--status unreachable,planned] [--every N]
                            [--a KEY=VALUE ...] [--b KEY=VALUE ...] [--gate-a 0|1] [--gate-b 0|1]
-                           [--rev-a REV] [--urdf U --robot-yaml Y] [--json OUT]
+                           [--rev-a REV] [--passes-b JSON] [--urdf U --robot-yaml Y] [--json OUT]
   (--a/--b: kick parameters other than the YAML's; --gate-a/--gate-b: search.CONTACT_GATE; --rev-a: A is
   the planner of that git revision (e.g. main: its src/dynamic_kick, loaded beside this tree's as another
   package, with this build's IK binding); the workspace sourced)
@@ -48,10 +48,11 @@ def package_of(rev):
 class Planner:
     """One setting: the package's controller with the parameters `sets`, its gate, the robot standing."""
 
-    def __init__(self, package, urdf, robot_yaml, sets, gate):
+    def __init__(self, package, urdf, robot_yaml, sets, gate, extra_passes=()):
         mod = {m: importlib.import_module("%s.%s" % (package.__name__, m)) for m in (
             "search", "controller", "engine", "kinematics", "robot_config", "urdf_text")}
         self.search, self.engine, self.gate = mod["search"], mod["engine"], gate
+        self.passes = tuple(self.search.SEARCHES["default"]["passes"]) + tuple(extra_passes)
         robot = mod["robot_config"].load_robot_yaml(robot_yaml)
         kinematics = mod["kinematics"].Kinematics(robot, mod["urdf_text"].read_urdf(urdf))
         values = {k: float(v) for k, v in (i.split("=", 1) for i in sets)}
@@ -63,6 +64,7 @@ class Planner:
         """(status, CPU ms) of one goal (a dict of KickGoal's fields)."""
         g = self.engine.KickGoal(**{k: v for k, v in goal.items() if k in self.engine.KickGoal.__dataclass_fields__})
         self.search.CONTACT_GATE = self.gate
+        self.search.SEARCHES["default"]["passes"] = self.passes
         t = time.process_time()
         try:
             self.controller.plan_kick(g, self.sensors)
@@ -82,13 +84,15 @@ def main():
     ap.add_argument("--gate-a", type=int, default=1)
     ap.add_argument("--gate-b", type=int, default=1)
     ap.add_argument("--rev-a", default=None, help="A: the planner of this git revision (default: this tree's)")
+    ap.add_argument("--passes-b", default="[]", help="B: passes after the search's own (a JSON list of "
+                    "search.PASSES-like dicts, e.g. '[{\"pelvis_turn\": 1, \"run_up_turns\": 5}]')")
     from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
     ap.add_argument("--urdf", default=DEFAULT_URDF)
     ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
     ap.add_argument("--json", help="every goal's outcomes and CPU ms under A and B here, and the goals gained and lost")
     a = ap.parse_args()
     settings = {"A": Planner(package_of(a.rev_a), a.urdf, a.robot_yaml, a.a, a.gate_a == 1),
-                "B": Planner(dynamic_kick, a.urdf, a.robot_yaml, a.b, a.gate_b == 1)}
+                "B": Planner(dynamic_kick, a.urdf, a.robot_yaml, a.b, a.gate_b == 1, json.loads(a.passes_b))}
     rows = [r for r in json.load(open(a.reach_json)) if r["status"] in a.status.split(",")][::a.every]
     results = {"A": [], "B": []}
     for i, r in enumerate(rows):

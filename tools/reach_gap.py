@@ -54,6 +54,7 @@ def contacts(engine, goal, kicking, start):
 def follow(fs, c):
     """(stage, what) for one contact: the furthest stage any windup and run-up turn reaches."""
     best = (0, "no windup")
+    singles = {}        # a pose that alone fails at some windup and turn: the first such verdict's kind
     p = fs.params
     for w in windup_distances(p, fs.engine.min_run_up, count=9, longest=3.0):
         for u in approaches(p, 5):
@@ -71,8 +72,8 @@ def follow(fs, c):
                 # the contact's own trunk passes (the bound); the held trunk (balanced for the kick-ready pose)
                 stage = (1, "pose %s: %s" % (names, v.kind if len(failed) > 1 else failed[0][1].kind))
                 if len(failed) == 1:
-                    stage = (1 + 0.1 * (4 - len(failed)), "pose %s: %s: %s" % (names, failed[0][1].kind,
-                                                                               short(failed[0][1].reason)))
+                    singles.setdefault(names, failed[0][1].kind)
+                    stage = (1 + 0.1 * (4 - len(failed)), "")
                 best = max(best, stage)
                 continue
             v = fs.kick_poses(k, g)
@@ -94,6 +95,10 @@ def follow(fs, c):
                 break
             if reached:
                 continue
+    if abs(best[0] - 1.3) < 1e-9:
+        # the kicks whose only failing pose is one of the four: which poses (at different windups and
+        # turns a different one may fail alone), not the one whose name sorts last
+        best = (best[0], "pose %s alone: %s" % ("/".join(sorted(singles)), "/".join(sorted(set(singles.values())))))
     return best
 
 

@@ -137,8 +137,10 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
 
     def windup_candidates(self):
         """Windup distances to try, in order (candidates.windup_distances from this pass's stretch;
-        denser when exhaustive)."""
-        return windup_distances(self.params, self.engine.min_run_up, **SEARCHES[self.search]["windups"])
+        denser when exhaustive; computed once per pass)."""
+        if getattr(self, "_windups", None) is None:
+            self._windups = windup_distances(self.params, self.engine.min_run_up, **SEARCHES[self.search]["windups"])
+        return self._windups
 
     def balance(self, foot, lean=None):
         """The balanced trunk (pose, CoM bias) for a flying foot pose, computed once per pose; the

@@ -1,6 +1,6 @@
 """The binding's batched calls give the per-sample path's answers: check_arrays as solve_trajectory (on a
 planned kick, a collision, an IK failure), leg_distances as leg_distance pose by pose,
-centre_of_mass_at as solve then centre_of_mass; the servo path check with one call of the model as
+centre_of_mass_at as solve then centre_of_mass, Kinematics.validate_poses as validate; the servo path check with one call of the model as
 with one call per pose, and servo_path as the plain step-by-step clamp."""
 from dataclasses import dataclass
 
@@ -90,6 +90,27 @@ def test_kinematics_answers_alike_through_either_call(kin, plan):
     w = kin.validate(mixed)                    # two supports: solve_trajectory, one tuple a sample
     assert w.ok
     np.testing.assert_array_equal(w.angles[:-1], v.angles)
+
+
+def test_validate_poses_answers_as_validate(kin, plan):
+    """The screens' call (poses of one phase at one instant as two arrays) gives validate's verdict on
+    the same poses as samples at t=0: a kick's poses, two soles crossing, a foot out of reach."""
+    far = crossing()
+    far[7].flying_foot[0, 3] = 1.0
+    cases = [plan.samples()[::12], crossing(), far, crossing()[:3]]
+    seen = set()
+    for poses in cases:
+        for min_leg_distance in (0.0, 0.01):
+            at_once = [Sample(0.0, "kick", poses[0].support, s.trunk, s.flying_foot) for s in poses]
+            a = kin.validate(at_once, min_leg_distance)
+            b = kin.validate_poses(poses[0].support, np.array([s.trunk for s in poses]),
+                                   np.array([s.flying_foot for s in poses]), "kick", min_leg_distance)
+            assert (a.ok, a.index, a.kind, a.reason, a.links, a.distance) == \
+                (b.ok, b.index, b.kind, b.reason, b.links, b.distance)
+            if a.ok:
+                np.testing.assert_array_equal(a.angles, b.angles)
+            seen.add(a.kind)
+    assert seen == {"", "collision", "ik"}     # every kind of answer was compared
 
 
 def test_check_arrays_refuses_bad_arrays(kin):
