@@ -61,22 +61,33 @@ def contact_possible(engine, goal, kicking, start):
     return False, reason
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def tool_arguments(description):
+    """The argument parser of the tools that replan a reach_benchmark --json file: the file, the robot."""
+    ap = argparse.ArgumentParser(description=description)
     ap.add_argument("reach_json")
     ap.add_argument("--urdf", default=DEFAULT_URDF)
     ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
-    ap.add_argument("--min-leg-distance", type=float, default=0.0)
-    a = ap.parse_args()
+    return ap
+
+
+def standing_robot(a):
+    """(engine, left sole, right sole, CoM bias) of the robot of `a` (tool_arguments) standing: the stance
+    and the CoM's offset from base_link as KickController.plan_kick takes them."""
     robot = load_robot_yaml(a.robot_yaml)
     controller = KickController(robot, Kinematics(robot, read_urdf(a.urdf)))
-    engine = controller.engine
-    engine.params = replace(engine.params, min_leg_distance=a.min_leg_distance)
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
-    rows = json.load(open(a.reach_json))
-    # the stance and the CoM's offset from base_link as KickController.plan_kick takes them
     left, right = controller.kinematics.soles_in_base(sensors.joints)
     bias = controller.kinematics.com_in_support("left", sensors.joints)[:2] - inverse(left)[:2, 3]
+    return controller.engine, left, right, bias
+
+
+def main():
+    ap = tool_arguments(__doc__.splitlines()[0])
+    ap.add_argument("--min-leg-distance", type=float, default=0.0)
+    a = ap.parse_args()
+    engine, left, right, bias = standing_robot(a)
+    engine.params = replace(engine.params, min_leg_distance=a.min_leg_distance)
+    rows = json.load(open(a.reach_json))
     by_dir = collections.OrderedDict()
     for r in sorted(rows, key=lambda r: r["goal"]["kick_yaw"]):
         by_dir.setdefault(round(math.degrees(r["goal"]["kick_yaw"])), []).append(r)

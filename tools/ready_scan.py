@@ -13,7 +13,6 @@ the two links of a collision).
 
   python3 tools/ready_scan.py REACH.json [--urdf U --robot-yaml Y] [--every N] [--windups 19 --turns 13]
 """
-import argparse
 import collections
 import json
 import math
@@ -25,14 +24,10 @@ import numpy as np
 
 from dynamic_kick.candidates import approaches, windup_distances
 from dynamic_kick.candidates import kicks as candidate_kicks
-from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
-from dynamic_kick.geometry import inverse, pose_matrices
-from dynamic_kick.kinematics import Kinematics
-from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
+from dynamic_kick.geometry import pose_matrices
 from dynamic_kick.search import FootSearch
-from dynamic_kick.urdf_text import read_urdf
-from reach_bound import VARIANTS   # tools/, beside this script
+from reach_bound import VARIANTS, standing_robot, tool_arguments   # tools/, beside this script
 
 
 def cause(check):
@@ -89,20 +84,12 @@ def scan_goal(engine, goal, starts, a):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("reach_json")
-    ap.add_argument("--urdf", default=DEFAULT_URDF)
-    ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
+    ap = tool_arguments(__doc__.splitlines()[0])
     ap.add_argument("--every", type=int, default=1, help="every N-th refused goal")
     ap.add_argument("--windups", type=int, default=19, help="dense windups from the grid's shortest to its longest")
     ap.add_argument("--turns", type=int, default=13, help="dense run-up turns over +-max_run_up_turn")
     a = ap.parse_args()
-    robot = load_robot_yaml(a.robot_yaml)
-    controller = KickController(robot, Kinematics(robot, read_urdf(a.urdf)))
-    engine = controller.engine
-    sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
-    left, right = controller.kinematics.soles_in_base(sensors.joints)
-    bias = controller.kinematics.com_in_support("left", sensors.joints)[:2] - inverse(left)[:2, 3]
+    engine, left, right, bias = standing_robot(a)
     rows = [r for r in json.load(open(a.reach_json)) if r["status"] == "unreachable"][::max(a.every, 1)]
     goals, all_causes = collections.Counter(), collections.Counter()
     for r in rows:
