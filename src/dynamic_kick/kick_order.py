@@ -15,7 +15,7 @@ from .candidates import Candidate, approaches
 from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
-from .keyframes import KickGeometry
+from .kick_families import family_key
 
 REACH_TOLERANCE = 0.02    # m beyond the leg's span that the reach bound lets through (the trunk model errs by mm)
 PROBE_AFTER = 3   # kicks tried before the next ones are probed first (KickOrder.probe)
@@ -205,25 +205,22 @@ class KickOrder:
     def kick_spans(self, kicks):
         """Hip-to-ankle distances (candidates, 4) of the kick's poses (KickGeometry.kick_poses: ready,
         contact in, contact out, end) with the trunk where the trunk model puts it for the kick-ready
-        pose; all candidates at once (numpy). The four poses' ankles are computed once per family
-        (kick_families.py: face, contact point, tilt); a kick's windup and run-up turn only move its
+        pose; all candidates at once (numpy). The four poses' ankles are computed once per family and
+        pass (kick_families.py: face, contact point, tilt); a kick's windup and run-up turn only move its
         kick-ready pose, and so its ankle, horizontally."""
         p, reach = self.params, self.engine.reach
-        families, index = {}, []                  # (face, along, tilt) -> row; the four poses at windup 0
-        direction = None
+        if not kicks:
+            return np.zeros((0, 4))
+        cache = self.__dict__.setdefault("_family_ankles", {})   # family -> (its kick-ready pose at windup 0, ankles)
         for c in kicks:
-            key = (c.face, c.along, c.tilt)
-            if key not in families:
-                g = self.family_geometry(c)
-                four = g.kick_poses(0.0, p)
-                families[key] = (len(families), np.array([four["ready"], four["contact_in"], four["contact_out"],
-                                                          four["end"]]))
-                direction = g.direction
-            index.append(families[key][0])
-        four = np.array([f for _, f in families.values()])              # (families, 4, 6)
-        feet = pose_matrices(four.reshape(-1, 6)).reshape(len(four), 4, 4, 4)
-        ankles = reach.ankles(self.kicking, feet)[index]
-        ready = four[index, 0, :2]
+            if family_key(c) not in cache:
+                four = self.family_geometry(c).kick_poses(0.0, p)
+                four = np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]])
+                cache[family_key(c)] = (four[0, :2], reach.ankles(self.kicking, pose_matrices(four)))
+        rows = [cache[family_key(c)] for c in kicks]
+        ready = np.array([r for r, _ in rows])
+        ankles = np.array([a for _, a in rows])
+        direction = self.family_geometry(kicks[0]).direction
         windups = np.array([c.windup for c in kicks])
         # the kick-ready pose lies `windup` behind the ball: Eq. (2), its run-up turned by approach;
         # with the default search's turned run-ups (search.turned_run_ups) the nearest of them counts
