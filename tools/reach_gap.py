@@ -54,6 +54,7 @@ def contacts(engine, goal, kicking, start):
 def follow(fs, c):
     """(stage, what) for one contact: the furthest stage any windup and run-up turn reaches."""
     best = (0, "no windup")
+    singles = {}        # a pose that alone fails at some windup and turn: the first such verdict's kind
     p = fs.params
     for w in windup_distances(p, fs.engine.min_run_up, count=9, longest=3.0):
         for u in approaches(p, 5):
@@ -71,8 +72,8 @@ def follow(fs, c):
                 # the contact's own trunk passes (the bound); the held trunk (balanced for the kick-ready pose)
                 stage = (1, "pose %s: %s" % (names, v.kind if len(failed) > 1 else failed[0][1].kind))
                 if len(failed) == 1:
-                    stage = (1 + 0.1 * (4 - len(failed)), "pose %s: %s: %s" % (names, failed[0][1].kind,
-                                                                               short(failed[0][1].reason)))
+                    singles.setdefault(names, failed[0][1].kind)
+                    stage = (1 + 0.1 * (4 - len(failed)), "")
                 best = max(best, stage)
                 continue
             v = fs.kick_poses(k, g)
@@ -94,6 +95,10 @@ def follow(fs, c):
                 break
             if reached:
                 continue
+    if abs(best[0] - 1.3) < 1e-9:
+        # the kicks whose only failing pose is one of the four: which poses (at different windups and
+        # turns a different one may fail alone), not the one whose name sorts last
+        best = (best[0], "pose %s alone: %s" % ("/".join(sorted(singles)), "/".join(sorted(set(singles.values())))))
     return best
 
 
@@ -110,6 +115,7 @@ def main():
     ap.add_argument("--min-leg-distance", type=float, default=None, help="default: the YAML's")
     ap.add_argument("--json", help="every gap goal's stage here")
     ap.add_argument("--limit", type=int, default=None, help="only the first N gap goals (a sample)")
+    ap.add_argument("--every", type=int, default=1, help="only every N-th refused goal (a sample over the region)")
     a = ap.parse_args()
     robot = load_robot_yaml(a.robot_yaml)
     controller = KickController(robot, Kinematics(robot, read_urdf(a.urdf)))
@@ -119,7 +125,7 @@ def main():
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
     left, right = controller.kinematics.soles_in_base(sensors.joints)
     bias = controller.kinematics.com_in_support("left", sensors.joints)[:2] - inverse(left)[:2, 3]
-    rows = [r for r in json.load(open(a.reach_json)) if r["status"] == "unreachable"]
+    rows = [r for r in json.load(open(a.reach_json)) if r["status"] == "unreachable"][::max(a.every, 1)]
     counts, out, impossible = collections.Counter(), [], 0
     for r in rows:
         goal = KickGoal(**{k: v for k, v in r["goal"].items() if k in KickGoal.__dataclass_fields__})
@@ -133,7 +139,10 @@ def main():
         for foot, cs in found.items():
             fb = (0, "no contact")
             for variant, fs, c in cs:
-                fb = max(fb, follow(fs, c))
+                stage = follow(fs, c)
+                if stage[0] >= 5:
+                    stage = (stage[0], stage[1] + " %s" % (variant or "first pass"))
+                fb = max(fb, stage)
                 if fb[0] >= 5:
                     break
             per_foot[foot] = fb
