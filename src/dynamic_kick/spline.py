@@ -48,9 +48,20 @@ class QuinticSpline:
 
     def __setstate__(self, state):
         # tolist: Python floats at once (the plan is unpickled on the goal's way to its first command)
-        self.keyframes = [Keyframe(*row) for row in state["frames"].tolist()]
+        self._restore(state["frames"].tolist(), state["coeffs"].tolist())
+
+    @classmethod
+    def restored(cls, frames, coeffs) -> "QuinticSpline":
+        """The spline of these keyframe rows (t, pos, vel, acc) and segment coefficients as they were
+        computed (lists of Python floats; PoseSpline's pickled form), nothing recomputed."""
+        spline = cls.__new__(cls)
+        spline._restore(frames, coeffs)
+        return spline
+
+    def _restore(self, frames, coeffs):
+        self.keyframes = [Keyframe(*row) for row in frames]
         self.times = [k.t for k in self.keyframes]
-        self.coeffs = [tuple(c) for c in state["coeffs"].tolist()]
+        self.coeffs = [tuple(c) for c in coeffs]
 
     def shift(self, dt: float):
         """Move the whole spline dt later in time (the segments' shapes do not change)."""
@@ -118,8 +129,19 @@ class PoseSpline:
         return np.array([s.sample(t, derivative) for s in self.splines])
 
     def __getstate__(self):
-        # without sample_array's cache (the six splines again): it is rebuilt when next needed
-        return {k: v for k, v in self.__dict__.items() if k != "_arrays"}
+        # compact for the planner process's pipe (the plan crosses it on the goal's way to its first
+        # command): the six axes' keyframes and coefficients as two arrays, not two per axis; without
+        # sample_array's cache (rebuilt when next needed)
+        state = {k: v for k, v in self.__dict__.items() if k not in ("_arrays", "splines")}
+        state["frames"] = np.array([[(k.t, k.pos, k.vel, k.acc) for k in s.keyframes] for s in self.splines], float)
+        state["coeffs"] = np.array([s.coeffs for s in self.splines], float).reshape(len(self.splines), -1, 6)
+        return state
+
+    def __setstate__(self, state):
+        state = dict(state)
+        frames, coeffs = state.pop("frames").tolist(), state.pop("coeffs").tolist()
+        self.__dict__.update(state)
+        self.splines = [QuinticSpline.restored(f, c) for f, c in zip(frames, coeffs)]
 
     def shift(self, dt: float):
         for s in self.splines:

@@ -72,6 +72,9 @@ def test_a_pose_spline_pickles_without_its_sampling_cache_and_samples_the_same()
     assert all(np.array_equal(copy.sample(t, d), spline.sample(t, d)) for t in ts for d in (0, 1, 2))
     assert all(type(c[0]) is float for s in copy.splines for c in s.coeffs)
     assert all(type(k.t) is float and type(k.pos) is float for s in copy.splines for k in s.keyframes)
+    assert [s.coeffs for s in copy.splines] == [s.coeffs for s in spline.splines]   # as computed, exactly
+    held = pickle.loads(pickle.dumps(PoseSpline([(0.5, np.arange(6.0))]), protocol=pickle.HIGHEST_PROTOCOL))
+    assert np.array_equal(held.sample(0.9), np.arange(6.0)) and held.start_time == held.end_time == 0.5
 
 
 def test_a_timeline_goes_out_as_diagnostic_key_values_and_comes_back_whole():
