@@ -7,6 +7,7 @@ leg's span are left out; the configured order's first comfortable kick first; th
 from all tried (what stops a kick changes little between neighbours), those whose kick-ready pose passes
 a probe of the robot model first; after EXPLORE kicks, by turns between the grid's points next to the
 kick that nearly passed and on the grid nearest the closest miss."""
+import itertools
 from dataclasses import replace
 
 import numpy as np
@@ -48,6 +49,12 @@ class KickOrder:
         if not self.mode["reach_prune"] or reach is None:
             yield from kicks
             return
+        # the configured order's first kick, when it stretches the leg comfortably, is the first to try
+        # whatever the others' spans: tried before they are computed (a first kick that passes, as
+        # most do, costs no span but its own)
+        first = self._first_comfortable(kicks)
+        if first is not None:
+            yield first
         spans = self.kick_spans(kicks)                   # (candidates, 4 poses)
         worst = np.argmax(spans, axis=1)
         names = ("ready", "contact in", "contact out", "end")
@@ -62,16 +69,20 @@ class KickOrder:
         if not kept:
             return
         features = self.features([c for c, _ in kept])
-        excess = np.array([max(0.0, r - COMFORTABLE_STRETCH) / (1.0 - COMFORTABLE_STRETCH) for _, r in kept])
+        excess = np.array([self._excess(r) for _, r in kept])
         untried = np.ones(len(kept), bool)
         nearest = np.full(len(kept), np.inf)
         penalty = excess.copy()
         probed = np.zeros(len(kept), bool)
         index = {kick_key(c): k for k, (c, _) in enumerate(kept)}
         i = int(np.argmax(excess == excess.min()))     # the configured order's first, least stretched
+        tried_first = [k for k, (c, _) in enumerate(kept) if c is first]
+        if tried_first and tried_first[0] != i:
+            untried[tried_first[0]] = False               # (the spans disagree in the last bit: both tried)
         for n in range(len(kept)):
             untried[i] = False
-            yield kept[i][0]
+            if not (n == 0 and kept[i][0] is first):
+                yield kept[i][0]
             if not untried.any():
                 break
             nearest = np.minimum(nearest, np.linalg.norm(features - features[i], axis=1))
@@ -112,6 +123,27 @@ class KickOrder:
             untried[i] = False
             tried.add(kick_key(kept[i][0]))
             yield kept[i][0]
+
+    def _first_comfortable(self, kicks):
+        """The configured order's first kick that stretches the leg comfortably (excess 0), if one of the
+        order's first run of kicks (the first face, windup and run-up turn) does (their spans only: the
+        first, then the rest of them), else None. It is the order's first kick whatever the others' spans."""
+        group = list(itertools.takewhile(lambda c: (c.face, c.windup, c.approach) == (
+            kicks[0].face, kicks[0].windup, kicks[0].approach), kicks))
+        for part in (group[:1], group[1:]):
+            if not part:
+                continue
+            spans = self.kick_spans(part)
+            for c, span in zip(part, spans):
+                if self._excess(span[int(np.argmax(span))] / self.engine.reach.span_max) == 0.0:
+                    return c
+        return None
+
+    @staticmethod
+    def _excess(stretch) -> float:
+        """How far a kick stretches the leg beyond COMFORTABLE_STRETCH (0: comfortably), from the largest
+        of its poses' spans as a fraction of the leg's span."""
+        return max(0.0, stretch - COMFORTABLE_STRETCH) / (1.0 - COMFORTABLE_STRETCH)
 
     def grid_steps(self, kicks):
         """The grid's spacing in windup, contact point and tilt."""
@@ -214,14 +246,17 @@ class KickOrder:
         p, reach = self.params, self.engine.reach
         families, index = {}, []                  # (face, along, tilt) -> row; the four poses at windup 0
         direction = None
+        known = self.__dict__.setdefault("_family_poses", {})   # this search's, computed once per family
         for c in kicks:
             key = (c.face, c.along, c.tilt)
-            if key not in families:
+            if key not in known:
                 g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
                 four = g.kick_poses(0.0, p)
-                families[key] = (len(families), np.array([four["ready"], four["contact_in"], four["contact_out"],
-                                                          four["end"]]))
-                direction = g.direction
+                known[key] = (np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]]),
+                              g.direction)
+            if key not in families:
+                families[key] = (len(families), known[key][0])
+                direction = known[key][1]
             index.append(families[key][0])
         four = np.array([f for _, f in families.values()])              # (families, 4, 6)
         feet = pose_matrices(four.reshape(-1, 6)).reshape(len(four), 4, 4, 4)

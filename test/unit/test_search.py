@@ -122,3 +122,51 @@ def test_no_planned_kick_asks_more_than_the_torque_gives(kinematics, x, y, deg):
     pace, _joint = torque_pace(kinematics.dynamics, plan.kicking_foot, angles[:, first:first + 6],
                                [s.trunk for s in samples], 0.004)
     assert pace >= e.params.min_torque_pace
+
+
+@pytest.mark.parametrize("bx,by,deg,kicking", [(0.20, -0.09, 0, "right"), (0.20, -0.09, 20, "right"),
+                                               (0.17, -0.15, -60, "left"), (0.26, -0.05, 0, "right"),
+                                               (0.30, 0.02, 45, "left")])
+def test_the_first_kick_is_the_least_stretched_of_all_and_none_comes_twice(kinematics, bx, by, deg, kicking):
+    """The order's first kick is tried before the other kicks' spans are computed (when it stretches
+    the leg comfortably): it is still the first of the least stretched over all of them."""
+    from dynamic_kick.candidates import kicks as candidate_kicks
+    from dynamic_kick.kick_order import COMFORTABLE_STRETCH, REACH_TOLERANCE
+    goal = KickGoal(bx, by, math.radians(deg), 1.0)
+    s = FootSearch(engine(kinematics), goal, kicking, start(kinematics, kicking))
+    every = candidate_kicks(goal, kicking, ROBOT, s.params, s.windup_candidates(), s.mode["offsets"],
+                            s.mode["tilts"], s.mode["approaches"])
+    reach = s.engine.reach
+    ratio = FootSearch(engine(kinematics), goal, kicking, start(kinematics, kicking)).kick_spans(every).max(
+        axis=1) / reach.span_max
+    kept = ratio <= (reach.span_max + REACH_TOLERANCE) / reach.span_max
+    excess = np.where(kept, np.maximum(ratio - COMFORTABLE_STRETCH, 0.0), np.inf)
+    order = []
+    for c in s.ranked_kicks():
+        order.append(c)
+        if len(order) == 12:
+            break
+    assert order, "no kick within the leg's span"
+    assert order[0] == every[int(np.argmax(excess == excess.min()))]
+    keys = [(c.face, c.windup, c.along, c.tilt, c.approach) for c in order]
+    assert len(set(keys)) == len(keys)
+
+
+def test_the_first_kick_is_found_on_the_other_face_too(kinematics):
+    """A goal whose foot may kick with either face (both in the candidates): the first kick is still the
+    configured order's first least stretched one."""
+    from dynamic_kick.candidates import kicks as candidate_kicks
+    for bx, by, deg in ((0.14, 0.10, -45), (0.14, -0.15, 30), (0.17, -0.15, 30), (0.14, -0.10, 45)):
+        goal = KickGoal(bx, by, math.radians(deg), 1.4)
+        for kicking in ("left", "right"):
+            s = FootSearch(engine(kinematics), goal, kicking, start(kinematics, kicking))
+            every = candidate_kicks(goal, kicking, ROBOT, s.params, s.windup_candidates(), s.mode["offsets"],
+                                    s.mode["tilts"], s.mode["approaches"])
+            fresh = FootSearch(engine(kinematics), goal, kicking, start(kinematics, kicking))
+            ratio = fresh.kick_spans(every).max(axis=1) / s.engine.reach.span_max
+            from dynamic_kick.kick_order import COMFORTABLE_STRETCH, REACH_TOLERANCE
+            kept = ratio <= (s.engine.reach.span_max + REACH_TOLERANCE) / s.engine.reach.span_max
+            excess = np.where(kept, np.maximum(ratio - COMFORTABLE_STRETCH, 0.0), np.inf)
+            first = next(s.ranked_kicks(), None)
+            if np.isfinite(excess).any():
+                assert first == every[int(np.argmax(excess == excess.min()))], (goal, kicking)
