@@ -59,6 +59,7 @@ class GoalTimeline:
         self.result = ""                 # accepted, rejected, unreachable or canceled
         self.expects_command = False     # a kick from standing was committed: its first command ends the path
         self.closed = False              # the goal thread is done with it
+        self.plan_cpu: Optional[float] = None   # s of CPU the plan took where it ran (its wall: plan_start..end)
         self.mark("received", received)
 
     def mark(self, stage: str, t: Optional[float] = None):
@@ -84,15 +85,19 @@ class GoalTimeline:
         in the order of the path (microsecond digits: the stamps are seconds of CLOCK_MONOTONIC)."""
         stages, stamps = self.ordered()
         return ([("goal_id", self.goal_id), ("result", self.result)] +
-                [(s, "%.6f" % t) for s, t in zip(stages, stamps)])
+                [(s, "%.6f" % t) for s, t in zip(stages, stamps)] +
+                ([("plan_cpu", "%.6f" % self.plan_cpu)] if self.plan_cpu is not None else []))
 
 
 def stamps_from_key_values(pairs) -> Tuple[str, Dict[str, object]]:
-    """(goal id, {stage: stamp, "result": result}) from a timeline's key_values (any (key, value) pairs)."""
+    """(goal id, {stage: stamp, "result": result, "plan_cpu": s when given}) from a timeline's key_values
+    (any (key, value) pairs)."""
     values = dict(pairs)
     goal_id = values.pop("goal_id", "")
     stamps: Dict[str, object] = {k: float(v) for k, v in values.items() if k in CAUSE}
     stamps["result"] = values.get("result", "")
+    if "plan_cpu" in values:
+        stamps["plan_cpu"] = float(values["plan_cpu"])
     return goal_id, stamps
 
 
@@ -155,4 +160,9 @@ def format_breakdown(goals: List[Dict[str, float]], end: str, label: str = "") -
         values = [v for v in (fn(g, end) for g in goals) if v is not None]
         if values:
             lines.append("%s%-18s %8.2f ms  (median, n=%d)" % (label, name, statistics.median(values), len(values)))
+    cpu = [1e3 * g["plan_cpu"] for g in goals if g.get("plan_cpu") is not None]
+    if cpu:      # the plan's CPU time where it ran (a loaded machine stretches its wall time, not this)
+        lines.append("%s%-18s %8.2f ms  (median, n=%d; plan_end's wall %s)" % (
+            label, "the plan's CPU", statistics.median(cpu), len(cpu),
+            "%.2f ms" % medians(goals)["plan_end"][0] if "plan_end" in medians(goals) else "not stamped"))
     return lines

@@ -88,3 +88,16 @@ def test_a_timeline_goes_out_as_diagnostic_key_values_and_comes_back_whole():
     goal_id, stamps = stamps_from_key_values(pairs + [("unrelated", "x")])
     assert goal_id == "g7" and stamps.pop("result") == "unreachable"
     assert stamps == pytest.approx(t.stamps, abs=1e-6)
+
+
+def test_the_plans_cpu_time_goes_out_with_the_timeline_and_into_the_report():
+    t = GoalTimeline("g8", received=10.0)
+    t.mark("plan_start", 10.001)
+    t.mark("plan_end", 10.009)
+    t.plan_cpu = 0.0061
+    goal_id, back = stamps_from_key_values(t.key_values())
+    assert back["plan_cpu"] == pytest.approx(0.0061)
+    lines = format_breakdown([dict(back, sent=9.999), dict(back, sent=9.999, plan_cpu=0.0071)], "plan_end")
+    cpu = [line for line in lines if line.startswith("the plan's CPU")]
+    assert cpu and "6.60 ms" in cpu[0] and "n=2" in cpu[0] and "8.00 ms" in cpu[0]
+    assert "plan_cpu" not in stamps_from_key_values(GoalTimeline("g9", received=1.0).key_values())[1]
