@@ -120,12 +120,16 @@ class KickGeometry:
         o = surface_point - self.contact_offset[:2]
         return np.array([o[0], o[1], z - self.contact_offset[2], self.roll, self.pitch, self.sole_yaw])
 
+    def ready_pose(self, windup, params, approach=0.0):
+        """The flying sole's kick-ready pose at kick_height (Eq. (2), its run-up turned by approach)."""
+        return self.foot_at(self.ready_surface_point(windup, params, approach), params.kick_height)
+
     def kick_poses(self, windup, params, approach=0.0):
         """The flying sole's poses of the kick, at kick_height: kick-ready (Eq. (2), its run-up turned
         by approach), entering and leaving the constant-speed stretch around the contact, the end of
         the follow-through."""
         p, d = params, self.direction
-        return {"ready": self.foot_at(self.ready_surface_point(windup, p, approach), p.kick_height),
+        return {"ready": self.ready_pose(windup, p, approach),
                 "contact_in": self.foot_at(self.contact_point - p.contact_margin * d, p.kick_height),
                 "contact_out": self.foot_at(self.contact_point + p.contact_margin * d, p.kick_height),
                 "end": self.foot_at(self.contact_point + (p.contact_margin + p.follow_through) * d,

@@ -16,7 +16,6 @@ import numpy as np
 from .candidates import Candidate, approaches
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
-from .keyframes import KickGeometry
 from .kick_plan import KickSample
 
 SHARED_POSES = ("contact", "contact_in", "contact_out", "end")
@@ -79,7 +78,7 @@ class KickFamilies:
 
     def _shared_poses_verdict(self, c: Candidate) -> Verdict:
         p, reach = self.params, self.engine.reach
-        g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+        g = self.family_geometry(c)
         four = g.kick_poses(0.0, p)
         shared = np.array([g.foot_at(g.contact_point, p.kick_height), four["contact_in"], four["contact_out"],
                            four["end"]])

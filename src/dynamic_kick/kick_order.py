@@ -183,8 +183,7 @@ class KickOrder:
         if key not in cache:
             p = self.params
             base, gain, raised = self.trunk_model()
-            ready = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p).kick_poses(
-                c.windup, p, c.approach)["ready"]
+            ready = self.family_geometry(c).ready_pose(c.windup, p, c.approach)
             trunk = np.array(base, float)
             trunk[:2] += gain @ (ready[:2] - raised[:2])
             cache[key] = self.check.servos.validate(
@@ -194,6 +193,16 @@ class KickOrder:
         if check.ok or apart is None:
             return check.ok, check
         return check.kind == "collision" and check.distance is not None and check.distance >= apart, check
+
+    def family_geometry(self, c: Candidate) -> KickGeometry:
+        """The goal seen from the support sole for c's family (face, contact point, tilt), computed once
+        per search: what its kicks share (the contact, the sole's yaw and tilt; not c's own kick-ready
+        point, which its windup and run-up turn give: KickGeometry.ready_pose)."""
+        cache = self.__dict__.setdefault("_geometries", {})
+        key = (c.face, c.along, c.tilt)
+        if key not in cache:
+            cache[key] = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, self.params)
+        return cache[key]
 
     def contact_possible(self) -> bool:
         """Whether any kick of this pass (face, contact point, tilt of the mode's grid) can have the flying
@@ -214,7 +223,7 @@ class KickOrder:
                     if (c.face, c.along, c.tilt) in seen:
                         continue
                     seen.add((c.face, c.along, c.tilt))
-                    g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+                    g = self.family_geometry(c)
                     contact = g.foot_at(g.contact_point, p.kick_height)
                     trunk = np.array(base, float)
                     trunk[:2] += gain @ (contact[:2] - raised[:2])
@@ -250,7 +259,7 @@ class KickOrder:
         for c in kicks:
             key = (c.face, c.along, c.tilt)
             if key not in known:
-                g = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, p)
+                g = self.family_geometry(c)
                 four = g.kick_poses(0.0, p)
                 known[key] = (np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]]),
                               g.direction)
