@@ -18,7 +18,7 @@ def matrix_rpy(R):
 
 
 def pose_matrix(pose6):
-    x, y, z, roll, pitch, yaw = (float(v) for v in pose6[:6])
+    x, y, z, roll, pitch, yaw = map(float, pose6[:6])
     cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
                               math.cos(yaw), math.sin(yaw))
     # one array from a nested list: the control loop builds two of these per step

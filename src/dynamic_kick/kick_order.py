@@ -50,9 +50,9 @@ class KickOrder:
             yield from kicks
             return
         # the configured order's first kick, when it stretches the leg comfortably, is the first to try
-        # whatever the others' spans: tried before they are computed (a first kick that passes, as
-        # most do, costs no span but its own)
-        first = self._first_comfortable(kicks)
+        # whatever the others' spans: in the first pass (whose first kick mostly passes) it is tried
+        # before they are computed (a first kick that passes costs no span but its own and its run's)
+        first = self._first_comfortable(kicks) if not self.variant else None
         if first is not None:
             yield first
         spans = self.kick_spans(kicks)                   # (candidates, 4 poses)
