@@ -14,7 +14,6 @@ along the kick's line, the ball keeps its velocity across that line:
 so for the wanted ball velocity V the foot aims along d = (V - u) / |V - u| at v_foot = |V - u| / gain + u.d.
 Plain Python, no ROS."""
 import math
-from dataclasses import replace
 from typing import Callable, Optional, Tuple
 
 import numpy as np
