@@ -9,6 +9,7 @@
   <arg name="base_footprint" default="true" doc="publish base_link -> base_footprint from the joint angles"/>
   <arg name="stabilizer" default="" doc="none, open_loop or closed_loop; empty: the YAML's default"/>
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz (robot, tf, kick/markers)"/>
+  <arg name="rviz_frame" default="base_footprint" doc="rviz's fixed frame: the YAML's frames.base_footprint"/>
   <arg name="planner" default="process" doc="process (goals planned in a child process, beside the control loop) or thread"/>
 
   <group if="$(arg load_robot)">
@@ -24,5 +25,5 @@
   </node>
   <node if="$(arg base_footprint)" pkg="dynamic_kick" type="base_footprint_publisher"
         name="base_footprint_publisher"/>
-  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find dynamic_kick)/launch/dynamic_kick.rviz"/>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz" args="-d $(find dynamic_kick)/launch/dynamic_kick.rviz -f $(arg rviz_frame)"/>
 </launch>

@@ -15,6 +15,7 @@
   <arg name="realism" default="ideal" doc="ideal, robot or randomized: a real robot's faults in the simulation"/>
   <arg name="seed" default="0"/>
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz"/>
+  <arg name="rviz_frame" default="base_footprint" doc="rviz's fixed frame: the YAML's frames.base_footprint"/>
   <arg name="planner" default="process" doc="process or thread: where the kick node plans its goals"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
   <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
@@ -39,6 +40,7 @@
     <arg name="drive" value="joint_states"/>
     <arg name="stabilizer" value="$(arg stabilizer)"/>
     <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="rviz_frame" value="$(arg rviz_frame)"/>
     <arg name="planner" value="$(arg planner)"/>
   </include>
 </launch>
