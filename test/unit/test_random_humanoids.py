@@ -190,6 +190,35 @@ def test_mesh_legs_that_touch_get_an_answer_not_an_abort(tmp_path):
                                      for a in answers), done.stdout + done.stderr[-600:]
 
 
+def test_mesh_legs_through_each_other_are_refused(tmp_path):
+    """Seed 903: STL leg meshes, whose pairs get FCL's unsigned distance (not the signed one, which
+    aborted). Meshes that intersect must still count as colliding (distance 0, refused even at
+    min_leg_distance 0):
+    the flying sole slid sideways into the support sole, the legs through each other, is refused as a
+    collision; beside it, well apart, the same pose passes."""
+    from dynamic_kick.geometry import pose_matrix
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.urdf_text import read_urdf
+    urdf, text = generate(903, tmp_path)
+    robot = load_robot_config(yaml.safe_load(text))
+    with open(urdf) as fh:
+        assert fh.read().count("<mesh ") >= 6     # the legs' links are meshes
+    kin = Kinematics(robot, read_urdf(urdf))
+    height = robot.kick_defaults["trunk_height"]
+
+    def check(aside, min_leg_distance):
+        trunk, foot = pose_matrix([0.0, aside / 2, height, 0, 0, 0]), pose_matrix([0.0, aside, 0.03, 0, 0, 0])
+        return kin.validate_poses("left", trunk[None], foot[None], "kick", min_leg_distance)
+
+    apart = check(-2.0 * robot.sole_width, 0.0)
+    assert apart.ok, apart.reason
+    for aside in (-0.5 * robot.sole_width, 0.0):        # soles half over each other, on top of each other
+        for min_leg_distance in (0.0, 0.005):
+            v = check(aside, min_leg_distance)
+            # (the first pair found within min_leg_distance is named: at 0.0, only meshes that touch)
+            assert not v.ok and v.kind == "collision" and v.distance <= min_leg_distance, (aside, v.reason)
+
+
 def test_a_robot_whose_flying_leg_cannot_reach_a_stance_out_stands_its_feet_under_the_hips(tmp_path):
     """Seed 511 (0.50 m, hips 0.42 leg lengths apart): with the rule's stance the flying leg cannot hold its
     sole level a stance beside the support foot (its ankle roll beyond its range), and the maker refused
