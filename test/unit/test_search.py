@@ -170,3 +170,50 @@ def test_the_first_kick_is_found_on_the_other_face_too(kinematics):
             first = next(s.ranked_kicks(), None)
             if np.isfinite(excess).any():
                 assert first == every[int(np.argmax(excess == excess.min()))], (goal, kicking)
+
+
+def test_a_pass_caches_its_own_family_geometry_and_ankles(kinematics):
+    """The family caches (KickFamilies.family_geometry, KickOrder.kick_spans' ankles) are the search's
+    own: the shorter stretch's pass (its contact_margin shorter) and a search of another goal, asked
+    after a search has filled its caches with the same families, answer with their own parameters and
+    goal: the hip-to-ankle spans of the contact poses and the kick's geometry as computed afresh."""
+    from dynamic_kick.candidates import kicks as candidate_kicks
+    from dynamic_kick.geometry import pose_matrices, pose_matrix
+    from dynamic_kick.keyframes import KickGeometry
+
+    def kicks_of(search):
+        return candidate_kicks(search.goal, search.kicking, ROBOT, search.params, search.windup_candidates(),
+                               search.mode["offsets"], search.mode["tilts"], search.mode["approaches"])
+
+    def contact_spans(search, kicks):
+        """The contact poses' hip-to-ankle spans (kick_spans' columns 1-3) computed here, nothing cached."""
+        reach, p = search.engine.reach, search.params
+        base, gain, raised = search.trunk_model()
+        trunk = pose_matrix(base)
+        out = []
+        for c in kicks:
+            g = KickGeometry.of(search.goal, c, search.start.footprint, ROBOT, p)
+            poses = g.kick_poses(c.windup, p, c.approach)
+            ankles = reach.ankles(search.kicking, pose_matrices([poses[k] for k in ("contact_in", "contact_out",
+                                                                                    "end")]))
+            hip = trunk[:3, :3] @ reach.hip[search.kicking] + trunk[:3, 3]
+            hip[:2] += gain @ (poses["ready"][:2] - raised[:2])
+            out.append(np.linalg.norm(ankles - hip[None], axis=1))
+        return np.array(out)
+
+    kicking = "right"
+    s = FootSearch(engine(kinematics), KickGoal(0.20, -0.09, 0.0, 1.0), kicking, start(kinematics, kicking))
+    every = kicks_of(s)
+    s.kick_spans(every)
+    shorter = s.stretched()
+    assert shorter.params.contact_margin < s.params.contact_margin - 1e-3
+    other = FootSearch(engine(kinematics), KickGoal(0.24, -0.12, math.radians(20), 1.0), kicking,
+                       start(kinematics, kicking))
+    for search, kicks in ((s, every), (shorter, [shorter.shortened(c) for c in every]), (other, kicks_of(other))):
+        kicks = kicks[::7]
+        np.testing.assert_allclose(search.kick_spans(kicks)[:, 1:], contact_spans(search, kicks), atol=1e-9)
+        for c in (kicks[0], kicks[-1]):
+            mine = search.geometry(c)
+            theirs = KickGeometry.of(search.goal, c, search.start.footprint, ROBOT, search.params)
+            for field in ("ball", "direction", "contact_point", "contact_offset", "ready_point"):
+                np.testing.assert_allclose(getattr(mine, field), getattr(theirs, field), atol=1e-12)
