@@ -19,7 +19,7 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import UInt32
 
 from dynamic_kick.goal_places import GoalPlaces
-from dynamic_kick.msg import KickAction, KickFeedback, KickGoal  # noqa: F401
+from dynamic_kick.msg import KickGoal
 from dynamic_kick.robot_config import load_robot_config
 from dynamic_kick.rolling_set import passing, RollingCase
 from graph_client import connect, tilt_of
