@@ -3,7 +3,7 @@
 simulation's stance (KidSim stood 0.3 s, as perf_benchmark's choose_kicks), as the planner process
 plans them: KickController.plan_kick, thread CPU time, medians over the rounds.
 
-  python3 tools/plan_cpu.py [--rounds 20] [--profile OUT.prof] [--src-a DIR --src-b DIR]
+  python3 tools/plan_cpu.py [--rounds 20] [--pause S] [--profile OUT.prof] [--src-a DIR --src-b DIR]
                             [--json OUT] [--no-unreachable] [--goals REACH.json]
 
 With --src-a / --src-b (two trees' src/ folders, each with its built _leg_ik next to the package, e.g.
@@ -56,12 +56,15 @@ def stance():
     return s
 
 
-def plan_all(controller, goal_list, sensors):
-    """[(cpu ms, outcome)] for each goal: the outcome is a digest of the plan (or the refusal)."""
+def plan_all(controller, goal_list, sensors, pause=0.0):
+    """[(cpu ms, outcome)] for each goal: the outcome is a digest of the plan (or the refusal); pause: s
+    asleep before each plan."""
     import numpy as np
     from dynamic_kick.engine import GoalRejected, GoalUnreachable
     out = []
     for g in goal_list:
+        if pause > 0:
+            time.sleep(pause)
         t = time.thread_time()
         try:
             plan = controller.plan_kick(g, sensors)
@@ -105,6 +108,9 @@ def main():
     ap.add_argument("--src-b")
     ap.add_argument("--json")
     ap.add_argument("--no-unreachable", action="store_true")
+    ap.add_argument("--pause", type=float, default=0.0,
+                    help="s asleep before each plan, as the planner process waits between goals (its caches go cold); "
+                         "not with --src-a/--src-b")
     ap.add_argument("--goals", help="a reach_benchmark --json file: its goals, from the standing pose")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     a = ap.parse_args()
@@ -144,7 +150,7 @@ def main():
         import cProfile
         prof = cProfile.Profile()
         prof.enable()
-    rounds = [plan_all(controller, goal_list, sensors) for _ in range(a.rounds)]
+    rounds = [plan_all(controller, goal_list, sensors, a.pause) for _ in range(a.rounds)]
     if prof is not None:
         prof.disable()
         prof.dump_stats(a.profile)
