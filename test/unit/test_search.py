@@ -152,24 +152,25 @@ def test_the_first_kick_is_the_least_stretched_of_all_and_none_comes_twice(kinem
     assert len(set(keys)) == len(keys)
 
 
-def test_the_first_kick_is_found_on_the_other_face_too(kinematics):
-    """A goal whose foot may kick with either face (both in the candidates): the first kick is still the
-    configured order's first least stretched one."""
+def test_the_first_kick_of_a_two_faced_goal_is_the_least_stretched(kinematics):
+    """A goal whose foot may kick with either face (both in the candidates; the lazy first kick looks
+    only at the order's first face): the first kick is still the configured order's first least
+    stretched one over both faces."""
     from dynamic_kick.candidates import kicks as candidate_kicks
+    from dynamic_kick.kick_order import COMFORTABLE_STRETCH, REACH_TOLERANCE
     for bx, by, deg in ((0.14, 0.10, -45), (0.14, -0.15, 30), (0.17, -0.15, 30), (0.14, -0.10, 45)):
         goal = KickGoal(bx, by, math.radians(deg), 1.4)
         for kicking in ("left", "right"):
             s = FootSearch(engine(kinematics), goal, kicking, start(kinematics, kicking))
             every = candidate_kicks(goal, kicking, ROBOT, s.params, s.windup_candidates(), s.mode["offsets"],
                                     s.mode["tilts"], s.mode["approaches"])
+            assert {c.face for c in every} == {"front", "side"}, (goal, kicking)
             fresh = FootSearch(engine(kinematics), goal, kicking, start(kinematics, kicking))
             ratio = fresh.kick_spans(every).max(axis=1) / s.engine.reach.span_max
-            from dynamic_kick.kick_order import COMFORTABLE_STRETCH, REACH_TOLERANCE
             kept = ratio <= (s.engine.reach.span_max + REACH_TOLERANCE) / s.engine.reach.span_max
             excess = np.where(kept, np.maximum(ratio - COMFORTABLE_STRETCH, 0.0), np.inf)
-            first = next(s.ranked_kicks(), None)
-            if np.isfinite(excess).any():
-                assert first == every[int(np.argmax(excess == excess.min()))], (goal, kicking)
+            assert np.isfinite(excess).any(), ("no kick within the leg's span", goal, kicking)
+            assert next(s.ranked_kicks(), None) == every[int(np.argmax(excess == excess.min()))], (goal, kicking)
 
 
 def test_a_pass_caches_its_own_family_geometry_and_ankles(kinematics):
