@@ -4,7 +4,7 @@ under A and under B in turn (alternating which goes first, so the machine's load
 with the CPU time of each answer; prints per setting and outcome the count and the CPU median, p95 and
 max, and the goals B plans that A does not and the other way round.
 
-  python3 tools/plan_ab.py REACH.json [--status unreachable,planned] [--every N]
+  python3 tools/plan_ab.py REACH.json [--status unreachable,planned] [--every N] [--slowest N]
                            [--a KEY=VALUE ...] [--b KEY=VALUE ...] [--gate-a 0|1] [--gate-b 0|1]
                            [--rev-a REV] [--passes-b JSON] [--urdf U --robot-yaml Y] [--json OUT]
   (--a/--b: kick parameters other than the YAML's; --gate-a/--gate-b: search.CONTACT_GATE; --rev-a: A is
@@ -79,6 +79,7 @@ def main():
     ap.add_argument("reach_json")
     ap.add_argument("--status", default="unreachable,planned", help="the goals of these outcomes in the file")
     ap.add_argument("--every", type=int, default=1, help="every N-th of them")
+    ap.add_argument("--slowest", type=int, default=0, help="only the N of them whose answer took the most CPU in the file")
     ap.add_argument("--a", nargs="*", default=[], metavar="KEY=VALUE")
     ap.add_argument("--b", nargs="*", default=[], metavar="KEY=VALUE")
     ap.add_argument("--gate-a", type=int, default=1)
@@ -93,7 +94,10 @@ def main():
     a = ap.parse_args()
     settings = {"A": Planner(package_of(a.rev_a), a.urdf, a.robot_yaml, a.a, a.gate_a == 1),
                 "B": Planner(dynamic_kick, a.urdf, a.robot_yaml, a.b, a.gate_b == 1, json.loads(a.passes_b))}
-    rows = [r for r in json.load(open(a.reach_json)) if r["status"] in a.status.split(",")][::a.every]
+    rows = [r for r in json.load(open(a.reach_json)) if r["status"] in a.status.split(",")]
+    if a.slowest:
+        rows = sorted(rows, key=lambda r: -r["cpu"])[:a.slowest]
+    rows = rows[::a.every]
     results = {"A": [], "B": []}
     for i, r in enumerate(rows):
         for name in ("A", "B") if i % 2 == 0 else ("B", "A"):
