@@ -82,6 +82,7 @@ kick:
   contact_radius: 0.07
   contact_margin: 0.04
   min_leg_distance: 0.01  # the legs (URDF collision geometry) keep this far apart in every planned pose
+  joint_zero_error: 0.026  # rad a servo's zero may be off (its calibration): plans keeping 3 standard deviations of what such errors do to the legs' distance are preferred
   ground_clearance: 0.0132  # 0.035 x leg length: the swinging foot's plate keeps this far above the ground
   joint_limit_margin: 0.05
   fall_tilt: 0.6

@@ -89,6 +89,7 @@ kick:
   contact_radius: 0.07        # the ball radius: the foot's edge meets the ball's equator
   contact_margin: 0.0594      # 0.22 x the sole length: constant foot speed this far either side of the contact
   min_leg_distance: 0.01      # m the legs' collision geometry keeps apart
+  joint_zero_error: 0.026     # rad a servo's zero may be off (1.5 deg, a team's calibration): the plans whose legs keep 3 standard deviations of what such errors do to their distance are preferred; measure yours
   ball_clearance: 0.01        # m the lifted foot keeps from the ball before the kick
   ground_clearance: 0.0198    # 0.035 x leg length: the swinging foot's plate keeps this far above the ground (a 2 degree error of the leg, at the foot)
   servo_speed_fraction: 0.9   # of each joint's URDF velocity limit the plans may use

@@ -19,6 +19,7 @@ from .ball import foot_ball_gap
 from .kick_plan import KickPlan, KickSample
 from .robot_config import other_side
 from .servo_checks import STAGES, ServoChecks, Verdict   # noqa: F401 (STAGES, Verdict: this module's API too)
+from .zero_errors import ZeroErrorCheck
 
 # the phases in which the legs come closest to each other, to the ends of their reach and to the ball,
 # and in which the lifted foot swings (and tilts) near the ground
@@ -31,7 +32,7 @@ def plate_bottom(feet, robot, side):
     return robot.plate(side).lowest(feet)
 
 
-class Feasibility(ServoChecks):
+class Feasibility(ServoChecks, ZeroErrorCheck):
     def __init__(self, robot, params, servos=None, reachability=None):
         self.robot, self.params, self.servos, self.reachability = robot, params, servos, reachability
 
@@ -61,6 +62,11 @@ class Feasibility(ServoChecks):
         if not behind.ok:
             return behind
         return Verdict(True, angles=v.angles)
+
+    @staticmethod
+    def risky_rows(samples):
+        """The indices of the samples in RISKY_PHASES."""
+        return [i for i, s in enumerate(samples) if s.phase in RISKY_PHASES]
 
     def poses(self, samples) -> Verdict:
         """IK, joint limits and the legs' self-collision (one call to the robot model), then room at the

@@ -17,7 +17,7 @@ def plan_feet(engine, goal, starts, search="default"):
         searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
         # after the first pass, a foot whose every contact pose fails in the robot model is not searched
         # (FootSearch.contact_possible: no windup or run-up reaches a contact the leg cannot be at)
-        plan = search_feet(searches if n == 0 else gated(searches), SEARCHES[search]["turn"])
+        plan = search_feet(searches if n == 0 else gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
         if plan is not None:
             return plan, None
         tried.append(searches)
@@ -25,7 +25,7 @@ def plan_feet(engine, goal, starts, search="default"):
     # contact poses: a pass none of whose contacts the leg can be at has nothing to retry)
     for searches in tried:
         plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
-                           FootSearch.stretched_steps)
+                           FootSearch.stretched_steps) or fallback(searches)
         if plan is not None:
             return plan, None
     for searches in tried:
@@ -36,6 +36,17 @@ def plan_feet(engine, goal, starts, search="default"):
                                          or f.best[0] > later[f.kicking].best[0]):
                 later[f.kicking] = f
     return None, [FootMiss(foot, first[foot], later.get(foot)) for foot in starts]
+
+
+def fallback(searches):
+    """The first of the searches' plans that passed every check but the joints' zero errors' margin
+    (zero_errors.py; FootSearch.fallback_plan): kicked when no plan keeps it, the first found (by the
+    preferred foot's search first), or None."""
+    for f in searches:
+        plan = f.fallback_plan()
+        if plan is not None:
+            return plan
+    return None
 
 
 def gated(searches):

@@ -43,6 +43,9 @@ class KickParams:
     contact_radius: float = 0.07         # ball centre to the foot's edge at contact, horizontally
     contact_margin: float = 0.04         # the foot runs at constant speed this far either side of contact
     min_leg_distance: float = 0.01       # the legs keep this far apart (m; the URDF's collision geometry)
+    joint_zero_error: float = 0.026      # rad a servo's zero may be off (its calibration): a plan is preferred whose
+                                         # legs keep 3 standard deviations of what such errors do to their
+                                         # distance (zero_errors.py); 0: off
     ball_clearance: float = 0.01         # the lifted foot keeps this far from the ball until the kick
     ground_clearance: float = 0.0132     # the swinging foot's plate keeps this far above the ground
     servo_speed_fraction: float = 0.9    # joints may move at most this fraction of their speed limit

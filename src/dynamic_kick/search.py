@@ -129,6 +129,7 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
         self.deferred = []          # kicks whose poses before the contact failed (stretched_steps)
         self._trunk_model = None
         self.best = None            # (closeness, candidate, verdict) of the closest miss
+        self.fallback = None        # the first plan that passed all but zero_errors' margin (kicked if no other does)
         self.near = None            # (badness, kick) of the kick whose poses nearly passed
         self.full_checks = 0
         self.kick_checks = 0
@@ -203,7 +204,13 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
                     if done.value is not None:
                         return done.value, ""
                     break
-        return None, self.reason()
+        plan = self.fallback_plan()
+        return (plan, "") if plan is not None else (None, self.reason())
+
+    def fallback_plan(self):
+        """The first plan this search (or its shorter stretch's) found that passed every check but the
+        joints' zero errors' margin (zero_errors.py), or None."""
+        return self.fallback or (self._stretched.fallback if self._stretched is not None else None)
 
     def steps(self):
         """The search as a generator: yields after each kick tried (its poses, paths and whole plans),
@@ -394,8 +401,12 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
                     slow[name] = slow.get(name, 1.0) * ratio * 1.05
                 continue
             if verdict.ok:
-                verdict = self.check.final_word(samples)
+                angles, verdict = verdict.angles, self.check.final_word(samples)
                 if verdict.ok:
-                    return plan, verdict
+                    # the legs apart on a robot whose joint zeros are off too: else kept, and the search goes on
+                    verdict = self.check.zero_error_verdict(samples, angles, self.check.risky_rows(samples))
+                    if verdict.ok:
+                        return plan, verdict
+                    self.fallback = self.fallback or plan
             break
         return None, verdict

@@ -88,6 +88,7 @@ def kick_entries(facts: RobotFacts, stance: float, ball_radius: float, v_servo: 
     add("contact_margin", _num(0.22 * S), "0.22 x the sole length: constant foot speed this far either side of the "
         "contact")
     add("min_leg_distance", 0.01, "m the legs' collision geometry keeps apart")
+    add("joint_zero_error", _num(JOINT_ZERO_ERROR, 3), "rad a servo's zero may be off (%.1f deg, a team's calibration): the plans whose legs keep 3 standard deviations of what such errors do to their distance are preferred; measure yours" % math.degrees(JOINT_ZERO_ERROR))
     add("ball_clearance", 0.01, "m the lifted foot keeps from the ball before the kick")
     add("ground_clearance", _num(0.035 * L), "0.035 x leg length: the swinging foot's plate keeps this far above "
         "the ground (a 2 degree error of the leg, at the foot)")

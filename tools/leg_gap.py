@@ -1,0 +1,129 @@
+#!/usr/bin/env python3
+"""Where the legs come together in one simulated kick: at every tick the distance between the legs
+(the URDF's collision geometry, the IK library's model) in four joint sets, so a contact can be laid
+to its cause:
+  plan      the plan's poses at the tick's time (what the planner checked, min_leg_distance apart);
+  ahead     the plan's poses `lead` (servo_lag) ahead, as the controller commands them, unstabilized;
+  command   the joint goals sent (the stabilizer's trunk, the sole flattening, the support yaw, the lead);
+  aimed     the goals as the motors aim at them (less the encoders' zero offsets, through the gear play);
+  actual    the simulated joints' true angles (the lagging servos).
+Printed: the closest tick of each, the ticks the legs touched in the simulation (sim.leg_contacts) with
+the five distances there, and the joints' lag (command - actual) there.
+
+  python3 tools/leg_gap.py X Y DEG SPEED [--seed S] [--realism L] [--stabilizer MODE]
+      [--faults-off K,..] [--faults-only K,..] [--urdf U --robot-yaml Y] [--every N]
+(the workspace sourced; --every N: every N-th tick of the kick's single support too)
+"""
+import argparse
+import math
+import sys
+
+import numpy as np
+
+from dynamic_kick.controller import SINGLE_SUPPORT_PHASES
+from dynamic_kick.engine import GoalRejected, GoalUnreachable, KickGoal
+from dynamic_kick.evaluation import Worker, task
+from dynamic_kick.kinematics import IKError, Kinematics
+from dynamic_kick.realism import LEVELS, FaultSelection, backlash_target
+from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
+from dynamic_kick.sim_kick import DynamicKick, sensors_of, stand
+from dynamic_kick.urdf_text import read_urdf
+
+SETS = ("plan", "ahead", "command", "aimed", "actual")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    for name in ("x", "y", "deg", "speed"):
+        ap.add_argument(name, type=float)
+    ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--urdf", default=DEFAULT_URDF)
+    ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
+    ap.add_argument("--realism", default="randomized", choices=sorted(LEVELS))
+    ap.add_argument("--faults-off", default="")
+    ap.add_argument("--faults-only", default="")
+    ap.add_argument("--stabilizer", default=None)
+    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="kick parameters")
+    ap.add_argument("--every", type=int, default=0)
+    a = ap.parse_args()
+    w = Worker(robot_yaml=a.robot_yaml, urdf=a.urdf)
+    model = Kinematics(w.robot, read_urdf(a.urdf))     # its own solvers: the kick's warm starts untouched
+    realism = a.realism
+    if a.faults_off or a.faults_only:
+        realism = FaultSelection(a.realism, off=tuple(k for k in a.faults_off.split(",") if k),
+                                 only=tuple(k for k in a.faults_only.split(",") if k))
+    goal = KickGoal(a.x, a.y, math.radians(a.deg), a.speed)
+    params = {k: float(v) for k, v in (s.split("=", 1) for s in a.set)}
+    t = task("dynamic", (goal.ball_x, goal.ball_y, goal.kick_yaw, goal.kick_speed), seed=a.seed,
+             stabilizer=a.stabilizer, params=params)
+    sim, controller = w.sim(t["friction"], t["torso_offset"], realism), w.controller(t)
+    kick = DynamicKick(controller)
+    sim.reset(ball_position=(goal.ball_x, goal.ball_y), seed=a.seed)
+    stand(sim, 0.5)
+    try:
+        foot, duration = kick.start(goal, sensors_of(sim))
+    except (GoalRejected, GoalUnreachable) as e:
+        print("not kicked: %s" % e)
+        return 0
+    f = sim.faults
+    print("faults: command delay %.1f ms, state delay %.1f ms, compliance %.2f (lag %.0f ms), backlash %.2f deg; "
+          "lead %.0f ms" % (1000 * f.command_delay, 1000 * f.state_delay, f.compliance,
+                            1000 * sim.time_step * f.compliance / sim.position_gain, math.degrees(f.backlash),
+                            1000 * controller.lead))
+    names = model.joint_names
+    offsets = np.array([f.joint_offset.get(n, 0.0) for n in names])
+    sim.step()
+    t0 = sim.time
+    rows = []      # (t, phase, touching, {set: 12 angles})
+    played = {}
+    while sim.time < t0 + duration + 0.5:
+        s = sensors_of(sim)
+        goals = kick.joint_goals(s)
+        if goals is not None:
+            sim.set_joint_goals(goals)
+        plan, cmd = controller.plan, controller.last_command
+        sim.step()
+        if plan is None or cmd is None or goals is None:
+            continue
+        q = {"command": np.array([goals[n] for n in names])}
+        for label, when in (("plan", s.t), ("ahead", s.t + controller.lead)):
+            p = plan.sample(when)
+            try:
+                sol = model.solve(plan.support, p.trunk, p.flying_foot)
+                q[label] = np.array([sol[n] for n in names])
+            except IKError:
+                q[label] = np.full(12, np.nan)
+        aim = q["command"] - offsets
+        if f.backlash:      # the motors' side of the gear play, as sim_servos drives it (no command delay)
+            aim = np.array([backlash_target(g, played.get(n, g), f.backlash) for n, g in zip(names, aim)])
+            played.update(zip(names, aim))
+        q["aimed"] = aim
+        pos = sim._joint_state_now()[0]
+        q["actual"] = np.array([pos[sim.joint_names.index(n)] for n in names])
+        rows.append((sim.time - t0, cmd.phase, bool(sim.leg_contacts()), q))
+    dist = {k: model.leg_distances(np.array([r[3][k] for r in rows]))[0] for k in SETS}
+    links = model.leg_distances(np.array([r[3]["actual"] for r in rows]))[1:]
+    single = np.array([r[1] in SINGLE_SUPPORT_PHASES for r in rows])
+    print("closest in single support (mm):  " + "  ".join(
+        "%s %.1f at %.3f s" % (k, 1000 * np.nanmin(np.where(single, dist[k], np.inf)),
+                               rows[int(np.nanargmin(np.where(single, dist[k], np.inf)))][0]) for k in SETS))
+    touching = [i for i, r in enumerate(rows) if r[2]]
+    print("ticks with the legs touching in the simulation: %d" % len(touching))
+    shown = set(touching[:3] + touching[-2:])
+    if touching:
+        worst = min(touching, key=lambda i: dist["actual"][i])
+        shown.add(worst)
+    if a.every:
+        shown |= {i for i in range(0, len(rows), a.every) if single[i]}
+    for i in sorted(shown):
+        r = rows[i]
+        lag = r[3]["aimed"] - r[3]["actual"]
+        j = int(np.argmax(np.abs(lag)))
+        print("%.3f %-10s %s  " % (r[0], r[1], "TOUCH" if r[2] else "     ")
+              + "  ".join("%s %+5.1f" % (k, 1000 * dist[k][i]) for k in SETS)
+              + "  mm; %s-%s; largest lag %s %+.1f deg" % (links[0][i], links[1][i], names[j], math.degrees(lag[j])))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
