@@ -6,9 +6,10 @@ to its cause:
   ahead     the plan's poses `lead` (servo_lag) ahead, as the controller commands them, unstabilized;
   command   the joint goals sent (the stabilizer's trunk, the sole flattening, the support yaw, the lead);
   aimed     the goals as the motors aim at them (less the encoders' zero offsets, through the gear play);
+  lagged    the aimed goals through a first-order lag of servo_lag (the planner's model of the servos);
   actual    the simulated joints' true angles (the lagging servos).
 Printed: the closest tick of each, the ticks the legs touched in the simulation (sim.leg_contacts) with
-the five distances there, and the joints' lag (command - actual) there.
+the distances there, and the joint furthest from its aim there (aimed - actual) with its torque.
 
   python3 tools/leg_gap.py X Y DEG SPEED [--seed S] [--realism L] [--stabilizer MODE]
       [--faults-off K,..] [--faults-only K,..] [--urdf U --robot-yaml Y] [--every N]
@@ -29,7 +30,7 @@ from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
 from dynamic_kick.sim_kick import DynamicKick, sensors_of, stand
 from dynamic_kick.urdf_text import read_urdf
 
-SETS = ("plan", "ahead", "command", "aimed", "actual")
+SETS = ("plan", "ahead", "command", "aimed", "lagged", "actual")
 
 
 def main():
@@ -76,6 +77,7 @@ def main():
     t0 = sim.time
     rows = []      # (t, phase, touching, {set: 12 angles})
     played = {}
+    lagged, tau = None, max(controller.engine.params.servo_lag, 1e-3)
     while sim.time < t0 + duration + 0.5:
         s = sensors_of(sim)
         goals = kick.joint_goals(s)
@@ -98,9 +100,13 @@ def main():
             aim = np.array([backlash_target(g, played.get(n, g), f.backlash) for n, g in zip(names, aim)])
             played.update(zip(names, aim))
         q["aimed"] = aim
+        lagged = aim if lagged is None else lagged + (1.0 - math.exp(-sim.time_step / tau)) * (aim - lagged)
+        q["lagged"] = lagged
         pos = sim._joint_state_now()[0]
         q["actual"] = np.array([pos[sim.joint_names.index(n)] for n in names])
-        rows.append((sim.time - t0, cmd.phase, bool(sim.leg_contacts()), q))
+        _, _, _, applied = sim.joint_states()
+        load = {n: abs(float(e)) / max(sim.effort[n], 1e-9) for n, e in zip(sim.joint_names, applied)}
+        rows.append((sim.time - t0, cmd.phase, bool(sim.leg_contacts()), q, load))
     dist = {k: model.leg_distances(np.array([r[3][k] for r in rows]))[0] for k in SETS}
     links = model.leg_distances(np.array([r[3]["actual"] for r in rows]))[1:]
     single = np.array([r[1] in SINGLE_SUPPORT_PHASES for r in rows])
@@ -121,7 +127,8 @@ def main():
         j = int(np.argmax(np.abs(lag)))
         print("%.3f %-10s %s  " % (r[0], r[1], "TOUCH" if r[2] else "     ")
               + "  ".join("%s %+5.1f" % (k, 1000 * dist[k][i]) for k in SETS)
-              + "  mm; %s-%s; largest lag %s %+.1f deg" % (links[0][i], links[1][i], names[j], math.degrees(lag[j])))
+              + "  mm; %s-%s; largest lag %s %+.1f deg (torque %.0f%% of its effort)"
+              % (links[0][i], links[1][i], names[j], math.degrees(lag[j]), 100 * r[4][names[j]]))
     return 0
 
 
