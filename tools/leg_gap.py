@@ -15,57 +15,33 @@ the distances there, and the joint furthest from its aim there (aimed - actual) 
       [--faults-off K,..] [--faults-only K,..] [--urdf U --robot-yaml Y] [--every N]
 (the workspace sourced; --every N: every N-th tick of the kick's single support too)
 """
-import argparse
 import math
+import os
 import sys
 
 import numpy as np
 
 from dynamic_kick.controller import SINGLE_SUPPORT_PHASES
-from dynamic_kick.engine import GoalRejected, GoalUnreachable, KickGoal
-from dynamic_kick.evaluation import Worker, task
 from dynamic_kick.kinematics import IKError, Kinematics
-from dynamic_kick.realism import LEVELS, FaultSelection, backlash_target
-from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
-from dynamic_kick.sim_kick import DynamicKick, sensors_of, stand
+from dynamic_kick.realism import backlash_target
+from dynamic_kick.sim_kick import sensors_of
 from dynamic_kick.urdf_text import read_urdf
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from trace_kick import arguments, started  # noqa: E402  (the same arguments and start as a traced kick)
 
 SETS = ("plan", "ahead", "command", "aimed", "lagged", "actual")
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    for name in ("x", "y", "deg", "speed"):
-        ap.add_argument(name, type=float)
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--urdf", default=DEFAULT_URDF)
-    ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
-    ap.add_argument("--realism", default="randomized", choices=sorted(LEVELS))
-    ap.add_argument("--faults-off", default="")
-    ap.add_argument("--faults-only", default="")
-    ap.add_argument("--stabilizer", default=None)
-    ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="kick parameters")
+    ap = arguments(__doc__.splitlines()[0], realism="randomized")
     ap.add_argument("--every", type=int, default=0)
     a = ap.parse_args()
-    w = Worker(robot_yaml=a.robot_yaml, urdf=a.urdf)
-    model = Kinematics(w.robot, read_urdf(a.urdf))     # its own solvers: the kick's warm starts untouched
-    realism = a.realism
-    if a.faults_off or a.faults_only:
-        realism = FaultSelection(a.realism, off=tuple(k for k in a.faults_off.split(",") if k),
-                                 only=tuple(k for k in a.faults_only.split(",") if k))
-    goal = KickGoal(a.x, a.y, math.radians(a.deg), a.speed)
-    params = {k: float(v) for k, v in (s.split("=", 1) for s in a.set)}
-    t = task("dynamic", (goal.ball_x, goal.ball_y, goal.kick_yaw, goal.kick_speed), seed=a.seed,
-             stabilizer=a.stabilizer, params=params)
-    sim, controller = w.sim(t["friction"], t["torso_offset"], realism), w.controller(t)
-    kick = DynamicKick(controller)
-    sim.reset(ball_position=(goal.ball_x, goal.ball_y), seed=a.seed)
-    stand(sim, 0.5)
-    try:
-        foot, duration = kick.start(goal, sensors_of(sim))
-    except (GoalRejected, GoalUnreachable) as e:
-        print("not kicked: %s" % e)
+    run = started(a)
+    if run is None:
         return 0
+    w, sim, controller, kick, _foot, duration = run
+    model = Kinematics(w.robot, read_urdf(a.urdf))     # its own solvers: the kick's warm starts untouched
     f = sim.faults
     print("faults: command delay %.1f ms, state delay %.1f ms, compliance %.2f (lag %.0f ms), backlash %.2f deg; "
           "lead %.0f ms" % (1000 * f.command_delay, 1000 * f.state_delay, f.compliance,

@@ -52,20 +52,26 @@ def timeline(sim, controller, t0):
              *(math.degrees(v) for v in (controller.flattening.turn if controller.flattening else (0.0, 0.0))), excess))
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def arguments(description, realism="ideal"):
+    """The parser of a traced kick's arguments (X Y DEG SPEED, the robot, the faults, the stabilizer;
+    tools/leg_gap.py's too)."""
+    ap = argparse.ArgumentParser(description=description)
     for name in ("x", "y", "deg", "speed"):
         ap.add_argument(name, type=float)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--urdf", default=DEFAULT_URDF)
     ap.add_argument("--robot-yaml", default=DEFAULT_YAML)
     ap.add_argument("--set", nargs="*", default=[], metavar="KEY=VALUE", help="kick parameters")
-    ap.add_argument("--realism", default="ideal", choices=sorted(LEVELS))
+    ap.add_argument("--realism", default=realism, choices=sorted(LEVELS))
     ap.add_argument("--faults-off", default="", metavar="K,..", help="kinds of fault off (realism.GROUPS)")
     ap.add_argument("--faults-only", default="", metavar="K,..", help="only these kinds of fault on")
     ap.add_argument("--stabilizer", default=None, help="the stabilizer mode (default: the YAML's)")
-    ap.add_argument("--timeline", type=float, default=0.0, metavar="S", help="a line every S seconds")
-    a = ap.parse_args()
+    return ap
+
+
+def started(a):
+    """The kick of the arguments started after 0.5 s standing: (worker, sim, controller, DynamicKick,
+    kicking foot, planned duration), or None when the goal is refused (said)."""
     params = {k: float(v) for k, v in (s.split("=", 1) for s in a.set)}
     w = Worker(robot_yaml=a.robot_yaml, urdf=a.urdf)
     goal = KickGoal(a.x, a.y, math.radians(a.deg), a.speed)
@@ -83,7 +89,19 @@ def main():
         foot, duration = kick.start(goal, sensors_of(sim))
     except (GoalRejected, GoalUnreachable) as e:
         print("not kicked: %s" % e)
+        return None
+    return w, sim, controller, kick, foot, duration
+
+
+def main():
+    ap = arguments(__doc__.splitlines()[0])
+    ap.add_argument("--timeline", type=float, default=0.0, metavar="S", help="a line every S seconds")
+    a = ap.parse_args()
+    run = started(a)
+    if run is None:
         return 0
+    w, sim, controller, kick, foot, duration = run
+    goal = controller.plan.goal
     plan = controller.plan
     flying, support = w.robot.legs[foot].sole, w.robot.legs["left" if foot == "right" else "right"].sole
     swinging = np.array([s.flying_foot for s in plan.samples() if s.phase in RISKY_PHASES])
