@@ -8,6 +8,7 @@ from typing import Dict, List, Optional
 from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import MAX_TRUNK_LEAN, Entry, kick_entries, known_kick_keys
+from .ball_speed import MIN_BALL_FRACTION, top_ball_speed
 from .kick_speed import LOWEST_FRACTION, top_straight_speed
 from .stance import (STANDING_CROUCH, KickPoseUnreachable, hip_stance, kick_height, kick_trunk_height,
                      servo_foot_speed, standing_pose, plate_centre, soles_off_the_boxes, standing_stance,
@@ -23,17 +24,21 @@ DEFAULT_BALL_RADIUS = 0.07  # m: RoboCup KidSize ball (size 1 FIFA ball's radius
 
 def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str] = None,
                     left_sole: Optional[str] = None, right_sole: Optional[str] = None,
-                    ball_radius: float = DEFAULT_BALL_RADIUS, max_trunk_lean: float = MAX_TRUNK_LEAN) -> str:
+                    ball_radius: float = DEFAULT_BALL_RADIUS, max_trunk_lean: float = MAX_TRUNK_LEAN,
+                    urdf_path: Optional[str] = None) -> str:
     """The robot YAML's text, every value commented with where it came from (max_trunk_lean: the trunk's
     lean over the support foot, trunk_lean.py; 0 keeps it upright). Where no straight kick plans
     with the stance of the rule (hip distance + half the sole width) and the feet under the hips make a
     narrower one, the YAML has that stance (a NOTE says why): a wide-hipped robot's flying leg, a
-    stance out, moves the centre of mass so far that the support leg runs out of hip and ankle roll."""
+    stance out, moves the centre of mass so far that the support leg runs out of hip and ankle roll.
+    urdf_path: the URDF's file (its meshes beside it): max_kick_speed is then also checked in the
+    simulation, where the ball must leave at the speed asked (ball_speed.py); without it, the planner's."""
     f = robot_facts(urdf_xml, base_link, left_sole, right_sole)
     names = {"left": left_sole, "right": right_sole}
     wide, narrow = standing_stance(f), hip_stance(f)
     try:
-        text, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, wide, (), max_trunk_lean)
+        text, kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, wide, (), max_trunk_lean,
+                                          urdf_path)
         why = "no straight kick plans"
     except KickPoseUnreachable as e:   # a wide-hipped robot's flying leg, a stance out, runs out of hip roll
         if narrow > wide - 1e-3:
@@ -43,12 +48,13 @@ def make_robot_yaml(urdf_xml: str, urdf_name: str = "", base_link: Optional[str]
         return text
     narrowed, narrow_kickable = _yaml_at_stance(f, urdf_xml, urdf_name, names, ball_radius, narrow, [
         "the stance is the hip distance (the feet under the hips): with the rule's %.4f m (hip distance + half "
-        "the sole width) %s" % (wide, why)], max_trunk_lean)
+        "the sole width) %s" % (wide, why)], max_trunk_lean, urdf_path)
     return narrowed if narrow_kickable or text is None else text
 
 
 def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_radius: float, stance: float,
-                    notes: List[str] = (), max_trunk_lean: float = MAX_TRUNK_LEAN):
+                    notes: List[str] = (), max_trunk_lean: float = MAX_TRUNK_LEAN,
+                    urdf_path: Optional[str] = None):
     """(the YAML's text with this standing stance, whether a straight kick plans with it)."""
     trunk_height = standing_trunk_height(f)
     joints, com, ik_mass = standing_pose(f, urdf_xml, stance, trunk_height)
@@ -67,22 +73,37 @@ def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_ra
         return "\n".join(out) + "\n"
     rule = _num(1.25 * v_servo, 2)
     speed, refusal = top_straight_speed(lambda v: text((v, "")), urdf_xml, rule)
-    if refusal is None:
-        return text(), True
-    if speed == rule:       # not even a slow straight kick plans: the robot cannot kick as the YAML stands
+    if refusal is not None and speed == rule:   # not even a slow straight kick plans: the robot cannot kick
         return text((rule, "m/s: 1.25 x the servos' foot speed at the kick pose; no straight kick plans at any "
                            "speed with this YAML: see the NOTE"),
                     ["no straight kick in front of a foot plans, not even at %.0f %% of max_kick_speed; "
                      "%s" % (100 * LOWEST_FRACTION, refusal[:REASON_CHARS])]), False
-    top = math.floor(speed * 100) / 100
-    return text((top, "m/s: the fastest straight kick in front of each foot that plans (1.25 x the servos' foot "
-                      "speed at the kick pose, %.2f m/s, does not: see the NOTE)" % rule),
-                ["max_kick_speed %.2f m/s, not the rule's %.2f, at which a straight kick is refused: %s"
-                 % (top, rule, refusal[:REASON_CHARS])]), True
+    top, comment, more = rule, None, []
+    if refusal is not None:
+        top = math.floor(speed * 100) / 100
+        comment = ("m/s: the fastest straight kick in front of each foot that plans (1.25 x the servos' foot "
+                   "speed at the kick pose, %.2f m/s, does not: see the NOTE)" % rule)
+        more.append("max_kick_speed %.2f m/s, not the rule's %.2f, at which a straight kick is refused: %s"
+                    % (top, rule, refusal[:REASON_CHARS]))
+    if urdf_path is not None:      # the ball's speed in the simulation (ball_speed.py)
+        ball_top, why = top_ball_speed(text((top, "")), urdf_path, top)
+        if ball_top < top:
+            measured = math.floor(ball_top * 100) / 100
+            comment = ("m/s: the fastest at which kick_demo's four kicks send the ball at %.1f of the asked in the "
+                       "simulation (the planner's top %.2f m/s does not: see the NOTE)" % (MIN_BALL_FRACTION, top))
+            more.append("max_kick_speed %.2f m/s, not the planner's %.2f: %s" % (measured, top, why))
+            top = measured
+        elif why:
+            more.append(why)
+    return text(None if comment is None else (top, comment), more), True
 
 
 def make_robot_yaml_file(urdf_path: str, **kw) -> str:
-    return make_robot_yaml(read_urdf(urdf_path), urdf_name=kw.pop("urdf_name", os.path.basename(urdf_path)), **kw)
+    """make_robot_yaml of the URDF file, max_kick_speed checked in the simulation (check_ball_speed=False:
+    the planner's alone, as make_robot_yaml of its text)."""
+    measured = urdf_path if kw.pop("check_ball_speed", True) else None
+    return make_robot_yaml(read_urdf(urdf_path), urdf_name=kw.pop("urdf_name", os.path.basename(urdf_path)),
+                           urdf_path=measured, **kw)
 
 
 def _header(f: RobotFacts, urdf_name: str, ik_mass: float, notes=()) -> List[str]:
