@@ -17,7 +17,8 @@ from robot_checks import assert_outcome_as_asked  # noqa: E402
 
 def generate(seed, out, **maker):
     """(URDF path, the maker's YAML text) of the seed's robot written to `out` (maker: make_robot_yaml's
-    options)."""
+    options; check_ball_speed=False where a test plans only or stands the robot: the planner's
+    max_kick_speed, without the simulated kicks that check it)."""
     urdf, _draw = gen_random_humanoid.build(seed, os.path.join(str(out), "meshes_%d" % seed))
     path = os.path.join(str(out), "random_%d.urdf" % seed)
     with open(path, "w") as fh:
@@ -63,7 +64,7 @@ def test_relative_mesh_paths_load_in_the_ik_and_the_simulation(tmp_path, capfd):
     from dynamic_kick.kinematics import Kinematics
     from dynamic_kick.sim import KidSim
     from dynamic_kick.urdf_text import read_urdf
-    urdf, text = generate(4, tmp_path)
+    urdf, text = generate(4, tmp_path, check_ball_speed=False)
     with open(urdf) as fh:
         assert 'filename="meshes_4/' in fh.read()
     config = load_robot_config(yaml.safe_load(text))
@@ -85,7 +86,7 @@ def test_a_small_robot_folding_beyond_its_ankle_gets_a_yaml_that_kicks(tmp_path)
     foot needs more ankle pitch than its range, and the maker refused the robot ("the IK cannot reach the
     kick pose"). The kick pose is tried further ahead, where the foot meets the ball anyway; the YAML's
     straight kicks plan at 14/15 of its max_kick_speed (planning only)."""
-    urdf, text = generate(3, tmp_path)
+    urdf, text = generate(3, tmp_path, check_ball_speed=False)
     assert "the sole 0.028 m ahead: the IK reaches it there" in text
     assert_straight_kicks_plan(urdf, text)
 
@@ -107,7 +108,7 @@ def test_a_wide_hipped_robot_stands_its_feet_under_the_hips(tmp_path):
     the support leg runs out of hip and ankle roll, and no kick planned (0 of the quick grid's 84). The
     maker stands the feet under the hips instead and says so; straight kicks in front of each foot plan
     (planning only)."""
-    urdf, text = generate(6, tmp_path)
+    urdf, text = generate(6, tmp_path, check_ball_speed=False)
     assert "# NOTE: the stance is the hip distance (the feet under the hips)" in text
     robot = assert_straight_kicks_plan(urdf, text, aheads=(0.9375, 1.25))
     assert robot.foot_distance < 0.19
@@ -165,7 +166,7 @@ def test_mesh_legs_that_touch_get_an_answer_not_an_abort(tmp_path):
     a robot, the kick node) while planning 30 deg kicks of a ball between the feet. Planned in a child
     process: the answer must come back."""
     import subprocess
-    urdf, text = generate(903, tmp_path)
+    urdf, text = generate(903, tmp_path, check_ball_speed=False)
     with open(os.path.join(str(tmp_path), "robot.yaml"), "w") as fh:
         fh.write(text)
     code = ("import math, yaml\n"
@@ -199,7 +200,7 @@ def test_mesh_legs_through_each_other_are_refused(tmp_path):
     from dynamic_kick.geometry import pose_matrix
     from dynamic_kick.kinematics import Kinematics
     from dynamic_kick.urdf_text import read_urdf
-    urdf, text = generate(903, tmp_path)
+    urdf, text = generate(903, tmp_path, check_ball_speed=False)
     robot = load_robot_config(yaml.safe_load(text))
     with open(urdf) as fh:
         assert fh.read().count("<mesh ") >= 6     # the legs' links are meshes
@@ -225,7 +226,7 @@ def test_a_robot_whose_flying_leg_cannot_reach_a_stance_out_stands_its_feet_unde
     the robot ("the IK cannot reach the kick pose") instead of trying the feet under the hips, as it does
     where no straight kick plans. Now the YAML stands them there, says why, and its straight kicks in front
     of each foot plan (planning only)."""
-    urdf, text = generate(511, tmp_path)
+    urdf, text = generate(511, tmp_path, check_ball_speed=False)
     assert "the flying leg cannot hold its sole level beside the support foot" in text
     assert "no straight kick plans" not in text
     assert_straight_kicks_plan(urdf, text)

@@ -216,7 +216,8 @@ def test_unknown_sole_name_is_an_error():
 
 def test_the_script(tmp_path):
     script = os.path.join(PACKAGE_ROOT, "scripts", "make_robot_yaml")
-    r = subprocess.run([sys.executable, script, SMALL_URDF], capture_output=True, text=True, timeout=60)
+    # (its max_kick_speed checked by simulated kicks: tens of seconds)
+    r = subprocess.run([sys.executable, script, SMALL_URDF], capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stderr
     assert yaml.safe_load(r.stdout)["legs"]["left"]["sole"] == "l_foot_contact"
     bad = tmp_path / "no_legs.urdf"
