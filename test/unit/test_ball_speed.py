@@ -42,7 +42,7 @@ def test_a_ball_slow_at_speed_lowers_the_top_to_where_it_leaves_as_asked():
     resolution = (1.0 - LOWEST_FRACTION * 1.0) / 2 ** STEPS
     assert 0.5 - resolution <= top <= 0.5 + 1e-9
     assert 1.1 - 0.4 * top >= MIN_BALL_FRACTION - 1e-9
-    assert "at 1.00 m/s" in why and "0.70 of the asked" in why
+    assert "max_kick_speed 1.00 m/s" in why and "0.70 of the asked" in why
 
 
 def test_a_ball_slow_at_every_speed_keeps_the_top_and_says_so():

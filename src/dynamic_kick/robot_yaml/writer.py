@@ -8,7 +8,7 @@ from typing import Dict, List, Optional
 from ..robot_config import SIDES
 from .facts import RobotFacts, robot_facts
 from .kick_defaults import MAX_TRUNK_LEAN, Entry, kick_entries, known_kick_keys
-from .ball_speed import MIN_BALL_FRACTION, top_ball_speed
+from .ball_speed import DEMO_FRACTION, MIN_BALL_FRACTION, top_ball_speed
 from .kick_speed import LOWEST_FRACTION, top_straight_speed
 from .stance import (STANDING_CROUCH, KickPoseUnreachable, hip_stance, kick_height, kick_trunk_height,
                      servo_foot_speed, standing_pose, plate_centre, soles_off_the_boxes, standing_stance,
@@ -89,8 +89,9 @@ def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_ra
         ball_top, why = top_ball_speed(text((top, "")), urdf_path, top)
         if ball_top < top:
             measured = math.floor(ball_top * 100) / 100
-            comment = ("m/s: the fastest at which kick_demo's four kicks send the ball at %.1f of the asked in the "
-                       "simulation (the planner's top %.2f m/s does not: see the NOTE)" % (MIN_BALL_FRACTION, top))
+            comment = ("m/s: the fastest at which kick_demo's four kicks (%.0f %% of it) send the ball at %.1f of the "
+                       "asked or faster in the simulation (the planner's top %.2f m/s does not: see the NOTE)"
+                       % (100 * DEMO_FRACTION, MIN_BALL_FRACTION, top))
             more.append("max_kick_speed %.2f m/s, not the planner's %.2f: %s" % (measured, top, why))
             top = measured
         elif why:
