@@ -8,7 +8,16 @@ trunk balanced over the support foot, through the robot model (IK, joint limits,
 with `--min-leg-distance`, default 0: the legs merely apart). A goal for which none passes cannot be
 kicked whatever the windup, run-up, speed or timing; the others might.
 
-  python3 tools/reach_bound.py REACH.json [--urdf U --robot-yaml Y] [--min-leg-distance D]
+--any-trunk N loosens the trunk (a looser bound: what the robot could do at all, not what the plan's
+trunk does): for a goal that none of those passes, N trunk poses per foot are drawn at random, each
+with one of the candidates' contact poses — the trunk height anywhere from trunk_height -
+max_trunk_drop to trunk_height, the pelvis turn within +-max_trunk_turn, the trunk's roll and pitch
+within +-max_trunk_lean, and the trunk moved horizontally so that the CoM lies at a random point of
+the support foot's plate (not only over the stabilizing point) — through the same robot model. The
+table then counts a goal impossible only when none of them passes either; the draws that found a pose
+say how near the sampling is to converging (the median and largest draw needed).
+
+  python3 tools/reach_bound.py REACH.json [--urdf U --robot-yaml Y] [--min-leg-distance D] [--any-trunk N]
   (REACH.json: `rosrun dynamic_kick reach_benchmark --json REACH.json` of the same robot; the workspace
   sourced)
 """
@@ -61,6 +70,48 @@ def contact_possible(engine, goal, kicking, start):
     return False, reason
 
 
+def random_trunk_possible(engine, goal, kicking, start, draws, rng):
+    """The draw (1-based) of the first of `draws` random trunk poses (--any-trunk) with which one of the
+    candidates' contact poses passes the robot model, or None."""
+    fs = FootSearch(engine, goal, kicking, start, "exhaustive")
+    p = fs.params
+    contacts = []
+    for c in candidate_kicks(goal, kicking, engine.robot, p, [p.windup_distance], offsets=9, tilt_count=5):
+        g = KickGeometry.of(goal, c, start.footprint, engine.robot, p)
+        contacts.append(pose_matrix(g.foot_at(g.contact_point, p.kick_height)))
+    plate = engine.robot.plate(fs.support)
+    low = np.array([p.trunk_height - max(p.max_trunk_drop, 0.0), -p.max_trunk_turn, -p.max_trunk_lean,
+                    -p.max_trunk_lean, -plate.half_length, -plate.half_width])
+    high = np.array([p.trunk_height, p.max_trunk_turn, p.max_trunk_lean, p.max_trunk_lean, plate.half_length,
+                     plate.half_width])
+    for k in range(draws):
+        h, yaw, roll, pitch, cx, cy = rng.uniform(low, high)
+        foot = contacts[rng.integers(len(contacts))]
+        target = plate.centre + np.array([cx, cy])
+        trunk = np.array([0.0, 0.0, h, roll, pitch, yaw])
+        com = None
+        for _ in range(3):   # the CoM follows the trunk nearly rigidly: two steps put it at the target
+            com = engine.com_model(fs.support, pose_matrix(trunk), foot)
+            if com is None:
+                break
+            trunk[:2] += target - np.asarray(com[:2])
+        if com is None or not plate_contains(plate, engine.com_model(fs.support, pose_matrix(trunk), foot)):
+            continue
+        verdict = fs.check.poses([KickSample(t=0.0, phase="kick", support=fs.support, trunk=pose_matrix(trunk),
+                                             flying_foot=foot, done=False)])
+        if verdict.ok:
+            return k + 1
+    return None
+
+
+def plate_contains(plate, com):
+    """Whether the CoM (x, y, ...) lies over the foot plate (None: the legs could not take the poses)."""
+    if com is None:
+        return False
+    d = np.abs(np.asarray(com[:2]) - plate.centre)
+    return bool(d[0] <= plate.half_length and d[1] <= plate.half_width)
+
+
 def tool_arguments(description):
     """The argument parser of the tools that replan a reach_benchmark --json file: the file, the robot."""
     ap = argparse.ArgumentParser(description=description)
@@ -84,7 +135,12 @@ def standing_robot(a):
 def main():
     ap = tool_arguments(__doc__.splitlines()[0])
     ap.add_argument("--min-leg-distance", type=float, default=0.0)
+    ap.add_argument("--any-trunk", type=int, default=0, metavar="N",
+                    help="N random trunk poses per foot for a goal the plan's trunks cannot meet (a looser bound)")
+    ap.add_argument("--seed", type=int, default=1)
     a = ap.parse_args()
+    rng = np.random.default_rng(a.seed)
+    draws_needed = []
     engine, left, right, bias = standing_robot(a)
     engine.params = replace(engine.params, min_leg_distance=a.min_leg_distance)
     rows = json.load(open(a.reach_json))
@@ -103,7 +159,15 @@ def main():
                 continue
             goal = KickGoal(**{k: v for k, v in r["goal"].items() if k in KickGoal.__dataclass_fields__})
             starts = engine.starts(goal, left, right, com_bias=bias)
-            if not any(contact_possible(engine, goal, foot, start)[0] for foot, start in starts.items()):
+            if any(contact_possible(engine, goal, foot, start)[0] for foot, start in starts.items()):
+                continue
+            found = None
+            for foot, start in starts.items() if a.any_trunk else ():
+                found = random_trunk_possible(engine, goal, foot, start, a.any_trunk, rng)
+                if found is not None:
+                    draws_needed.append(found)
+                    break
+            if found is None:
                 impossible += 1
         row = np.array([len(rs), planned, len(rs) - planned, impossible])
         totals += row
@@ -115,6 +179,10 @@ def main():
         print("%-9s %4d goals: planned %d (%.1f%%), refused %d, of them impossible at the contact %d: "
               "at most %.1f%% can be kicked" % (name, t[0], t[1], 100.0 * t[1] / t[0], t[2], t[3],
                                                 100.0 * (t[0] - t[3]) / t[0]))
+    if a.any_trunk:
+        print("any trunk: %d goals the plan's trunks cannot meet have a random trunk pose that does (draws needed: "
+              "median %s, largest %s of %d per foot)" % (len(draws_needed), int(np.median(draws_needed)) if draws_needed
+                                                        else "-", max(draws_needed, default="-"), a.any_trunk))
     return 0
 
 
