@@ -10,7 +10,8 @@ legs' distance by g . e to first order (g: the distance's gradient over the 12 l
 standard deviation is joint_zero_error / sqrt(3) x |g|. The search (search.FootSearch.slowed) asks it
 of every whole plan that passed everything else: a plan whose legs keep ZERO_ERROR_SIGMAS of those
 apart where they come closest (they touch on fewer than 1 in 700 such robots) is kicked; one that
-does not is kept, and the search goes on; when it finds no other, the first kept one is the kick
+does not is kept, and the search goes on; when the pass (or the shorter stretch's retry) finds no
+other, its first kept one (the preferred foot's first) is the kick, before later passes are tried
 (feet_search.fallback): the goals planned are the same as without the margin, only their plans may
 differ.
 
