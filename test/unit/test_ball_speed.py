@@ -45,6 +45,16 @@ def test_a_ball_slow_at_speed_lowers_the_top_to_where_it_leaves_as_asked():
     assert "max_kick_speed 1.00 m/s" in why and "0.70 of the asked" in why
 
 
+def test_the_bisection_climbs_where_the_threshold_lies_inside_its_range():
+    """The ball at 1.3 - 0.5 v of the asked, 0.9 at 0.8 m/s, from a top of 1.2 m/s: the bisection must step
+    up as well as down, and ends within its resolution below 0.8 m/s, never above it."""
+    ball = Ball(lambda v: 1.3 - 0.5 * v)
+    top, _why = top_ball_speed("", "", 1.2, speeds=ball)
+    resolution = (1.2 - LOWEST_FRACTION * 1.2) / 2 ** STEPS
+    assert 0.8 - resolution <= top <= 0.8 + 1e-9
+    assert top > LOWEST_FRACTION * 1.2          # it climbed off the range's bottom
+
+
 def test_a_ball_slow_at_every_speed_keeps_the_top_and_says_so():
     """Where even the bisection's lowest speed sends the ball slow, the speed is not what loses it: the top
     stays the planner's and the reason says to measure kick_speed_gain."""
