@@ -8,7 +8,8 @@ import pytest
 import yaml
 
 from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_config
-from dynamic_kick.robot_yaml.ball_speed import LOWEST_FRACTION, MIN_BALL_FRACTION, STEPS, top_ball_speed
+from dynamic_kick.robot_yaml.ball_speed import (DEMO_GOALS, FELL, LOWEST_FRACTION, MIN_BALL_FRACTION, MISSED, STEPS,
+                                                BallSpeeds, top_ball_speed)
 
 sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
 sys.path.insert(0, os.path.dirname(__file__))
@@ -16,15 +17,17 @@ from robot_checks import assert_outcome_as_asked  # noqa: E402
 
 
 class Ball:
-    """A stand-in for BallSpeeds: the ball leaves at `fraction(speed)` of the asked speed (None: no kick
-    hit it); records the speeds kicked."""
+    """A stand-in for BallSpeeds: `fraction(speed)` is each kick's outcome at that max_kick_speed (one for
+    all four, or a list: the ball's speed over the asked, FELL, MISSED, or None where it did not plan);
+    records the speeds kicked."""
 
     def __init__(self, fraction):
         self.fraction, self.asked = fraction, []
 
-    def slowest(self, speed):
+    def kicks(self, speed, stop=False):
         self.asked.append(speed)
-        return self.fraction(speed)
+        out = self.fraction(speed)
+        return list(out) if isinstance(out, (list, tuple)) else [out] * len(DEMO_GOALS)
 
 
 def test_a_ball_as_fast_as_asked_keeps_the_planners_top_speed():
@@ -62,10 +65,60 @@ def test_a_ball_slow_at_every_speed_keeps_the_top_and_says_so():
     assert top == 1.2 and "kick_speed_gain" in why
 
 
-def test_kicks_that_never_hit_the_ball_do_not_lower_the_top():
-    """No kick that hit the ball (refused, missed, fell: the planner and the balance say so) is no
-    measurement of the ball's speed."""
+def test_kicks_the_planner_refuses_do_not_lower_the_top():
+    """A kick that does not plan at a speed is the planner's refusal, which bounds the speed already: it
+    does not lower the top, and the others' balls decide."""
     assert top_ball_speed("", "", 0.9, speeds=Ball(lambda v: None)) == (0.9, None)
+    assert top_ball_speed("", "", 0.9, speeds=Ball(lambda v: [None, 1.02, None, 0.97])) == (0.9, None)
+
+
+def test_a_kick_that_falls_at_speed_lowers_the_top_and_the_note_says_which():
+    """All four kicks fall above 0.8 m/s (their balls as fast as asked) and stand below it: a speed at which
+    the robot goes over is no speed to advertise. The top comes down from 1.2 m/s to within the
+    bisection's resolution below 0.8, and the reason names the kick that fell and the speed."""
+    ball = Ball(lambda v: FELL if v > 0.8 else 1.0)
+    top, why = top_ball_speed("", "", 1.2, speeds=ball)
+    resolution = (1.2 - LOWEST_FRACTION * 1.2) / 2 ** STEPS
+    assert 0.8 - resolution <= top <= 0.8 + 1e-9
+    assert "max_kick_speed 1.20 m/s the straight kick in front of the right foot fell" in why, why
+
+
+def test_one_kick_that_misses_lowers_the_top_while_the_others_are_fine():
+    """Three kicks send the ball as asked at every speed; the fourth (-15 deg in front of the left foot)
+    misses the ball above 1.0 m/s: the top is the fastest at which it hits, and the reason says which kick
+    missed at which speeds."""
+    ball = Ball(lambda v: [1.0, 1.0, 1.0, MISSED if v > 1.0 else 0.95])
+    top, why = top_ball_speed("", "", 1.6, speeds=ball)
+    resolution = (1.6 - LOWEST_FRACTION * 1.6) / 2 ** STEPS
+    assert 1.0 - resolution <= top <= 1.0 + 1e-9
+    assert "max_kick_speed 1.60 m/s the -15 deg kick in front of the left foot missed the ball" in why, why
+    assert "at 1.20 m/s the -15 deg kick in front of the left foot missed the ball" in why, why
+
+
+def test_a_kick_that_falls_even_at_the_lowest_speed_keeps_the_top_and_says_so():
+    """Where the robot falls at half the top speed too, the speed is not what makes it fall: the top stays
+    the planner's and the reason says the fall is not the speed's."""
+    top, why = top_ball_speed("", "", 1.2, speeds=Ball(lambda v: [1.0, FELL, 1.0, 1.0]))
+    assert top == 1.2 and "left foot fell" in why and "not the speed's" in why, why
+
+
+def test_a_trial_kick_gives_the_same_ball_whatever_was_kicked_before():
+    """The maker's figure of a kick must not depend on what the simulation ran before it (one world whose
+    clock ran on across resets gave 0.941, 0.941, 0.942 of the asked for the same kick): the kid's
+    straight kick in front of the right foot, measured twice and again after a -15 deg kick with the left
+    at another speed, sends the ball at exactly the same fraction of the asked."""
+    pytest.importorskip("pybullet")
+    with open(os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.yaml")) as fh:
+        text = fh.read()
+    speeds = BallSpeeds(text, os.path.join(PACKAGE_ROOT, "urdf", "kid_humanoid.urdf"))
+    top = speeds.worker.robot.kick_defaults["max_kick_speed"]
+    straight, other = [DEMO_GOALS[0]], [DEMO_GOALS[3]]
+    first = speeds.kicks(top, goals=straight)
+    assert isinstance(first[0], float) and first[0] > 0.5, first      # the kick hit the ball: a figure
+    assert speeds.kicks(top, goals=straight) == first
+    between = speeds.kicks(0.8 * top, goals=other)
+    assert isinstance(between[0], float), between
+    assert speeds.kicks(top, goals=straight) == first
 
 
 def test_a_light_legged_humanoid_sends_the_ball_at_the_speed_asked(tmp_path):
