@@ -95,11 +95,16 @@ def test_one_kick_that_misses_lowers_the_top_while_the_others_are_fine():
     assert "at 1.20 m/s the -15 deg kick in front of the left foot missed the ball" in why, why
 
 
-def test_a_kick_that_falls_even_at_the_lowest_speed_keeps_the_top_and_says_so():
-    """Where the robot falls at half the top speed too, the speed is not what makes it fall: the top stays
-    the planner's and the reason says the fall is not the speed's."""
-    top, why = top_ball_speed("", "", 1.2, speeds=Ball(lambda v: [1.0, FELL, 1.0, 1.0]))
-    assert top == 1.2 and "left foot fell" in why and "not the speed's" in why, why
+def test_a_fall_at_the_lowest_speed_does_not_keep_a_top_whose_balls_are_slow():
+    """The straight kick with the right foot sends the ball slow above 0.8 m/s (1.2 - 0.5 v of the asked)
+    while the left one falls at the bisection's lowest speed (0.6 m/s) alone (a slower kick that balances
+    worse): the fall is not what the speed does, so the top still comes down to where the balls are as
+    asked, not the planner's slow-ball top, and the reason says the fall at the lowest speed."""
+    ball = Ball(lambda v: [1.3 - 0.5 * v, FELL if v < 0.61 else 1.0, 1.0, 1.0])
+    top, why = top_ball_speed("", "", 1.2, speeds=ball)
+    resolution = (1.2 - LOWEST_FRACTION * 1.2) / 2 ** STEPS
+    assert 0.8 - resolution <= top <= 0.8 + 1e-9
+    assert "at 0.60 m/s too the straight kick in front of the left foot fell" in why and "not the speed's" in why, why
 
 
 def test_a_trial_kick_gives_the_same_ball_whatever_was_kicked_before():

@@ -123,9 +123,9 @@ def top_ball_speed(yaml_text: str, urdf_path: str, top: float, speeds=None) -> T
     which each of kick_demo's four kicks (at DEMO_FRACTION of it) that plans hits the ball, stays up and
     sends it at MIN_BALL_FRACTION of the asked or faster, on the robot of the YAML text (its
     max_kick_speed aside) and the URDF file. (top, None) where the kicks at `top` do or none plans;
-    (top, a reason) where even LOWEST_FRACTION of it fails (the speed is not what fails them: the YAML
-    says so, and keeps the planner's top). The reason names each speed tried that failed, the kick and
-    what it did. speeds: a BallSpeeds (or a stand-in with its kicks)."""
+    (top, a reason) where even LOWEST_FRACTION of it sends a ball slow (the speed is not what loses it: the
+    YAML says so, and keeps the planner's top); a fall or miss there is said and the bisection goes on.
+    The reason names each speed tried that failed, the kick and what it did. speeds: a BallSpeeds (or a stand-in with its kicks)."""
     speeds = speeds or BallSpeeds(yaml_text, urdf_path)
     first = _verdict(speeds, top)
     if first is None:
@@ -134,11 +134,13 @@ def top_ball_speed(yaml_text: str, urdf_path: str, top: float, speeds=None) -> T
            % (100 * DEMO_FRACTION, top, first[1]))
     lo = LOWEST_FRACTION * top
     at_lo = _verdict(speeds, lo)
+    if at_lo is not None and at_lo[0] not in (FELL, MISSED):     # slow at half speed too: not the speed's
+        return top, why + "; at %.2f m/s too %s (measure kick_speed_gain)" % (lo, at_lo[1])
     if at_lo is not None:
-        advice = "the fall is not the speed's: see the robot's balance" if at_lo[0] == FELL else \
-            "the miss is not the speed's: see where the foot meets the ball" if at_lo[0] == MISSED else \
-            "measure kick_speed_gain"
-        return top, why + "; at %.2f m/s too %s (%s)" % (lo, at_lo[1], advice)
+        # a fall or a miss at half speed too: not the speed's (falls are not monotonic in it: a slower kick
+        # can balance worse); the bisection still finds where the faster kicks do as asked, and the NOTE says
+        why += "; at %.2f m/s too %s (not the speed's: see the robot's balance and where the foot meets the ball)" \
+            % (lo, at_lo[1])
     hi = top
     for _ in range(STEPS):
         mid = (lo + hi) / 2
