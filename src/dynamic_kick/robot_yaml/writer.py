@@ -89,9 +89,9 @@ def _yaml_at_stance(f: RobotFacts, urdf_xml: str, urdf_name: str, names, ball_ra
         ball_top, why = top_ball_speed(text((top, "")), urdf_path, top)
         if ball_top < top:
             measured = math.floor(ball_top * 100) / 100
-            comment = ("m/s: the fastest at which kick_demo's four kicks (%.0f %% of it) stay up, hit the ball and "
-                       "send it at %.1f of the asked or faster in the simulation (the planner's top %.2f m/s does "
-                       "not: see the NOTE)" % (100 * DEMO_FRACTION, MIN_BALL_FRACTION, top))
+            comment = ("m/s: the planner's top %.2f m/s lowered to where kick_demo's four kicks (%.0f %% of it) stay "
+                       "up, hit the ball and send it at %.1f of the asked or faster in the simulation, at most to "
+                       "half of it (see the NOTE)" % (top, 100 * DEMO_FRACTION, MIN_BALL_FRACTION))
             more.append("max_kick_speed %.2f m/s, not the planner's %.2f: %s" % (measured, top, why))
             top = measured
         elif why:
