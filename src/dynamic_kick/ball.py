@@ -21,11 +21,25 @@ def foot_ball_gap(feet, ball, robot, params, side):
     return np.linalg.norm(outside, axis=1) - params.ball_radius
 
 
+_RAISED = {}        # raised_pose's last answers by their exact inputs (the search's path stage and the
+RAISED_KEPT = 8     # plan it builds ask for the same raise): a pure function, so the same bits
+
+
 def raised_pose(here, rise, ball, robot, params, side):
     """The foot lifted to `rise` above where it is, moved back along its own axis as far as it takes
     for the straight way up to keep ball_clearance from the ball (a ball just in front of the toe would
     be pushed by the rising foot; a foot standing nearer than that must not come nearer)."""
     here = np.array(here, float)
+    key = (here.tobytes(), float(rise), np.asarray(ball[:2], float).tobytes(), robot.plate(side),
+           params.ball_radius, params.ball_clearance)
+    if key not in _RAISED:
+        if len(_RAISED) >= RAISED_KEPT:
+            _RAISED.clear()
+        _RAISED[key] = _raised_pose(here, rise, ball, robot, params, side)
+    return _RAISED[key].copy()
+
+
+def _raised_pose(here, rise, ball, robot, params, side):
     raised = here.copy()
     raised[2] = rise
     back = -np.array([math.cos(raised[5]), math.sin(raised[5])])

@@ -18,14 +18,16 @@ def matrix_rpy(R):
 
 
 def pose_matrix(pose6):
-    x, y, z, roll, pitch, yaw = map(float, pose6[:6])
+    # Python floats (an array's tolist, else float() each), math's cos and sin, one array from a flat
+    # tuple: the control loop builds two of these per step, a plan's search some sixty
+    x, y, z, roll, pitch, yaw = (pose6[:6].tolist() if isinstance(pose6, np.ndarray) and pose6.dtype == float
+                                 else map(float, pose6[:6]))
     cr, sr, cp, sp, cy, sy = (math.cos(roll), math.sin(roll), math.cos(pitch), math.sin(pitch),
                               math.cos(yaw), math.sin(yaw))
-    # one array from a nested list: the control loop builds two of these per step
-    return np.array([[cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x],
-                     [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y],
-                     [-sp, cp * sr, cp * cr, z],
-                     [0.0, 0.0, 0.0, 1.0]])
+    return np.array((cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr, x,
+                     sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr, y,
+                     -sp, cp * sr, cp * cr, z,
+                     0.0, 0.0, 0.0, 1.0)).reshape(4, 4)
 
 
 def pose_matrices(poses) -> np.ndarray:

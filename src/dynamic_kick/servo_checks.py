@@ -296,7 +296,8 @@ def kick_window(support, trunk, poses, velocity, times, step=0.004):
                 (accelerate + stretch, poses["contact_out"], moving, poses["end"], 0.0 * moving, stop))
     feet = np.zeros((len(ts), 6))
     for t0, a, va, b, vb, T in segments:
-        c = np.array([quintic_coefficients(a[i], va[i], 0.0, b[i], vb[i], 0.0, T) for i in range(6)])
+        c = np.stack(quintic_coefficients(np.asarray(a, float), va, np.zeros(6), np.asarray(b, float), vb, np.zeros(6),
+                                          T), axis=1)     # (6 axes, 6): the axes at once
         on = ts >= t0 - 1e-12
         s = (ts[on] - t0)[:, None]        # the six axes at once, Horner's rule (as numpy.polyval)
         feet[on] = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * (c[:, 3] + s * (c[:, 4] + s * c[:, 5]))))

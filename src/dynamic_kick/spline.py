@@ -16,8 +16,14 @@ class Keyframe:
 
 
 def quintic_coefficients(p0, v0, a0, p1, v1, a1, T):
-    """Coefficients c0..c5 of p(s) = sum c_i s^i on s in [0, T] meeting both boundary triples."""
-    T2, T3, T4, T5 = T * T, T ** 3, T ** 4, T ** 5
+    """Coefficients c0..c5 of p(s) = sum c_i s^i on s in [0, T] meeting both boundary triples. The
+    boundary values may be arrays (several axes of one segment at once, T a number)."""
+    return _quintic(p0, v0, a0, p1, v1, a1, T, T * T, T ** 3, T ** 4, T ** 5)
+
+
+def _quintic(p0, v0, a0, p1, v1, a1, T, T2, T3, T4, T5):
+    """quintic_coefficients with T's powers given (arrays of segments: the powers computed per number,
+    as quintic_coefficients does, so that every coefficient is the same to the last bit)."""
     c0, c1, c2 = p0, v0, a0 / 2.0
     dp = p1 - (c0 + c1 * T + c2 * T2)
     dv = v1 - (c1 + 2 * c2 * T)
@@ -120,8 +126,24 @@ class PoseSpline:
             vel = np.asarray(k[2], float) if len(k) > 2 and k[2] is not None else np.zeros(6)
             acc = np.asarray(k[3], float) if len(k) > 3 and k[3] is not None else np.zeros(6)
             frames.append((t, pos, vel, acc))
-        self.splines = [QuinticSpline([Keyframe(t, p[i], v[i], a[i]) for t, p, v, a in frames])
-                        for i in range(6)]
+        if not frames:
+            raise ValueError("a spline needs at least one keyframe")
+        times = [f[0] for f in frames]
+        if any(b <= a for a, b in zip(times, times[1:])):
+            raise ValueError("keyframe times must increase: %s" % times)
+        # the six axes' segments at once (numpy), each coefficient as QuinticSpline computes it
+        pos, vel, acc = (np.array([f[i] for f in frames]) for i in (1, 2, 3))      # (K, 6) each
+        T = [b - a for a, b in zip(times, times[1:])]
+        powers = [np.array(v, float)[:, None] for v in (T, [t * t for t in T], [t ** 3 for t in T],
+                                                          [t ** 4 for t in T], [t ** 5 for t in T])]
+        coeffs = np.stack(_quintic(pos[:-1], vel[:-1], acc[:-1], pos[1:], vel[1:], acc[1:], *powers),
+                          axis=2) if T else np.zeros((0, 6, 6))                       # (K-1, 6 axes, 6)
+        rows = np.concatenate([np.broadcast_to(np.array(times, float)[:, None, None], (len(times), 6, 1)),
+                               pos[:, :, None], vel[:, :, None], acc[:, :, None]], axis=2)   # (K, 6, 4)
+        frame_lists, coeff_lists = rows.transpose(1, 0, 2).tolist(), coeffs.transpose(1, 0, 2).tolist()
+        self.splines = [QuinticSpline.restored(frame_lists[i], coeff_lists[i]) for i in range(6)]
+        if T:        # sample_array's arrays, as it would build them from the splines
+            self._arrays = (np.array(times, float), coeffs, pos[0].copy(), pos[-1].copy())
         self.start_time = frames[0][0]
         self.end_time = frames[-1][0]
 
