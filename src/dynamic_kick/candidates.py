@@ -122,14 +122,21 @@ def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approa
     the straight path), in the configured order: the 45 degree rule's face, the configured windup
     first, the edge's middle, flat, straight run-up; then the other face where the foot need not turn
     beyond max_foot_turn."""
-    out = []
+    return [c for group in kick_groups(goal, kicking, robot, params, windups, offsets, tilt_count, approach_count)
+            for c in group]
+
+
+def kick_groups(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approach_count=1):
+    """kicks() a run at a time, as a generator: the kicks of one face, run-up turn and windup (every
+    contact point and tilt) each, in kicks()'s order (the search's first kick is of the first run, and
+    mostly passes: the others need not be made for it)."""
     for face in faces(goal.kick_yaw, params.max_foot_turn):
         along = contact_offsets(face, kicking, robot.sole_length, robot.sole_width, offsets)
         face_tilts = tilts(params, tilt_count, ground_tilt(face, kicking, robot, params))
-        out += [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face, approach=u)
-                for u in approaches(params, approach_count) for w in windups
-                for a in along for t in face_tilts]
-    return out
+        for u in approaches(params, approach_count):
+            for w in windups:
+                yield [Candidate(kicking, w, a, tilt=t, rise=params.foot_rise, face=face, approach=u)
+                       for a in along for t in face_tilts]
 
 
 def ground_tilt(face, kicking, robot, params) -> float:

@@ -13,6 +13,7 @@ from dataclasses import replace
 import numpy as np
 
 from .candidates import Candidate, approaches
+from .candidates import kick_groups
 from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
@@ -41,19 +42,25 @@ class KickOrder:
         neighbours, so the search spreads out instead of trying one neighbourhood through; after
         EXPLORE kicks it tries those nearest the closest miss so far."""
         p, reach = self.params, self.engine.reach
-        kicks = candidate_kicks(self.goal, self.kicking, self.robot, p, self.windup_candidates(),
-                                self.mode["offsets"], self.mode["tilts"], self.mode["approaches"])
+        groups = kick_groups(self.goal, self.kicking, self.robot, p, self.windup_candidates(),
+                             self.mode["offsets"], self.mode["tilts"], self.mode["approaches"])
         if self.stretch:
-            kicks = [replace(c, stretch=self.stretch) for c in kicks]
+            groups = ([replace(c, stretch=self.stretch) for c in group] for group in groups)
+        head = next(groups, [])                          # candidate_kicks' first run
+
+        def every_kick():                                # candidate_kicks, the first run's objects first
+            return head + [c for group in groups for c in group]
         if not self.mode["reach_prune"] or reach is None:
-            yield from kicks
+            yield from every_kick()
             return
         # the configured order's first kick, when it stretches the leg comfortably, is the first to try
         # whatever the others' spans: in the first pass (whose first kick mostly passes) it is tried
-        # before they are computed (a first kick that passes costs no span but its own and its run's)
-        first = self._first_comfortable(kicks) if not self.variant else None
+        # before they are computed (a first kick that passes costs no span but its own and its run's,
+        # and no candidate but its run's is made)
+        first = self._first_comfortable(head) if not self.variant else None
         if first is not None:
             yield first
+        kicks = every_kick()
         spans = self.kick_spans(kicks)                   # (candidates, 4 poses)
         worst = np.argmax(spans, axis=1)
         names = ("ready", "contact in", "contact out", "end")
