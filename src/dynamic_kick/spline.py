@@ -144,6 +144,8 @@ class PoseSpline:
         self.splines = [QuinticSpline.restored(frame_lists[i], coeff_lists[i]) for i in range(6)]
         if T:        # sample_array's arrays, as it would build them from the splines
             self._arrays = (np.array(times, float), coeffs, pos[0].copy(), pos[-1].copy())
+        # __getstate__'s arrays, as it would build them from the splines (until a shift)
+        self._packed = (np.ascontiguousarray(rows.transpose(1, 0, 2)), np.ascontiguousarray(coeffs.transpose(1, 0, 2)))
         self.start_time = frames[0][0]
         self.end_time = frames[-1][0]
 
@@ -154,7 +156,10 @@ class PoseSpline:
         # compact for the planner process's pipe (the plan crosses it on the goal's way to its first
         # command): the six axes' keyframes and coefficients as two arrays, not two per axis; without
         # sample_array's cache (rebuilt when next needed)
-        state = {k: v for k, v in self.__dict__.items() if k not in ("_arrays", "splines")}
+        state = {k: v for k, v in self.__dict__.items() if k not in ("_arrays", "splines", "_packed")}
+        if "_packed" in self.__dict__:
+            state["frames"], state["coeffs"] = self._packed
+            return state
         state["frames"] = np.array([[(k.t, k.pos, k.vel, k.acc) for k in s.keyframes] for s in self.splines], float)
         state["coeffs"] = np.array([s.coeffs for s in self.splines], float).reshape(len(self.splines), -1, 6)
         return state
@@ -171,6 +176,7 @@ class PoseSpline:
         self.start_time += dt
         self.end_time += dt
         self.__dict__.pop("_arrays", None)
+        self.__dict__.pop("_packed", None)
 
     def sample_array(self, ts) -> np.ndarray:
         """(len(ts), 6) poses; the six axes at once (they share their keyframe times)."""
