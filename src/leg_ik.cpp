@@ -17,6 +17,7 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cctype>
+#include <initializer_list>
 #include <cstdarg>
 #include <limits>
 #include <cmath>
@@ -502,8 +503,31 @@ void closedFormSeed(const LegIK::Leg& L, const Isometry3d& target, const LegIK::
   double t3[2];
   info.reachable = subproblem3(L.w[3], L.r[3], L.ankle, L.hip, delta, t3);
 
+  // Each branch is wrapped near the reference and scored: limit violation dominates, then distance to
+  // ref. A joint's wrap depends on that joint alone. A branch whose score over the joints known so far
+  // is no better than the best yet cannot become the best (the whole score, a sum of those terms and
+  // more, non-negative, is as large in floating point too), so its rest is not computed; every wrap the
+  // branches make is still made, in the same order (a joint wrapped twice can move by a rounding), so
+  // the seed is the one the full enumeration gives, to the last bit.
+  const auto wrap = [&](int i, double& a) {
+    wrapNear(a, ref[i]);
+    if (a > L.upper[i] && a - 2 * kPi >= L.lower[i]) a -= 2 * kPi;
+    if (a < L.lower[i] && a + 2 * kPi <= L.upper[i]) a += 2 * kPi;
+  };
+  const auto excess = [&](int i, double a) { return std::max(0.0, std::max(a - L.upper[i], L.lower[i] - a)); };
+  // the score over some joints (increasing order, as the whole score sums them)
+  const auto partial = [&](std::initializer_list<int> joints, const LegIK::LegJoints& q) {
+    double violation = 0, dist = 0;
+    for (int i : joints) {
+      violation += excess(i, q[i]);
+      dist += (q[i] - ref[i]) * (q[i] - ref[i]);
+    }
+    return 1e3 * violation + dist;
+  };
   double best_cost = std::numeric_limits<double>::infinity();
   LegIK::LegJoints cand;
+  const Vector3d pp = L.hip + L.hip_perp;
+  const Vector3d p2 = L.hip + L.w[2];
   for (int k3 = 0; k3 < (info.reachable ? 2 : 1); ++k3) {
     cand[3] = t3[k3];
     const Isometry3d E3inv = screw(L.w[3], L.r[3], -cand[3]);
@@ -513,26 +537,33 @@ void closedFormSeed(const LegIK::Leg& L, const Isometry3d& target, const LegIK::
     for (int k4 = 0; k4 < 2; ++k4) {
       cand[4] = t4[k4];
       cand[5] = t5[k4];
+      {  // joints 3-5 as the two hip branches below would wrap them (once, then again)
+        LegIK::LegJoints once = cand, twice;
+        for (int i = 3; i < 6; ++i) wrap(i, once[i]);
+        twice = once;
+        for (int i = 3; i < 6; ++i) wrap(i, twice[i]);
+        if (std::min(partial({3, 4, 5}, once), partial({3, 4, 5}, twice)) >= best_cost) {
+          for (int i = 3; i < 6; ++i) cand[i] = twice[i];
+          continue;
+        }
+      }
       const Isometry3d N =
           M * screw(L.w[5], L.r[5], -cand[5]) * screw(L.w[4], L.r[4], -cand[4]) * E3inv;
-      const Vector3d p2 = L.hip + L.w[2];
       double t0[2], t1[2];
       subproblem2(L.w[0], L.w[1], L.hip, p2, N * p2, t0, t1);
       for (int k0 = 0; k0 < 2; ++k0) {
         cand[0] = t0[k0];
         cand[1] = t1[k0];
-        const Vector3d pp = L.hip + L.hip_perp;
-        const Vector3d qq = screw(L.w[1], L.hip, -cand[1]) * (screw(L.w[0], L.hip, -cand[0]) * (N * pp));
+        for (int i : {0, 1, 3, 4, 5}) wrap(i, cand[i]);
+        if (partial({0, 1, 3, 4, 5}, cand) >= best_cost) continue;
+        const Vector3d qq = screw(L.w[1], L.hip, -t1[k0]) * (screw(L.w[0], L.hip, -t0[k0]) * (N * pp));
         cand[2] = subproblem1(L.w[2], L.hip, pp, qq);
-        // Wrap near the reference, then score: limit violation dominates, then distance to ref.
+        wrap(2, cand[2]);
         double violation = 0, dist = 0;
         int worst = -1;
         double worst_v = 0;
         for (int i = 0; i < LegIK::kLegJoints; ++i) {
-          wrapNear(cand[i], ref[i]);
-          if (cand[i] > L.upper[i] && cand[i] - 2 * kPi >= L.lower[i]) cand[i] -= 2 * kPi;
-          if (cand[i] < L.lower[i] && cand[i] + 2 * kPi <= L.upper[i]) cand[i] += 2 * kPi;
-          const double v = std::max(0.0, std::max(cand[i] - L.upper[i], L.lower[i] - cand[i]));
+          const double v = excess(i, cand[i]);
           if (v > worst_v) {
             worst_v = v;
             worst = i;
