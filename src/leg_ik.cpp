@@ -530,6 +530,18 @@ void closedFormSeed(const LegIK::Leg& L, const Isometry3d& target, const LegIK::
   const Vector3d p2 = L.hip + L.w[2];
   for (int k3 = 0; k3 < (info.reachable ? 2 : 1); ++k3) {
     cand[3] = t3[k3];
+    {  // the knee as the four ankle-and-hip branches below would wrap it (once per hip branch)
+      LegIK::LegJoints wrapped = cand;
+      double lowest = std::numeric_limits<double>::infinity();
+      for (int n = 0; n < 4; ++n) {
+        wrap(3, wrapped[3]);
+        lowest = std::min(lowest, partial({3}, wrapped));
+      }
+      if (lowest >= best_cost) {
+        cand[3] = wrapped[3];
+        continue;
+      }
+    }
     const Isometry3d E3inv = screw(L.w[3], L.r[3], -cand[3]);
     const Vector3d p = E3inv * L.hip;
     double t4[2], t5[2];
