@@ -673,6 +673,18 @@ bool verifyAt(LegWork& w, const KDL::Frame& target, const LegIK::LegJoints& q, c
   return in_limits && perr <= L.position_tolerance && rerr <= L.orientation_tolerance;
 }
 
+// verifyAt for refine's answer: refine leaves q's residual (p, r) as verifyAt would compute it (the
+// same KDL::diff of the same frames), so only the limits and the tolerances are left to check.
+bool refinedOk(LegWork& w, const LegIK::LegJoints& q, double perr, double rerr) {
+  const LegIK::Leg& L = *w.leg;
+  bool in_limits = true;
+  for (int i = 0; i < LegIK::kLegJoints; ++i) {
+    w.q(i) = q[i];
+    if (q[i] < L.lower[i] - 1e-9 || q[i] > L.upper[i] + 1e-9) in_limits = false;
+  }
+  return in_limits && perr <= L.position_tolerance && rerr <= L.orientation_tolerance;
+}
+
 // KDL forward kinematics check: residual and limits.
 bool verify(LegWork& w, const KDL::Frame& target, const LegIK::LegJoints& q, double& perr, double& rerr) {
   for (int i = 0; i < LegIK::kLegJoints; ++i) w.q(i) = q[i];
@@ -716,7 +728,7 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
   if (L.closed_form) {
     closedFormSeed(L, target_eigen, ref, q, info);
     refine(w, target, q, 20, p, r, at);
-    if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
+    if (refinedOk(w, q, p, r)) return accept(q, p, r);
     consider(q, p, r);
     // The closed form enumerates every solution: out of reach, or all branches outside the joint
     // limits, means there is none. Only one iterative try (from the warm start) for degenerate
@@ -725,7 +737,7 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
     if (info.limit_joint >= 0) {
       q = ref;
       refine(w, target, q, 30, p, r, at);
-      if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
+      if (refinedOk(w, q, p, r)) return accept(q, p, r);
       consider(q, p, r);
       goto failed;
     }
@@ -733,18 +745,18 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
   // Iterative: warm start, neutral, then spread seeds.
   q = ref;
   refine(w, target, q, 60, p, r, at);
-  if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
+  if (refinedOk(w, q, p, r)) return accept(q, p, r);
   consider(q, p, r);
   if (w.has_last) {
     q = L.neutral;
     refine(w, target, q, 60, p, r, at);
-    if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
+    if (refinedOk(w, q, p, r)) return accept(q, p, r);
     consider(q, p, r);
   }
   for (const auto& s : L.extra_seeds) {
     q = s;
     refine(w, target, q, 60, p, r, at);
-    if (verifyAt(w, target, q, at, p, r)) return accept(q, p, r);
+    if (refinedOk(w, q, p, r)) return accept(q, p, r);
     consider(q, p, r);
   }
 

@@ -148,7 +148,7 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
         iteration starts where the trunk model expects the trunk (it then takes one or two steps). The
         trunk leans toward the support foot by the least the support leg needs (trunk_lean.py; zero
         where the upright trunk works), or by `lean` (rad of roll) when given."""
-        key = tuple(np.round(np.asarray(foot, float), 7)) + (() if lean is None else (lean,))
+        key = tuple(np.round(np.asarray(foot, float), 7).tolist()) + (() if lean is None else (lean,))
         if key not in self._balanced:
             p = self.params
             bias = self.start.com_bias
