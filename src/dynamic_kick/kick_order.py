@@ -250,12 +250,13 @@ class KickOrder:
         if not kicks:
             return np.zeros((0, 4))
         cache = self.__dict__.setdefault("_family_ankles", {})   # family -> (its kick-ready pose at windup 0, ankles)
-        for c in kicks:
-            if family_key(c) not in cache:
+        keys = [family_key(c) for c in kicks]
+        for c, key in zip(kicks, keys):
+            if key not in cache:
                 four = self.family_geometry(c).kick_poses(0.0, p)
                 four = np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]])
-                cache[family_key(c)] = (four[0, :2], reach.ankles(self.kicking, pose_matrices(four)))
-        rows = [cache[family_key(c)] for c in kicks]
+                cache[key] = (four[0, :2], reach.ankles(self.kicking, pose_matrices(four)))
+        rows = [cache[key] for key in keys]
         ready = np.array([r for r, _ in rows])
         ankles = np.array([a for _, a in rows])
         direction = self.family_geometry(kicks[0]).direction

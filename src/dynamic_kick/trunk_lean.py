@@ -37,7 +37,7 @@ class TrunkLean:
             return False
         k = slice(0, 6) if support == "left" else slice(6, 12)
         lower, upper = self.servos.lower_limits[k] + margin, self.servos.upper_limits[k] - margin
-        return bool(np.all(q >= lower) and np.all(q <= upper))
+        return bool((q >= lower).all() and (q <= upper).all())
 
     def smallest(self, support, balanced, max_lean, margin):
         """(trunk, bias, lean): balanced(roll) -> (trunk pose, CoM bias) with the trunk rolled by `roll`;
