@@ -7,7 +7,8 @@ plans them: KickController.plan_kick, thread CPU time, medians over the rounds.
                             [--json OUT] [--no-unreachable] [--goals REACH.json]
 
 With --src-a / --src-b (two trees' src/ folders, each with its built _leg_ik next to the package, e.g.
-TREE/build/ws/devel/lib/python3/dist-packages/dynamic_kick), the same goals are planned by two child
+TREE/build/ws/devel/lib/python3/dist-packages/dynamic_kick; each child runs its own tree's C++ library, its devel/lib put
+first on LD_LIBRARY_PATH), the same goals are planned by two child
 processes, one per tree, alternating which goes first each round (so the machine's load falls on both
 alike), and each plan's outcome is compared goal by goal (planned or not, its phases and contact, its
 samples); --goals: every goal of a reach_benchmark --json file instead, from the YAML's standing pose
@@ -163,10 +164,25 @@ def main():
     return 0
 
 
+def tree_lib(src):
+    """The devel space's lib folder (with libdynamic_kick_ik.so) of a --src-a/--src-b folder, or None."""
+    here = os.path.realpath(src)
+    for _ in range(4):
+        if os.path.exists(os.path.join(here, "libdynamic_kick_ik.so")):
+            return here
+        here = os.path.dirname(here)
+    return None
+
+
 def ab(a, goal_list, names, sensors):
     procs = {}
     for name, src in (("A", a.src_a), ("B", a.src_b)):
         env = dict(os.environ, PYTHONPATH=src + os.pathsep + os.environ.get("PYTHONPATH", ""))
+        # the tree's own C++ library too: the binding finds libdynamic_kick_ik.so through LD_LIBRARY_PATH
+        # before its RUNPATH, so without this both children would run the sourced tree's IK
+        lib = tree_lib(src)
+        if lib is not None:
+            env["LD_LIBRARY_PATH"] = lib + os.pathsep + os.environ.get("LD_LIBRARY_PATH", "")
         p = subprocess.Popen([sys.executable, os.path.realpath(__file__), "--child"], stdin=subprocess.PIPE,
                              stdout=subprocess.PIPE, env=env)
         pickle.dump((goal_list, sensors), p.stdin)
