@@ -32,11 +32,13 @@ def raised_pose(here, rise, ball, robot, params, side):
     here = np.array(here, float)
     key = (here.tobytes(), float(rise), np.asarray(ball[:2], float).tobytes(), robot.plate(side),
            params.ball_radius, params.ball_clearance)
-    if key not in _RAISED:
+    raised = _RAISED.get(key)
+    if raised is None:          # (planners in two threads: each keeps its own answer)
+        raised = _raised_pose(here, rise, ball, robot, params, side)
         if len(_RAISED) >= RAISED_KEPT:
             _RAISED.clear()
-        _RAISED[key] = _raised_pose(here, rise, ball, robot, params, side)
-    return _RAISED[key].copy()
+        _RAISED[key] = raised
+    return raised.copy()
 
 
 def _raised_pose(here, rise, ball, robot, params, side):
