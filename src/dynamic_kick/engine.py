@@ -75,11 +75,12 @@ class KickEngine:
         p = self.params
         return self.robot.plate(support).centre + np.array([p.stabilizing_point_x, p.stabilizing_point_y])
 
-    def balanced_trunk(self, support, trunk, foot, fallback_bias):
+    def balanced_trunk(self, support, trunk, foot, fallback_bias, target=None):
         """The trunk pose (6-vector) moved horizontally so that the CoM lies over the stabilizing
-        target with the flying foot at `foot`, and the CoM's offset from base_link there."""
-        return balanced_trunk(self.com_model, self.stabilizing_target(support), support, trunk, foot,
-                              fallback_bias)
+        target (or `target`, x, y in the support sole frame) with the flying foot at `foot`, and the
+        CoM's offset from base_link there."""
+        return balanced_trunk(self.com_model, self.stabilizing_target(support) if target is None else target,
+                              support, trunk, foot, fallback_bias)
 
     def ball_reach(self, sole_z):
         """How far from its centre, horizontally, the ball reaches at the height of a foot plate

@@ -1,7 +1,8 @@
 """Both feet and the search's passes (search.SEARCHES[...]["passes"]): each pass's FootSearches, one per
 foot, take turns (so that a foot that cannot kick does not spend the time the other needs); the first
 plan found is the kick; when no pass finds one, each pass's kicks whose poses before the contact failed
-are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); when that finds none
+are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); then the late passes
+(the CoM held toward the ball, search.LATE_PASSES), each with its retries; when those find none
 either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
 what stopped it."""
 from . import search as search_module
@@ -28,6 +29,17 @@ def plan_feet(engine, goal, starts, search="default"):
                            FootSearch.stretched_steps) or fallback(searches)
         if plan is not None:
             return plan, None
+    # then the late passes (the CoM held toward the ball: com_shift.py), each with its shorter-stretch
+    # retries; every plan found before stays as it was
+    for variant in SEARCHES[search]["late_passes"] if engine.params.max_com_shift > 0.0 else ():
+        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+        plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
+        if plan is None:
+            plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
+                               FootSearch.stretched_steps) or fallback(searches)
+        if plan is not None:
+            return plan, None
+        tried.append(searches)
     for searches in tried:
         for f in searches:
             if f.kicking not in first:

@@ -20,6 +20,10 @@ class KickParams:
                                          # (the flying leg's hip forward: the thighs pass each other)
     max_trunk_lean: float = 0.2          # rad the trunk may roll toward the support foot in single support
                                          # where the support leg's joints need it (trunk_lean.py); 0: upright
+    max_com_shift: float = 0.5           # of the way from the stabilizing point to the support sole's edge,
+                                         # toward the ball, the CoM may be held over in single support for a
+                                         # kick the flying leg cannot reach otherwise (the search's late
+                                         # passes: com_shift.py); 0: never
     foot_distance: float = 0.16
     windup_distance: float = 0.13
     follow_through: float = 0.03

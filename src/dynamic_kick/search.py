@@ -33,6 +33,7 @@ from typing import Optional
 import numpy as np
 
 from .candidates import Candidate, back_paths, paths, shortest_stretch, windup_distances
+from .com_shift import shifted_target
 from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry, kick_times
@@ -56,6 +57,11 @@ PASSES = ({}, {"run_up_turns": 5, "crouch": True, "pelvis_turn": 1, "kick_checks
 # the whole stretch at max_kick_speed, candidates.shortest_stretch) and the same run-up, the kick-ready
 # point nearer the ball; the exhaustive search has it as a pass
 STRETCH_FRACTION = 0.5
+# the late passes, run for both feet only when every pass and its shorter-stretch retries found no kick
+# (feet_search.plan_feet: every plan the passes find stays as it was): the CoM held toward the ball,
+# max_com_shift of the way to the support sole's edge (com_shift.py), at trunk_height and lowered
+LATE_PASSES = ({"com_shift": True, "run_up_turns": 5, "kick_checks": 16, "full_checks": 3},
+               {"com_shift": True, "run_up_turns": 5, "crouch": True, "kick_checks": 10, "full_checks": 2})
 # the reach bound as the search's gate (FootSearch.contact_possible): a pass stops after GATE_AFTER kicks
 # when no contact pose of its foot passes the robot model, and after the first pass such a foot is not
 # searched again (feet_search.plan_feet)
@@ -65,11 +71,12 @@ STRETCH_BUDGET = 0.5    # of the pass's kicks and whole plans, for those retried
 # the two searches: how dense the candidates, whether the reach bound prunes, how many whole plans
 SEARCHES = {
     "default": dict(windups=dict(count=9, longest=3.0), offsets=3, tilts=3, heights=3, approaches=1,
-                    run_up_turns=1, reach_prune=True, passes=PASSES,
+                    run_up_turns=1, reach_prune=True, passes=PASSES, late_passes=LATE_PASSES,
                     kick_checks=48, full_checks=6, turn=12),
     "exhaustive": dict(windups=dict(count=19, longest=5.0), offsets=9, tilts=5, heights=5, approaches=5,
                        run_up_turns=1, reach_prune=False,
                        passes=({}, {"crouch": True}, {"stretch": STRETCH_FRACTION}),
+                       late_passes=({"com_shift": True}, {"com_shift": True, "crouch": True}),
                        kick_checks=None, full_checks=None, turn=None),
 }
 
@@ -124,6 +131,12 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
             self.params = replace(self.params, contact_margin=self.stretch)
         self.check = engine.feasibility(self.params)
         self.support = "right" if kicking == "left" else "left"
+        # where the balanced trunks put the CoM: the stabilizing point, or toward the ball (com_shift.py)
+        self.com_target = engine.stabilizing_target(self.support)
+        if self.variant.get("com_shift"):
+            ball = start.footprint @ np.array([goal.ball_x, goal.ball_y, 0.0, 1.0])
+            self.com_target = shifted_target(self.robot.plate(self.support), self.com_target, ball[:2],
+                                             self.params.max_com_shift)
         self._balanced = {}
         self._stretched = None
         self.deferred = []          # kicks whose poses before the contact failed (stretched_steps)
@@ -155,11 +168,11 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
             if self._trunk_model is not None:
                 base, gain, raised = self._trunk_model
                 expected = base[:2] + gain @ (np.asarray(foot[:2]) - raised[:2])
-                bias = self.engine.stabilizing_target(self.support) - expected
+                bias = self.com_target - expected
 
             def balanced(roll):
                 over_support = np.array([0.0, 0.0, p.trunk_height, roll, p.trunk_pitch, self.trunk_yaw])
-                return self.engine.balanced_trunk(self.support, over_support, foot, bias)
+                return self.engine.balanced_trunk(self.support, over_support, foot, bias, self.com_target)
             if lean is not None or self.engine.lean is None:
                 self._balanced[key] = balanced(lean or 0.0)
             else:
@@ -190,6 +203,8 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
         _, c, v = self.best
         crouch = ", trunk lowered to %.3f m" % self.params.trunk_height if self.variant.get("crouch") else ""
         crouch += ", pelvis turned %.2f rad" % self.trunk_yaw if self.trunk_yaw else ""
+        if self.variant.get("com_shift"):
+            crouch += ", CoM toward the ball"
         return "%s (closest: %s%s)" % (v.reason, describe(c), crouch)
 
     # ---------------------------------------------------------------- the search
