@@ -2,8 +2,9 @@
 """An upper bound of the reach: which refused goals no kick of the engine's design can do, because the
 flying foot cannot even be at the ball at the moment of contact. For each goal a reach_benchmark --json
 file refused, every foot, face (toe or side), contact point along the face (the exhaustive search's 9),
-tilt (5), trunk height (trunk_height or lowered by max_trunk_drop) and pelvis turn (none, towards or
-away from the kick, max_trunk_turn) is tried: the flying sole at the contact point at kick_height, the
+tilt (5), trunk height (trunk_height or lowered by max_trunk_drop), pelvis turn (none, towards or
+away from the kick, max_trunk_turn) and the CoM over the stabilizing point or moved toward the ball
+(the late passes: com_shift.py) is tried: the flying sole at the contact point at kick_height, the
 trunk balanced over the support foot, through the robot model (IK, joint limits, the legs' collision
 with `--min-leg-distance`, default 0: the legs merely apart). A goal for which none passes cannot be
 kicked whatever the windup, run-up, speed or timing; the others might.
@@ -42,7 +43,8 @@ from dynamic_kick.search import FootSearch
 from dynamic_kick.urdf_text import read_urdf
 
 VARIANTS = ({}, {"crouch": True}, {"pelvis_turn": 1}, {"pelvis_turn": -1},
-            {"crouch": True, "pelvis_turn": 1}, {"crouch": True, "pelvis_turn": -1})
+            {"crouch": True, "pelvis_turn": 1}, {"crouch": True, "pelvis_turn": -1},
+            {"com_shift": True}, {"com_shift": True, "crouch": True})   # the search's late passes' trunks
 
 
 def contact_verdicts(engine, goal, kicking, start, search="exhaustive"):

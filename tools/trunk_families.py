@@ -30,7 +30,7 @@ from dynamic_kick.geometry import pose_matrix
 from dynamic_kick.keyframes import KickGeometry, balanced_trunk
 from dynamic_kick.search import FootSearch
 from reach_bound import standing_robot, tool_arguments
-from trunk_scan import sample
+from trunk_scan import finish, sample
 
 FAMILIES = ("lean_ball", "roll_flying", "pitch_fwd", "pitch_back", "com_ball")
 AMOUNTS = (0.25, 0.5, 0.75, 1.0)
@@ -121,12 +121,7 @@ def main():
                                                          goal.kick_speed, plan_ok, found))
         sys.stdout.flush()
         out.append(dict(goal=r["goal"], plan=plan_ok, found={k: list(v) for k, v in found.items()}))
-    for k, n in tally.items():
-        print("%4d  %s" % (n, k))
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(out, f, indent=1)
-    return 0
+    return finish(tally, out, a.json)
 
 
 if __name__ == "__main__":

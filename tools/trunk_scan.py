@@ -112,6 +112,16 @@ def scan_foot(engine, goal, kicking, start, draws, follow, rng):
     return out
 
 
+def finish(tally, rows, path):
+    """Print the tally (counts by what they count); the rows to the JSON file `path` when given."""
+    for k, n in tally.items():
+        print("%4d  %s" % (n, k))
+    if path:
+        with open(path, "w") as f:
+            json.dump(rows, f, indent=1)
+    return 0
+
+
 def main():
     ap = tool_arguments(__doc__.splitlines()[0])
     ap.add_argument("--draws", type=int, default=2000)
@@ -148,12 +158,7 @@ def main():
                   med("turn"), med("drop"), med("com_x"), med("com_y"), held, bal))
         sys.stdout.flush()
         result.append(dict(goal=r["goal"], plan_trunk=plan_trunk, draws=recs))
-    for k, n in tally.items():
-        print("%4d  %s" % (n, k))
-    if a.json:
-        with open(a.json, "w") as f:
-            json.dump(result, f, indent=1)
-    return 0
+    return finish(tally, result, a.json)
 
 
 if __name__ == "__main__":
