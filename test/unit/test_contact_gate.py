@@ -52,7 +52,8 @@ def test_a_ball_no_foot_can_be_at_is_not_searched_beyond_the_first_pass(kinemati
     assert isinstance(without, str) and isinstance(with_gate, str)
     assert with_gate.startswith(without.split("; nearest")[0]) and "would have to reach" in with_gate
     assert "right foot: the right leg would have to reach" in with_gate
-    assert len(every) == 6                                         # 3 passes x 2 feet without the gate
+    # every pass (the late ones too) x 2 feet without the gate
+    assert len(every) == 2 * (len(search.SEARCHES["default"]["passes"]) + len(search.SEARCHES["default"]["late_passes"]))
     assert [v for _, v in gated] == [(), ()]                       # the first pass only, both feet
 
 

@@ -55,7 +55,7 @@ class BallSpeeds:
         for i, (ahead, aside, deg) in enumerate(goals):
             goal = KickGoal(places.x(ahead), places.y(aside), math.radians(deg), DEMO_FRACTION * speed)
             t = task("dynamic", (goal.ball_x, goal.ball_y, goal.kick_yaw, goal.kick_speed), seed=i + 1,
-                     params=dict(max_kick_speed=speed))
+                     params=dict(max_kick_speed=speed, max_com_shift=0.0))   # as kick_speed.py
             # watched AFTER s past the kick's end, not kick_benchmark's 2 s: the ball's top speed is
             # reached at the contact, and a robot going over is past UPRIGHT_LIMIT by then
             r = run_kick(self.worker.sim(t["friction"], None), self.worker.controller(t), goal, after=AFTER,

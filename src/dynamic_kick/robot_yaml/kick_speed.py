@@ -29,7 +29,9 @@ def straight_kick_refusals(yaml_text: str, urdf_xml: str, speed: float, goals=ST
     from ..kinematics import Kinematics
     from ..robot_config import load_robot_config
     robot = load_robot_config(yaml.safe_load(yaml_text))
-    params = replace(KickParams.from_dict(robot.kick_defaults), max_kick_speed=speed)
+    # the ordinary passes only: a straight kick in front of a foot must plan with the CoM over the
+    # stabilizing point (the late passes' CoM toward the ball, com_shift.py, is for balls beyond it)
+    params = replace(KickParams.from_dict(robot.kick_defaults), max_kick_speed=speed, max_com_shift=0.0)
     places = GoalPlaces.of(robot, params)
     controller = KickController(robot, Kinematics(robot, urdf_xml), params)
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
