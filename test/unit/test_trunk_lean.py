@@ -80,7 +80,8 @@ def test_a_wide_hipped_robot_leans_its_trunk_over_the_support_foot_by_the_least_
     """Seed 114: the straight kick plans with the trunk rolled toward the support foot in single support,
     by no more than max_trunk_lean and by no less than the support leg needs (a step of the lean's
     resolution less leaves its joints infeasible), the CoM balanced over the support foot with the lean
-    counted; with max_trunk_lean 0 the same goal is refused at a joint limit of the support leg."""
+    counted; with max_trunk_lean 0 (and the CoM over the stabilizing point, max_com_shift 0) the same goal
+    is refused at a joint limit of the support leg."""
     _path, robot, kinematics = leaning_robot
     controller = KickController(robot, kinematics)
     engine, params = controller.engine, controller.engine.params
@@ -101,7 +102,9 @@ def test_a_wide_hipped_robot_leans_its_trunk_over_the_support_foot_by_the_least_
     less[3] += params.max_trunk_lean / 2 ** BISECTIONS
     less, _bias = engine.balanced_trunk("left", less, foot, plan.com_bias_at(t_over))
     assert not engine.lean.support_feasible("left", less, margin)
-    upright = KickController(robot, kinematics, replace(params, max_trunk_lean=0.0))
+    # upright with the CoM over the stabilizing point (the late passes' CoM moved toward the ball,
+    # com_shift.py, is another way the support leg may get there)
+    upright = KickController(robot, kinematics, replace(params, max_trunk_lean=0.0, max_com_shift=0.0))
     with pytest.raises(GoalUnreachable) as refused:
         upright.plan_kick(goal, sensors)
     assert "limit" in str(refused.value)
