@@ -37,6 +37,7 @@ def test_a_side_kick_from_between_the_feet_plans_with_the_shorter_stretch(kinema
     controller = KickController(ROBOT, kinematics, PARAMS)
     with monkeypatch.context() as m:
         m.setattr(search, "STRETCH_FRACTION", 1.0)      # the whole stretch only: as before
+        m.setitem(search.SEARCHES["default"], "late_passes", ())   # and no late passes (com_shift.py)
         with pytest.raises(GoalUnreachable) as refused:
             controller.plan_kick(goal, standing())
     assert "would have to reach" in str(refused.value) or "cannot reach" in str(refused.value)
