@@ -107,11 +107,30 @@ class ServoMixin:
                                         positionGains=[gain] * k, velocityGains=[self.velocity_gain] * k)
 
     def _servo_torque_at_speed(self):
-        """A DC motor's torque falls with its speed: stall torque at rest, none at the no-load speed
-        (the URDF's velocity limit). Every servo in one call."""
-        vel = self._joint_state_now()[1]
-        forces = [e * max(0.05, 1.0 - abs(v) / vmax) for e, v, vmax in zip(self._efforts, vel, self._speed_limits)]
-        applied = self._applied
+        """The servo's torque bound: a DC motor driven toward its aim (duty 0..1 of the supply, never
+        away from it) with its current limited to the stall current. Its torque toward the aim is
+        stall * (duty - speed toward the aim / no-load speed), within +-stall:
+        - pushing toward the aim while the joint runs toward it: at most stall * (1 - |v| / no-load
+          speed), none at the no-load speed (the URDF's velocity limit);
+        - pushing toward the aim while the joint runs away from it (overshot, or pushed off by a load):
+          the back-EMF adds to the supply, the current limit bounds it: the stall torque;
+        - pushing against the motion while the joint runs toward its aim faster than the servo's
+          target speed: the motor's own back-EMF at no drive, stall * |v| / no-load speed.
+        The motor pushes toward its target speed (pybullet's motor: v_des = kp * (aim - q) / dt,
+        within the velocity limit). Real servos have at least these bounds (a current limit above the
+        stall current, a derivative term that reverses the drive), so the simulation is not kinder.
+        Every servo in one call."""
+        pos, vel = self._joint_state_now()[:2]
+        rate = self._motor_gains["positionGains"][0] / self.time_step
+        applied = [self._applied[n] for n in self.joint_names]
+        forces = []
+        for e, q, v, vmax, aim in zip(self._efforts, pos, vel, self._speed_limits, applied):
+            error = aim - q
+            push = max(-vmax, min(vmax, rate * error)) - v
+            if push * error > 0.0:      # toward the aim
+                bound = 1.0 - v * math.copysign(1.0, error) / vmax
+            else:                       # against the motion, the aim still ahead: the back-EMF's drag
+                bound = abs(v) / vmax
+            forces.append(e * max(0.05, min(1.0, bound)))
         self._p.setJointMotorControlArray(self.body, self._joint_idx, pybullet.POSITION_CONTROL,
-                                          targetPositions=[applied[n] for n in self.joint_names], forces=forces,
-                                          **self._motor_gains)
+                                          targetPositions=applied, forces=forces, **self._motor_gains)

@@ -414,6 +414,47 @@ def test_realistic_servos_lag_and_read_off_by_their_zero():
     assert abs(real.total_mass() - ideal.total_mass()) > 1e-3
 
 
+def test_realistic_servo_brakes_a_fast_swing_with_its_stall_torque():
+    """Torque falling with speed bounds a motor driving along its motion; one that overshot its aim
+    brakes with its stall torque (the back-EMF adds to the supply): a servo at its top speed sent back
+    to where it is stops within what it travels in its command delay, plus a degree, not swinging on
+    at a twentieth of its torque."""
+    sim = KidSim(robot=ROBOT, realism="robot", imu_noise=False)
+    joint = other_joint(sim)
+    names = sim.joint_states()[0]
+    i = names.index(joint)
+    lo, hi = sim.limits[joint]
+    for _ in range(100):
+        sim.step()
+    start = sim.joint_states()[1][i]
+    far = hi if hi - start > start - lo else lo
+    sim.set_joint_goals({joint: far})
+    stop, top, beyond, driving, braking, before = None, 0.0, 0.0, [], [], 0.0
+    effort, vmax = sim.effort[joint], sim.velocity_limit[joint]
+    for _ in range(500):
+        sim.step()
+        _, pos, vel, eff = sim.joint_states()
+        q, v, torque = pos[i], vel[i], eff[i]
+        before, speed = abs(v), before         # the torque of a tick is bound by the speed it began with
+        if stop is None:
+            top = max(top, abs(v))
+            driving.append((speed, abs(torque)))
+            if abs(q - start) > 0.5 * abs(far - start):
+                stop = q
+                sim.set_joint_goals({joint: stop})
+            continue
+        beyond = max(beyond, (q - stop) * math.copysign(1.0, far - start))
+        if speed > 0.5 * vmax:
+            braking.append(abs(torque))
+    assert stop is not None and top > 0.9 * vmax
+    assert max(s for s, _ in driving) > 0.9 * vmax
+    assert all(t <= effort * max(0.05, 1.0 - s / vmax) + 0.02 * effort for s, t in driving)
+    assert braking and max(braking) > 0.6 * effort      # driving at over half its top speed: under half
+    travel = top * (sim.faults.command_delay + sim.time_step)
+    assert 0.0 < beyond < travel + math.radians(1.0)
+    sim.close()
+
+
 def test_realistic_pressure_cells_read_off_the_true_load():
     real = KidSim(robot=ROBOT, realism="robot", imu_noise=False)
     for _ in range(300):
