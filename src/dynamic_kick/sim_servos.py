@@ -107,19 +107,22 @@ class ServoMixin:
                                         positionGains=[gain] * k, velocityGains=[self.velocity_gain] * k)
 
     def _servo_torque_at_speed(self):
-        """The servo's torque bound: a DC motor driven toward its aim (duty 0..1 of the supply, never
-        away from it) with its current limited to the stall current. Its torque toward the aim is
-        stall * (duty - speed toward the aim / no-load speed), within +-stall:
-        - pushing toward the aim while the joint runs toward it: at most stall * (1 - |v| / no-load
-          speed), none at the no-load speed (the URDF's velocity limit);
-        - pushing toward the aim while the joint runs away from it (overshot, or pushed off by a load):
-          the back-EMF adds to the supply, the current limit bounds it: the stall torque;
-        - pushing against the motion while the joint runs toward its aim faster than the servo's
-          target speed: the motor's own back-EMF at no drive, stall * |v| / no-load speed.
-        The motor pushes toward its target speed (pybullet's motor: v_des = kp * (aim - q) / dt,
-        within the velocity limit). Real servos have at least these bounds (a current limit above the
-        stall current, a derivative term that reverses the drive), so the simulation is not kinder.
-        Every servo in one call."""
+        """The servo's torque bound at its speed, that of a DC motor driven toward its aim (from the
+        stall torque, the URDF's effort, and the no-load speed, its velocity limit) with its current
+        limited to the stall current:
+        - pushing along the motion toward the aim: stall * (1 - |v| / no-load speed), none at the
+          no-load speed;
+        - pushing toward the aim while the joint runs away from it (it overshot, or a load pushes it
+          off): the back-EMF adds to the supply, the current limit bounds it: the stall torque;
+        - pushing against the motion while the joint runs toward its aim faster than the servo's target
+          speed: at least the motor's own back-EMF drag with the drive off, stall * |v| / no-load speed
+          (and, as before, at low speed what the motor's driving bound would be).
+        The motor pushes toward its target speed (pybullet's motor: v_des = kp * (aim - q) / dt within
+        the velocity limit). A real servo brakes at least this hard (its current limit at or above the
+        stall current, a derivative term reversing the drive), so the simulation is not kinder; a bound
+        blind to the direction, as before, let a fast swing run 19 deg past its aim at 5 % of the
+        effort (the flying hip roll of a fast crossing kick, into the support leg). Every servo in one
+        call."""
         pos, vel = self._joint_state_now()[:2]
         rate = self._motor_gains["positionGains"][0] / self.time_step
         applied = [self._applied[n] for n in self.joint_names]
@@ -127,10 +130,11 @@ class ServoMixin:
         for e, q, v, vmax, aim in zip(self._efforts, pos, vel, self._speed_limits, applied):
             error = aim - q
             push = max(-vmax, min(vmax, rate * error)) - v
-            if push * error > 0.0:      # toward the aim
-                bound = 1.0 - v * math.copysign(1.0, error) / vmax
+            driving = 1.0 - abs(v) / vmax
+            if push * error > 0.0:      # toward the aim: along the motion, or braking one that overshot
+                bound = driving if v * error > 0.0 else 1.0
             else:                       # against the motion, the aim still ahead: the back-EMF's drag
-                bound = abs(v) / vmax
+                bound = max(driving, abs(v) / vmax)
             forces.append(e * max(0.05, min(1.0, bound)))
         self._p.setJointMotorControlArray(self.body, self._joint_idx, pybullet.POSITION_CONTROL,
                                           targetPositions=applied, forces=forces, **self._motor_gains)
