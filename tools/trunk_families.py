@@ -20,17 +20,16 @@ import collections
 import json
 import math
 import sys
-from dataclasses import replace
 
 import numpy as np
 
-from dynamic_kick.candidates import approaches, kicks as candidate_kicks, windup_distances
+from dynamic_kick.candidates import kicks as candidate_kicks
 from dynamic_kick.engine import KickGoal
 from dynamic_kick.geometry import pose_matrix
-from dynamic_kick.keyframes import KickGeometry, balanced_trunk
+from dynamic_kick.keyframes import balanced_trunk
 from dynamic_kick.search import FootSearch
 from reach_bound import standing_robot, tool_arguments
-from trunk_scan import finish, sample
+from trunk_scan import finish, kick_passes
 
 FAMILIES = ("lean_ball", "roll_flying", "pitch_fwd", "pitch_back", "com_ball")
 AMOUNTS = (0.25, 0.5, 0.75, 1.0)
@@ -66,19 +65,8 @@ def trunk_for(fs, family, amount, ready, com_margin):
 
 
 def passes(fs, cands, trunk_of):
-    p = fs.params
-    for c in cands:
-        for w in windup_distances(p, fs.engine.min_run_up, count=9, longest=3.0):
-            for turn in approaches(p, 3):
-                k = replace(c, windup=w, approach=turn)
-                g = KickGeometry.of(fs.goal, k, fs.start.footprint, fs.robot, p)
-                poses = g.kick_poses(k.windup, p, k.approach)
-                trunk = trunk_of(poses["ready"])
-                v = fs.check.poses([sample(fs, poses[n], trunk, "windup" if n == "ready" else "kick")
-                                    for n in ("ready", "contact_in", "contact_out", "end")])
-                if v.ok:
-                    return True
-    return False
+    """Whether some candidate of cands passes the kick's four poses with the trunk trunk_of(ready)."""
+    return any(kick_passes(fs, c, trunk_of) for c in cands)
 
 
 def main():
