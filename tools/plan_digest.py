@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Whether two trees plan the same kicks, goal by goal: each goal of the quick grid (or the whole region)
 planned in-process from the standing robot, its outcome and a digest of the plan (every 10 ms sample's
-trunk and flying foot, rounded to 1e-6) written to a JSON file; --compare says which goals differ.
+trunk and flying foot, rounded to 1e-6), or an UNREACHABLE answer's reason, written to a JSON file;
+--compare says which goals' answers differ, and apart from them which refusals' reasons.
 
   python3 tools/plan_digest.py OUT.json [--urdf U --robot-yaml Y] [--region]
   python3 tools/plan_digest.py --compare A.json B.json
@@ -37,8 +38,8 @@ def digests(urdf, robot_yaml, region):
         except GoalRejected:
             rows.append(dict(status="rejected"))
             continue
-        except GoalUnreachable:
-            rows.append(dict(status="unreachable"))
+        except GoalUnreachable as e:
+            rows.append(dict(status="unreachable", reason=str(e)))
             cpu += time.process_time() - start
             continue
         cpu += time.process_time() - start
@@ -58,9 +59,16 @@ def main():
     a = ap.parse_args()
     if a.compare:
         rows = [json.load(open(path)) for path in a.compare]
-        differ = [i for i, (x, y) in enumerate(zip(*rows)) if x != y]
+        # the answers (outcome, foot, plan digest); the UNREACHABLE reasons (where both files have them) apart
+        answers = [[{k: v for k, v in r.items() if k != "reason"} for r in rs] for rs in rows]
+        differ = [i for i, (x, y) in enumerate(zip(*answers)) if x != y]
         print("%d of %d goals the same%s" % (len(rows[0]) - len(differ), len(rows[0]),
                                              "; differ: %s" % differ if differ else ""))
+        reasons = [i for i, (x, y) in enumerate(zip(*rows)) if "reason" in x and "reason" in y]
+        other = [i for i in reasons if rows[0][i]["reason"] != rows[1][i]["reason"]]
+        if reasons:
+            print("%d of %d refusals' reasons the same%s" % (len(reasons) - len(other), len(reasons),
+                                                             "; differ: %s" % other if other else ""))
         return 1 if differ or len(rows[0]) != len(rows[1]) else 0
     from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
     rows, cpu = digests(a.urdf or DEFAULT_URDF, a.robot_yaml or DEFAULT_YAML, a.region)

@@ -1,7 +1,7 @@
-"""The retries of one kick's stage 2 (the kick's poses, the servos on the kick phase; search.py): the
-run-up turned where the kick-ready pose fails, lengthened where the legs' torque cannot drive it. A mixin
-of search.FootSearch, which provides the goal, the robot, the parameters, the checks (kick_poses), the
-trunk model and the misses."""
+"""Stage 2 of the search (search.py) and its retries: the kick's poses with the trunk the plan holds
+through the kick, the servos on the kick phase (kick_poses); the run-up turned where the kick-ready pose
+fails, lengthened where the legs' torque cannot drive it. A mixin of search.FootSearch, which provides
+the goal, the robot, the parameters, the checks, the balanced trunks, the trunk model and the misses."""
 from dataclasses import replace
 
 import numpy as np
@@ -9,7 +9,8 @@ import numpy as np
 from .candidates import Candidate, approaches
 from .feasibility import Verdict
 from .geometry import pose_matrix
-from .keyframes import KickGeometry
+from .keyframes import KickGeometry, kick_times
+from .kick_plan import KickSample
 
 TURNS_TRIED = 2                         # turned run-ups tried per kick whose kick-ready pose failed
 # a kick whose kick-ready pose fails with the trunk model's trunk and the legs merely apart is refused
@@ -73,3 +74,23 @@ class RunUpRetries:
         ready = [g.ready_surface_point(c.windup, self.params, u) for u in turns]
         order = np.argsort([np.linalg.norm(r - hip[:2]) for r in ready])[:TURNS_TRIED]
         return [replace(c, approach=turns[i]) for i in order]
+
+    def kick_poses(self, c: Candidate, g: KickGeometry) -> Verdict:
+        """Stage 2: the kick's poses with the trunk the plan holds through the kick (IK, limits, the
+        legs' collision), then the servos on the kick phase (ServoChecks.kick_verdict: their speed
+        through the contact, on the run-up, the leg's torque), exact for the plan."""
+        if self.check.servos is None:
+            return Verdict(True)
+        poses = g.kick_poses(c.windup, self.params, c.approach)
+        trunk = pose_matrix(self.balance(poses["ready"])[0])
+        samples = [KickSample(t=0.0, phase="windup" if name == "ready" else "kick", support=self.support,
+                              trunk=trunk, flying_foot=pose_matrix(pose), done=False)
+                   for name, pose in poses.items()]
+        verdict = self.check.poses(samples)
+        verdict.reason = verdict.reason.replace(" (t=0.00 s)", "")
+        if not verdict.ok:
+            return verdict
+        # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
+        velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
+        return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
+                                       kick_times(c.windup, g.foot_velocity, self.params))

@@ -23,25 +23,26 @@ The default search has budgets (kicks and whole plans per foot, the feet taking 
 search (`search="exhaustive"`) has none, no reach bound, and denser windups, contact points, tilts and
 heights: what it plans and the default does not is what the default misses (scripts/reach_benchmark).
 
-Stage 2's retries (the run-up turned, lengthened): kick_retries.py; stage 3: path_stage.py; a kick whose
-poses before the contact fail is kept and tried last on a shorter constant-speed stretch
-(stretched_steps). Both feet and the passes: feet_search.py. One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
+Stage 2 and its retries (the run-up turned, lengthened): kick_retries.py; stage 3: path_stage.py;
+stage 4: whole_stage.py; a kick whose poses before the contact fail is kept and tried last on a shorter
+constant-speed stretch (stretch_retries.py). The screens: kick_families.py (a pass after the first
+none of whose families may have a kick is not searched), kick_order.py (the order, the reach bound, the
+contact gate). Both feet and the passes: feet_search.py. One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
 the engine holds only the robot model and the parameters."""
 from dataclasses import dataclass, replace
 from typing import Optional
 
 import numpy as np
 
-from .candidates import Candidate, back_paths, paths, shortest_stretch, windup_distances
+from .candidates import Candidate, paths, shortest_stretch, windup_distances
 from .com_shift import shifted_target
 from .feasibility import Verdict
-from .geometry import pose_matrix
-from .keyframes import KickGeometry, kick_times
 from .kick_families import KickFamilies
-from .kick_order import REACH_TOLERANCE, KickOrder
+from .kick_order import KickOrder
 from .kick_retries import RunUpRetries
 from .path_stage import PathStage
-from .kick_plan import KickSample
+from .stretch_retries import StretchRetries
+from .whole_stage import WholeStage
 
 # The default search's passes, each run for both feet only when the ones before found no kick:
 # Eq. (2)'s kicks at trunk_height; then, with a smaller budget, the trunk max_trunk_drop lower (the hip
@@ -107,7 +108,7 @@ def describe(c: Candidate):
                                                                         stretch)
 
 
-class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
+class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage, StretchRetries, WholeStage):
     def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None):
         """variant: one of a search's passes (PASSES): run_up_turns overrides the mode's, crouch plans
         the kick with the trunk max_trunk_drop below trunk_height, stretch runs the foot at constant
@@ -249,40 +250,11 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
                 return result or None
         return None
 
-    def stretched_steps(self):
-        """After steps() (for every pass: feet_search.plan_feet, so that a kick on the configured
-        stretch, at any pass, stays as it was): the kicks whose poses before the contact failed
-        (the kick-ready pose, or the stretch's start: inside the support leg, beyond the reach) where
-        the contact's may not, again on the shorter stretch with the same run-up, the kick-ready point
-        nearer the ball; STRETCH_BUDGET of the pass's kicks and whole plans. A generator as steps()."""
-        share = STRETCH_BUDGET
-        kicks = self.deferred[:self.stretched_budget()]
-        if self.mode["full_checks"] is not None:
-            self.full_checks = self.mode["full_checks"] - max(1, int(self.mode["full_checks"] * share))
-        search = self.stretched() if kicks else None
-        if kicks and self.engine.reach is not None:
-            # the reach bound on the shortened kicks' own poses, as on every kick: a contact beyond the
-            # leg's span is not brought nearer by a shorter stretch
-            spans = search.kick_spans([search.shortened(b) for b in kicks])
-            kicks = [b for b, span in zip(kicks, spans)
-                     if span.max() <= self.engine.reach.span_max + REACH_TOLERANCE
-                     and search.family_possible(search.shortened(b))]
-        for base in kicks:
-            result = yield from self.try_kick(search, search.shortened(base))
-            if result is not None:
-                return result or None
-        return None
-
     def first_kick(self):
         """Whether this is the first pass's first kick, the configured order's most comfortable: it mostly
         passes, so the cheaper screens before stage 2 and the path's robot model are left to the checks
         after them."""
         return not self.variant and self.kick_checks == 1
-
-    def stretched_budget(self):
-        """How many of the kept kicks stretched_steps tries (STRETCH_BUDGET of the pass's kicks)."""
-        k = self.mode["kick_checks"]
-        return len(self.deferred) + 1 if k is None else int(k * STRETCH_BUDGET)
 
     def try_kick(self, search, base, keep=False):
         """One kick through stage 2 (with `search`'s parameters), then stages 3 and 4: as paths_of
@@ -320,40 +292,6 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
         yield
         return None
 
-    # ---------------------------------------------------------------- the shorter stretch
-    def before_contact(self, c: Candidate, verdict: Verdict):
-        """Whether the kick's poses failed before the contact (the kick-ready pose or the constant-speed
-        stretch's start: stage 2 checks ready, contact in, contact out, end) in the robot model, so
-        that a shorter stretch may pass (default search only: the exhaustive one has it as a pass)."""
-        return (not c.stretch and verdict.kind in ("ik", "collision", "limits") and verdict.progress < 0.5
-                and self.may_shorten())
-
-    def may_shorten(self):
-        """Whether this goal's kicks may be retried on a shorter stretch (default search only)."""
-        p = self.engine.params
-        return (self.mode["reach_prune"]
-                and shortest_stretch(p, self.goal.kick_speed, STRETCH_FRACTION) < p.contact_margin - 0.002)
-
-    def stretched(self):
-        """This pass with the constant-speed stretch at STRETCH_FRACTION of contact_margin: its own
-        parameters and checks, the balanced trunks, the budgets and the misses shared with this one."""
-        if self._stretched is None:
-            other = FootSearch(self.engine, self.goal, self.kicking, self.start, self.search,
-                               dict(self.variant, stretch=STRETCH_FRACTION))
-            other._balanced, other.miss = self._balanced, self.miss
-            self._stretched = other
-        return self._stretched
-
-    def searching(self, c: Candidate):
-        """The search whose parameters fit the kick's stretch (this one, or stretched())."""
-        return self.stretched() if c.stretch and not self.stretch else self
-
-    def shortened(self, c: Candidate):
-        """The kick on this search's stretch with the same run-up: its kick-ready point nearer the ball
-        by what the stretch lost."""
-        lost = self.engine.params.contact_margin - self.stretch
-        return replace(c, stretch=self.stretch, windup=c.windup - lost)
-
     def trunk_model(self):
         """(trunk pose at the raised foot, gain, raised foot pose): balancing puts the trunk at
         trunk + gain @ (foot xy - raised xy) for a flying foot elsewhere, nearly (three balanced
@@ -369,59 +307,3 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
             self._trunk_model = (base, gain, raised)
         return self._trunk_model
 
-    def kick_poses(self, c: Candidate, g: KickGeometry) -> Verdict:
-        """Stage 2: the kick's poses with the trunk the plan holds through the kick (IK, limits, the
-        legs' collision), then the servos on the kick phase (ServoChecks.kick_verdict: their speed
-        through the contact, on the run-up, the leg's torque), exact for the plan."""
-        if self.check.servos is None:
-            return Verdict(True)
-        poses = g.kick_poses(c.windup, self.params, c.approach)
-        trunk = pose_matrix(self.balance(poses["ready"])[0])
-        samples = [KickSample(t=0.0, phase="windup" if name == "ready" else "kick", support=self.support,
-                              trunk=trunk, flying_foot=pose_matrix(pose), done=False)
-                   for name, pose in poses.items()]
-        verdict = self.check.poses(samples)
-        verdict.reason = verdict.reason.replace(" (t=0.00 s)", "")
-        if not verdict.ok:
-            return verdict
-        # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
-        velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
-        return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
-                                       kick_times(c.windup, g.foot_velocity, self.params))
-
-    def whole(self, c: Candidate):
-        """Stage 4: (plan, verdict), the plan slowed where the servos lag, another way back when the
-        legs meet on it; (None, verdict) with the miss recorded when it fails."""
-        backs = back_paths(c)
-        for back in backs:
-            self.full_checks += 1
-            c = replace(c, back=back)
-            plan, verdict = self.slowed(c)
-            if plan is not None:
-                return plan, verdict
-            if verdict.phase != "move_back" or back == backs[-1] or (
-                    self.mode["full_checks"] is not None and self.full_checks >= self.mode["full_checks"]):
-                break
-        self.miss(c, verdict, 3)
-        return None, verdict
-
-    def slowed(self, c: Candidate):
-        slow = {}
-        for _ in range(4):
-            plan = self.engine.build(self.goal, c, self.start, slow, balance=self.balance)
-            samples = plan.samples()
-            verdict = self.check.check(plan, samples)
-            if verdict.overload:
-                for name, (ratio, _joint) in verdict.overload.items():
-                    slow[name] = slow.get(name, 1.0) * ratio * 1.05
-                continue
-            if verdict.ok:
-                angles, verdict = verdict.angles, self.check.final_word(samples)
-                if verdict.ok:
-                    # the legs apart on a robot whose joint zeros are off too: else kept, and the search goes on
-                    verdict = self.check.zero_error_verdict(samples, angles, self.check.risky_rows(samples))
-                    if verdict.ok:
-                        return plan, verdict
-                    self.fallback = self.fallback or plan
-            break
-        return None, verdict
