@@ -5,7 +5,6 @@ are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); th
 (the CoM held toward the ball, search.LATE_PASSES), each with its retries; when those find none
 either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
 what stopped it."""
-from . import kick_families
 from . import search as search_module
 from .search import SEARCHES, FootSearch
 
@@ -18,9 +17,8 @@ def plan_feet(engine, goal, starts, search="default"):
     for n, variant in enumerate(SEARCHES[search]["passes"]):
         searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
         # after the first pass, a foot whose every contact pose fails in the robot model is not searched
-        # (FootSearch.contact_possible: no windup or run-up reaches a contact the leg cannot be at), nor
-        # one none of whose families' shared poses pass (FootSearch.families_possible)
-        plan = search_feet(searches if n == 0 else gated(searches, True), SEARCHES[search]["turn"]) or fallback(searches)
+        # (FootSearch.contact_possible: no windup or run-up reaches a contact the leg cannot be at)
+        plan = search_feet(searches if n == 0 else gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
         if plan is not None:
             return plan, None
         tried.append(searches)
@@ -35,7 +33,7 @@ def plan_feet(engine, goal, starts, search="default"):
     # retries; every plan found before stays as it was
     for variant in SEARCHES[search]["late_passes"] if engine.params.max_com_shift > 0.0 else ():
         searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
-        plan = search_feet(gated(searches, True), SEARCHES[search]["turn"]) or fallback(searches)
+        plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
         if plan is None:
             plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
                                FootSearch.stretched_steps) or fallback(searches)
@@ -63,14 +61,11 @@ def fallback(searches):
     return None
 
 
-def gated(searches, families=False):
-    """The searches whose foot can be at the ball at the contact in some pose (search.CONTACT_GATE);
-    families: of a pass not yet searched, and with a family whose shared poses may pass
-    (FootSearch.families_possible, kick_families.FAMILY_GATE)."""
+def gated(searches):
+    """The searches whose foot can be at the ball at the contact in some pose (search.CONTACT_GATE)."""
     if not search_module.CONTACT_GATE:
         return list(searches)
-    return [f for f in searches if f.contact_possible()
-            and not (families and kick_families.FAMILY_GATE and not f.families_possible())]
+    return [f for f in searches if f.contact_possible()]
 
 
 class FootMiss:

@@ -16,16 +16,12 @@ from dataclasses import replace
 import numpy as np
 
 from .candidates import Candidate, approaches
-from .candidates import kicks as candidate_kicks
 from .feasibility import Verdict
 from .geometry import pose_matrices, pose_matrix
 from .keyframes import KickGeometry
 
 SHARED_POSES = ("contact", "contact_in", "contact_out", "end")
 FAMILY_PRUNE = True         # kick_order.py leaves out the kicks of a family whose shared poses fail
-# a pass after the first none of whose families may have a kick is not searched (KickFamilies.
-# families_possible, feet_search.gated): no kick of it would reach stage 2
-FAMILY_GATE = True
 
 
 def family_key(c: Candidate):
@@ -65,33 +61,6 @@ class KickFamilies:
             missed.add(family_key(c))
             self.miss(c, verdict, 0)
         return False
-
-    def families_possible(self) -> bool:
-        """Whether any family of this pass's grid (face, contact point, tilt) may have a kick: its shared
-        poses pass on this pass's stretch, or on the shorter one where a kick failing before the contact
-        is retried (family_possible's test). A pass none of whose families may cannot find a kick on
-        either stretch — every kick steps() tries is left out at family_possible (after the first pass
-        no kick goes unscreened; the kicks between the grid's points come only after a kick reached
-        stage 2), none is kept for the shorter stretch but those whose family passes there, and no whole
-        plan, so no fallback — and is not searched (feet_search.gated, FAMILY_GATE). The families' misses
-        are recorded as family_possible records them, for the reason. Cached; True without the screens."""
-        if getattr(self, "_families_possible", None) is None:
-            self._families_possible = True
-            if self.pruning():
-                p = self.params
-                families = {}
-                for c in candidate_kicks(self.goal, self.kicking, self.robot, p, [p.windup_distance],
-                                         self.mode["offsets"], self.mode["tilts"]):
-                    families.setdefault(family_key(c), c)
-                self._families_possible = any(self.family_verdict(c).ok or self.only_shorter(c)
-                                              for c in families.values())
-                if not self._families_possible:
-                    missed = self.__dict__.setdefault("_families_missed", set())
-                    for key, c in families.items():
-                        if key not in missed:
-                            missed.add(key)
-                            self.miss(c, self.family_verdict(c), 0)
-        return self._families_possible
 
     def only_shorter(self, c: Candidate) -> bool:
         """Whether c's family's shared poses fail on this pass's stretch but pass on the shorter one (its
