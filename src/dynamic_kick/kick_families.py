@@ -120,6 +120,11 @@ class KickFamilies:
         first = None
         feet, trunk_matrices = pose_matrices(shared), pose_matrices(trunks)
         for k in np.argsort(worst):
+            if first is not None and worst[k] > reach.beyond:
+                # a pose of this trunk's, and of every later one's (the worst distance sorted), is beyond
+                # any the leg reaches (reach.LegReach.beyond): they fail as surely, and only the first
+                # failure is named
+                break
             v = self.check.servos.validate_poses(self.support, np.repeat(trunk_matrices[k][None], len(feet), 0), feet,
                                                  "kick", 0.0)
             if v.ok:

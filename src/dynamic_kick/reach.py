@@ -43,6 +43,10 @@ class LegReach:
     ankle: Dict[str, np.ndarray]   # the ankle's centre in the sole frame, per side
     span_max: float                # hip to ankle (m), the knee as straight as the planning allows
     span_min: float
+    # hip to ankle (m) beyond which no joint angles put the sole within the IK's tolerances (the knee's
+    # whole turn, as the C++ closed form bounds it, plus the tolerances at the ankle); inf when the
+    # leg's axes do not meet at the hip and the ankle (the points would move with the joints)
+    beyond: float = float("inf")
 
     @classmethod
     def from_kinematics(cls, kinematics, robot, margin=0.05, turn=0.3):
@@ -50,7 +54,7 @@ class LegReach:
         the hip is where the axes of the two hip joints after the yaw meet, the ankle where the two
         ankle axes meet (each axis found from the sole turning about it), the span from the knee's range
         (margin rad inside its limits)."""
-        hip, ankle, spans = {}, {}, []
+        hip, ankle, spans, beyond = {}, {}, [], []
         lower = dict(zip(kinematics.joint_names, kinematics.lower_limits))
         upper = dict(zip(kinematics.joint_names, kinematics.upper_limits))
         for side in ("left", "right"):
@@ -75,7 +79,33 @@ class LegReach:
             for angle in np.linspace(lower[knee] + margin, upper[knee] - margin, 25):
                 T = sole({knee: angle})
                 spans.append(float(np.linalg.norm(T[:3, :3] @ ankle[side] + T[:3, 3] - hip[side])))
-        return cls(hip=hip, ankle=ankle, span_max=max(spans), span_min=min(spans))
+            beyond.append(cls._beyond(kinematics, sole, turned_points, joints, hip[side], ankle_base,
+                                      ankle[side]))
+        return cls(hip=hip, ankle=ankle, span_max=max(spans), span_min=min(spans), beyond=max(beyond))
+
+    @staticmethod
+    def _beyond(kinematics, sole, turned_points, joints, hip, ankle_base, ankle_in_sole,
+                position_tolerance=1e-3, orientation_tolerance=1e-2, numerics=2e-3):
+        """The hip-to-ankle distance no pose of the leg reaches within the IK's tolerances (LegIK's
+        defaults, as Kinematics builds it): the knee turned all the way round (the largest distance
+        between the hip and the ankle as the knee turns, C++ LegIK's reach_max) plus the position
+        tolerance and what the orientation tolerance moves the ankle, and `numerics` for the axes found
+        from the forward kinematics; inf unless the hip yaw's axis passes through the hip, and the hip's
+        and the ankle's axes meet (else those points move with the other joints)."""
+        def gap(line, point):
+            (c, u) = line
+            d = point - c
+            return float(np.linalg.norm(d - u * (u @ d)))
+        off = np.array([0.13, 0.07, 0.05])      # a point of the sole's frame off the axes
+        lines = [_axis_line(turned_points(j, off)) for j in joints[:3] + joints[4:6]]
+        if max([gap(l, hip) for l in lines[:3]] + [gap(l, ankle_base) for l in lines[3:]]) > 1e-6:
+            return float("inf")
+        c3, w3 = _axis_line([p for p in turned_points(joints[3], ankle_in_sole)])
+        u, v = ankle_base - c3, hip - c3
+        nu, nv = np.linalg.norm(u - w3 * (w3 @ u)), np.linalg.norm(v - w3 * (w3 @ v))
+        axial = float(w3 @ (ankle_base - hip))
+        return float(np.hypot(nu + nv, axial) + position_tolerance
+                     + orientation_tolerance * np.linalg.norm(ankle_in_sole) + numerics)
 
     def hip_ankle(self, side, trunk, feet):
         """Hip-to-ankle distances of the `side` leg for the trunk (4x4, base_link in the support frame)

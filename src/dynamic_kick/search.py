@@ -25,9 +25,10 @@ heights: what it plans and the default does not is what the default misses (scri
 
 Stage 2 and its retries (the run-up turned, lengthened): kick_retries.py; stage 3: path_stage.py;
 stage 4: whole_stage.py; a kick whose poses before the contact fail is kept and tried last on a shorter
-constant-speed stretch (stretch_retries.py). The screens: kick_families.py (the families' shared poses), kick_order.py
-(the order, the reach bound, the contact gate). Both feet and the passes: feet_search.py. One FootSearch is the data of one planning call for one foot (balanced trunks, the closest miss);
-the engine holds only the robot model and the parameters."""
+constant-speed stretch (stretch_retries.py). The screens: kick_families.py (the families' shared
+poses), kick_order.py (the order, the reach bound, the contact gate). Both feet and the passes:
+feet_search.py. One FootSearch is the data of one planning call for one foot (balanced trunks, the
+closest miss); the engine holds only the robot model and the parameters."""
 from dataclasses import dataclass, replace
 from typing import Optional
 

@@ -52,9 +52,8 @@ class StretchRetries:
 
     def may_shorten(self):
         """Whether this goal's kicks may be retried on a shorter stretch (default search only)."""
-        p = self.engine.params
-        return (self.mode["reach_prune"]
-                and shortest_stretch(p, self.goal.kick_speed, search_module.STRETCH_FRACTION) < p.contact_margin - 0.002)
+        p, fraction = self.engine.params, search_module.STRETCH_FRACTION
+        return self.mode["reach_prune"] and shortest_stretch(p, self.goal.kick_speed, fraction) < p.contact_margin - 0.002
 
     def stretched(self):
         """This pass with the constant-speed stretch at STRETCH_FRACTION of contact_margin: its own

@@ -1,0 +1,73 @@
+"""reach.LegReach.beyond: the hip-to-ankle distance beyond which no joint angles put the flying sole within
+the IK's tolerances. The search skips robot-model calls whose answer it fixes (kick_families: the family's
+remaining trunks once one failed; kick_order.probe for the order), so it must be a bound: a flying sole
+whose ankle lies a little beyond it, in any direction from the hip and any orientation near the standing
+one, is out of reach for the IK — on each robot of urdf/ and on unseen humanoids; and it must be near
+the leg's real reach (a sole just inside the knee's span is reached somewhere), or it would skip nothing."""
+import os
+
+import numpy as np
+import pytest
+
+from dynamic_kick.geometry import inverse, pose_matrix
+from dynamic_kick.kinematics import Kinematics
+from dynamic_kick.reach import LegReach
+from dynamic_kick.robot_config import load_robot_yaml
+
+URDF = os.path.join(os.path.dirname(__file__), "..", "..", "urdf")
+ROBOTS = [None, "teen_humanoid", "cad_humanoid", "small_humanoid"]
+
+
+def robot_of(name):
+    if name is None:
+        from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML
+        urdf, yaml = DEFAULT_URDF, DEFAULT_YAML
+    else:
+        urdf, yaml = os.path.join(URDF, name + ".urdf"), os.path.join(URDF, name + ".yaml")
+    robot = load_robot_yaml(yaml)
+    with open(urdf) as f:
+        return robot, Kinematics(robot, f.read())
+
+
+def soles_at(reach, kinematics, robot, distance, rng, count=40):
+    """(trunk, flying soles) in the left sole's frame: the right ankle `distance` from the right hip in
+    random directions below the hip, each sole turned a little from its standing orientation."""
+    left, right = kinematics.soles_in_base(dict(robot.standing_joints))
+    trunk = inverse(left)
+    hip = trunk[:3, :3] @ reach.hip["right"] + trunk[:3, 3]
+    standing = trunk @ right
+    feet = []
+    for _ in range(count):
+        u = rng.normal(size=3)
+        u[2] = -abs(u[2]) - 0.5
+        u /= np.linalg.norm(u)
+        turn = pose_matrix(np.concatenate([[0, 0, 0], rng.uniform(-0.3, 0.3, 3)]))
+        R = standing[:3, :3] @ turn[:3, :3]
+        sole = np.eye(4)
+        sole[:3, :3] = R
+        sole[:3, 3] = hip + distance * u - R @ reach.ankle["right"]
+        feet.append(sole)
+    return trunk, feet
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_no_sole_beyond_the_bound_is_reached(name):
+    robot, kinematics = robot_of(name)
+    reach = LegReach.from_kinematics(kinematics, robot)
+    assert np.isfinite(reach.beyond)
+    assert reach.span_max < reach.beyond < reach.span_max + 0.02     # near the leg's span, not vacuous
+    rng = np.random.default_rng(7)
+    trunk, feet = soles_at(reach, kinematics, robot, reach.beyond + 1e-4, rng)
+    for sole in feet:
+        check = kinematics.validate_poses("left", trunk[None], sole[None], "kick", None)
+        assert not check.ok and check.kind == "ik", (name, check.reason)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_a_sole_inside_the_span_is_reached(name):
+    robot, kinematics = robot_of(name)
+    reach = LegReach.from_kinematics(kinematics, robot)
+    rng = np.random.default_rng(11)
+    trunk, feet = soles_at(reach, kinematics, robot, reach.span_max - 0.01, rng)
+    reached = sum(kinematics.validate_poses("left", trunk[None], sole[None], "kick", None).ok for sole in feet)
+    assert reached > 0, name
