@@ -2,7 +2,8 @@
 the IK's tolerances. The search skips robot-model calls whose answer it fixes (kick_families: the family's
 remaining trunks once one failed; kick_order.probe for the order), so it must be a bound: a flying sole
 whose ankle lies a little beyond it, in any direction from the hip and any orientation near the standing
-one, is out of reach for the IK — on each robot of urdf/ and on unseen humanoids; and it must be near
+one, is out of reach for the IK, on each robot of urdf/ and on unseen humanoids
+(urdf/gen_random_humanoid.py); and it must be near
 the leg's real reach (a sole just inside the knee's span is reached somewhere), or it would skip nothing."""
 import os
 
@@ -71,3 +72,28 @@ def test_a_sole_inside_the_span_is_reached(name):
     trunk, feet = soles_at(reach, kinematics, robot, reach.span_max - 0.01, rng)
     reached = sum(kinematics.validate_poses("left", trunk[None], sole[None], "kick", None).ok for sole in feet)
     assert reached > 0, name
+
+
+@pytest.mark.parametrize("seed", [3, 17, 29])
+def test_the_bound_holds_on_unseen_humanoids(seed, tmp_path):
+    import sys
+
+    import yaml
+
+    from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_config
+    from dynamic_kick.robot_yaml import make_robot_yaml_file
+    sys.path.insert(0, os.path.join(PACKAGE_ROOT, "urdf"))
+    import gen_random_humanoid
+    urdf, _draw = gen_random_humanoid.build(seed, os.path.join(str(tmp_path), "meshes_%d" % seed))
+    path = os.path.join(str(tmp_path), "random_%d.urdf" % seed)
+    with open(path, "w") as fh:
+        fh.write(urdf.xml("gen_random_humanoid.py, seed %d" % seed, "test"))
+    robot = load_robot_config(yaml.safe_load(make_robot_yaml_file(path, check_ball_speed=False)))
+    with open(path) as f:
+        kinematics = Kinematics(robot, f.read())
+    reach = LegReach.from_kinematics(kinematics, robot)
+    assert np.isfinite(reach.beyond) and reach.span_max < reach.beyond < reach.span_max + 0.02
+    trunk, feet = soles_at(reach, kinematics, robot, reach.beyond + 1e-4, np.random.default_rng(seed))
+    for sole in feet:
+        check = kinematics.validate_poses("left", trunk[None], sole[None], "kick", None)
+        assert not check.ok and check.kind == "ik", (seed, check.reason)
