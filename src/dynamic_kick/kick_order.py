@@ -101,7 +101,7 @@ class KickOrder:
                 if probed[i]:
                     break
                 probed[i] = True
-                if not self.probe(kept[i][0], named=False)[0]:
+                if not self.probe(kept[i][0])[0]:
                     penalty[i] += 2.0
             i = int(np.argmax(np.where(untried, nearest - 0.5 * penalty, -np.inf)))
         # then near the closest miss so far, by turns between the grid's points (what stops it there is
@@ -178,14 +178,12 @@ class KickOrder:
                         return c
         return None
 
-    def probe(self, c: Candidate, apart=None, named=True):
+    def probe(self, c: Candidate, apart=None):
         """(passes, TrajectoryCheck): whether the kick's kick-ready pose passes the robot model (IK,
         limits, the legs min_leg_distance or `apart` apart) with the trunk the trunk model expects (no
         balancing: a few mm off, so for the order, or with the legs merely apart as a screen:
         kick_retries.READY_SCREEN). One call per kick: the check at min_leg_distance says it for any
-        lesser distance (a collision names how near the legs came). A kick-ready pose beyond any the leg
-        reaches (reach.LegReach.beyond) fails without the call while only the answer is asked for
-        (named=False: the order), the check made when it is (named: the ready screen names it)."""
+        lesser distance (a collision names how near the legs came)."""
         cache = self.__dict__.setdefault("_probes", {})
         key = kick_key(c)
         if key not in cache:
@@ -194,21 +192,9 @@ class KickOrder:
             ready = self.family_geometry(c).ready_pose(c.windup, p, c.approach)
             trunk = np.array(base, float)
             trunk[:2] += gain @ (ready[:2] - raised[:2])
-            trunk_m, ready_m = pose_matrix(trunk), pose_matrix(ready)
-            cache[key] = (trunk_m, ready_m)
-            reach = self.engine.reach
-            if reach is None or named or float(np.linalg.norm(
-                    reach.ankles(self.kicking, ready_m[None])[0]
-                    - (trunk_m[:3, :3] @ reach.hip[self.kicking] + trunk_m[:3, 3]))) <= reach.beyond:
-                cache[key] = self.check.servos.validate_poses(self.support, trunk_m[None], ready_m[None], "windup",
-                                                              p.min_leg_distance)
-        elif named and isinstance(cache[key], tuple):
-            trunk_m, ready_m = cache[key]
-            cache[key] = self.check.servos.validate_poses(self.support, trunk_m[None], ready_m[None], "windup",
-                                                          self.params.min_leg_distance)
+            cache[key] = self.check.servos.validate_poses(self.support, pose_matrix(trunk)[None],
+                                                          pose_matrix(ready)[None], "windup", p.min_leg_distance)
         check = cache[key]
-        if isinstance(check, tuple):
-            return False, None          # beyond the leg's reach (named=False only)
         if check.ok or apart is None:
             return check.ok, check
         return check.kind == "collision" and check.distance is not None and check.distance >= apart, check

@@ -1,6 +1,6 @@
 """reach.LegReach.beyond: the hip-to-ankle distance beyond which no joint angles put the flying sole within
-the IK's tolerances. The search skips robot-model calls whose answer it fixes (kick_families: the family's
-remaining trunks once one failed; kick_order.probe for the order), so it must be a bound: a flying sole
+the IK's tolerances. The search skips robot-model calls whose answer it fixes (kick_families: a family's
+remaining trunks once one failed), so it must be a bound: a flying sole
 whose ankle lies a little beyond it, in any direction from the hip and any orientation near the standing
 one, is out of reach for the IK, on each robot of urdf/ and on unseen humanoids
 (urdf/gen_random_humanoid.py); and it must be near
