@@ -60,6 +60,7 @@ class GoalTimeline:
         self.expects_command = False     # a kick from standing was committed: its first command ends the path
         self.closed = False              # the goal thread is done with it
         self.plan_cpu: Optional[float] = None   # s of CPU the plan took where it ran (its wall: plan_start..end)
+        self.plan_wait: Optional[float] = None  # s it waited there, runnable, for a core (planner.run_queue_wait)
         self.mark("received", received)
 
     def mark(self, stage: str, t: Optional[float] = None):
@@ -86,18 +87,20 @@ class GoalTimeline:
         stages, stamps = self.ordered()
         return ([("goal_id", self.goal_id), ("result", self.result)] +
                 [(s, "%.6f" % t) for s, t in zip(stages, stamps)] +
-                ([("plan_cpu", "%.6f" % self.plan_cpu)] if self.plan_cpu is not None else []))
+                ([("plan_cpu", "%.6f" % self.plan_cpu)] if self.plan_cpu is not None else []) +
+                ([("plan_wait", "%.6f" % self.plan_wait)] if self.plan_wait is not None else []))
 
 
 def stamps_from_key_values(pairs) -> Tuple[str, Dict[str, object]]:
-    """(goal id, {stage: stamp, "result": result, "plan_cpu": s when given}) from a timeline's key_values
-    (any (key, value) pairs)."""
+    """(goal id, {stage: stamp, "result": result, "plan_cpu", "plan_wait": s when given}) from a
+    timeline's key_values (any (key, value) pairs)."""
     values = dict(pairs)
     goal_id = values.pop("goal_id", "")
     stamps: Dict[str, object] = {k: float(v) for k, v in values.items() if k in CAUSE}
     stamps["result"] = values.get("result", "")
-    if "plan_cpu" in values:
-        stamps["plan_cpu"] = float(values["plan_cpu"])
+    for key in ("plan_cpu", "plan_wait"):
+        if key in values:
+            stamps[key] = float(values[key])
     return goal_id, stamps
 
 
@@ -165,4 +168,8 @@ def format_breakdown(goals: List[Dict[str, float]], end: str, label: str = "") -
         lines.append("%s%-18s %8.2f ms  (median, n=%d; plan_end's wall %s)" % (
             label, "the plan's CPU", statistics.median(cpu), len(cpu),
             "%.2f ms" % medians(goals)["plan_end"][0] if "plan_end" in medians(goals) else "not stamped"))
+    wait = [1e3 * g["plan_wait"] for g in goals if g.get("plan_wait") is not None]
+    if wait:     # runnable but not running: the rest of the plan's wall time
+        lines.append("%s%-18s %8.2f ms  (median, n=%d; runnable, not running)" % (
+            label, "the plan's wait for a core", statistics.median(wait), len(wait)))
     return lines

@@ -88,7 +88,7 @@ class KickSession:
         """planner: where goals are planned (a planner.PlannerProcess), or None: in the caller's thread."""
         self.controller = controller
         self.planner = planner
-        self.last_planning = None      # (wall, CPU) s of the last goal's planning where it ran
+        self.last_planning = None      # (wall, CPU, wait for a core) s of the last goal's planning where it ran
         self.notices: List[str] = []    # for the next step's StepResult (said outside a step)
         self.robot = controller.robot
         self.params = params or SensorParams.from_dict(self.robot.kick_defaults)

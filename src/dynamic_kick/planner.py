@@ -55,7 +55,7 @@ class Prepared:
     replaces: Optional[KickPlan]       # the running plan it re-aims, or None (a kick from standing)
     held_time: float = 0.0
     same_as: Optional[str] = None      # the running goal's id when plan is None
-    planning: tuple = (0.0, 0.0)       # (wall, CPU) seconds prepare() took where it ran
+    planning: tuple = (0.0, 0.0, None)  # (wall, CPU, waiting for a core or None) s prepare() took where it ran
     stamps: tuple = ()                 # (start, end) of it there, time.monotonic (goal_timing.py)
 
 
@@ -72,21 +72,38 @@ def same_goal(a: KickGoal, b: KickGoal, at: Optional[float] = None, params: Opti
     return math.hypot(*(pa - pb)) <= SAME_BALL and math.hypot(*(va - vb)) <= SAME_VELOCITY
 
 
+def run_queue_wait() -> Optional[float]:
+    """s this thread has waited, runnable, for a core since it started (Linux's schedstat), or None
+    where the kernel does not say: a plan neither sleeps nor reads, so its wall time is its CPU time
+    and this wait (on a busy machine most of the difference: the planner's core was given to others)."""
+    try:
+        with open("/proc/thread-self/schedstat") as f:
+            return int(f.read().split()[1]) * 1e-9
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def _waited(before: Optional[float]) -> Optional[float]:
+    after = run_queue_wait() if before is not None else None
+    return None if after is None else after - before
+
+
 def prepare(controller: KickController, goal_id: str, goal: KickGoal, snap: Snapshot, lead: float = 0.0) -> Prepared:
     """Plan the goal from the snapshot (raises GoalRejected / GoalUnreachable); changes nothing but the
     controller's engine parameters (set to the snapshot's). A re-aimed kick takes over `lead` s after
     the snapshot. The kick direction is wrapped to -pi..pi first (345 deg is -15 deg). The same goal
     as the running kick's (within SAME_BALL, SAME_YAW, SAME_SPEED) is not re-planned. The answer (or
-    the exception, as its `planning`) carries the wall and CPU time it took where it ran, and its start
-    and end there (`stamps`, time.monotonic: comparable between processes)."""
-    start, cpu, began = time.perf_counter(), time.thread_time(), time.monotonic()
+    the exception, as its `planning`) carries the wall and CPU time it took where it ran and how long
+    it waited there for a core (run_queue_wait; None where unknown), and its start and end there
+    (`stamps`, time.monotonic: comparable between processes)."""
+    start, cpu, began, waited = time.perf_counter(), time.thread_time(), time.monotonic(), run_queue_wait()
     try:
         prepared = _prepare(controller, goal_id, goal, snap, lead)
     except (GoalRejected, GoalUnreachable) as e:
-        e.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+        e.planning = (time.perf_counter() - start, time.thread_time() - cpu, _waited(waited))
         e.stamps = (began, time.monotonic())
         raise
-    prepared.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+    prepared.planning = (time.perf_counter() - start, time.thread_time() - cpu, _waited(waited))
     prepared.stamps = (began, time.monotonic())
     return prepared
 

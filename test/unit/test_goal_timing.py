@@ -101,3 +101,20 @@ def test_the_plans_cpu_time_goes_out_with_the_timeline_and_into_the_report():
     cpu = [line for line in lines if line.startswith("the plan's CPU")]
     assert cpu and "6.60 ms" in cpu[0] and "n=2" in cpu[0] and "8.00 ms" in cpu[0]
     assert "plan_cpu" not in stamps_from_key_values(GoalTimeline("g9", received=1.0).key_values())[1]
+
+
+def test_the_plans_wait_for_a_core_goes_out_with_the_timeline_and_into_the_report():
+    t = GoalTimeline("g10", received=10.0)
+    t.mark("plan_start", 10.001)
+    t.mark("plan_end", 10.013)
+    t.plan_cpu, t.plan_wait = 0.007, 0.0048
+    goal_id, back = stamps_from_key_values(t.key_values())
+    assert back["plan_wait"] == pytest.approx(0.0048)
+    lines = format_breakdown([dict(back, sent=9.999), dict(back, sent=9.999, plan_wait=0.0012)], "plan_end")
+    wait = [line for line in lines if line.startswith("the plan's wait for a core")]
+    assert wait and "3.00 ms" in wait[0] and "n=2" in wait[0]
+    plain = GoalTimeline("g11", received=1.0)
+    plain.plan_cpu = 0.006
+    back = stamps_from_key_values(plain.key_values())[1]
+    assert "plan_wait" not in back, "unknown (not Linux): not reported as 0"
+    assert not [line for line in format_breakdown([dict(back, sent=0.9)], "received") if "wait" in line]

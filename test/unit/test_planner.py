@@ -59,6 +59,14 @@ def test_the_process_plans_what_the_thread_plans(kinematics, planner):
         same_plan(planner.prepare("a", goal, snap).plan, prepare(here.controller, "a", goal, snap).plan)
 
 
+def test_the_answer_says_the_plans_wall_cpu_and_wait_for_a_core_there(kinematics, planner):
+    here = session(kinematics)
+    wall, cpu, wait = planner.prepare("t", GOAL, here.snapshot(0.0)).planning
+    assert 0.0 < cpu <= wall
+    if wait is not None:       # Linux: the plan's wall is its CPU and its wait, within the clocks' reads
+        assert 0.0 <= wait <= wall and cpu + wait == pytest.approx(wall, abs=max(0.002, 0.2 * wall))
+
+
 def test_a_refusal_comes_back_with_its_reason(kinematics, planner):
     snap = session(kinematics).snapshot(0.0)
     with pytest.raises(GoalUnreachable) as there:

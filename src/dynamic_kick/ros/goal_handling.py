@@ -189,7 +189,7 @@ class GoalHandling:
         self.run(after)
         where = ""
         if self.session.last_planning is not None:
-            wall, on_cpu = self.session.last_planning
+            wall, on_cpu = self.session.last_planning[:2]
             where = ", of it planning %.1f ms, %.1f ms on the CPU, in the %s" % (
                 wall * 1e3, on_cpu * 1e3, "planner process" if self.session.planner is not None else "node")
         self.report(goal, events, "%.1f ms after it arrived (the plan %.1f ms%s)"

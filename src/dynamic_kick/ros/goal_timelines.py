@@ -21,18 +21,19 @@ class GoalTimelines:
 
     def mark_plan(self, goal_id, planned):
         """The planning's own start and end where it ran (a Prepared, or the refusal's exception), then
-        its return here; and its CPU time there."""
+        its return here; and its CPU time and wait for a core there."""
         stamps = getattr(planned, "stamps", None) or ()
         if len(stamps) == 2:
             self.mark(goal_id, "plan_start", stamps[0])
             self.mark(goal_id, "plan_end", stamps[1])
         self.mark(goal_id, "prepared")
-        planning = getattr(planned, "planning", None)      # (wall, CPU) s where it ran
-        if planning and len(planning) == 2:
+        planning = getattr(planned, "planning", None)      # (wall, CPU, wait or None) s where it ran
+        if planning and len(planning) >= 2:
             with self.lock:
                 timeline = self.timelines.get(goal_id)
                 if timeline is not None:
                     timeline.plan_cpu = planning[1]
+                    timeline.plan_wait = planning[2] if len(planning) > 2 else None
 
     def answer(self, events):
         """Goal events of the goal path -> actionlib (outside the node's lock), stamped."""
