@@ -11,6 +11,7 @@
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz (robot, tf, kick/markers)"/>
   <arg name="rviz_frame" default="base_footprint" doc="rviz's fixed frame: the YAML's frames.base_footprint"/>
   <arg name="planner" default="process" doc="process (goals planned in a child process, beside the control loop) or thread"/>
+  <arg name="planner_nice" default="-10" doc="the planner process's niceness against the kick node's (negative: more of a busy core; needs CAP_SYS_NICE or a nice limit, else it stays at the node's)"/>
 
   <group if="$(arg load_robot)">
     <param name="robot_description" textfile="$(arg urdf)"/>
@@ -21,6 +22,7 @@
   <node pkg="dynamic_kick" type="kick_node" name="dynamic_kick" output="screen" required="true">
     <param name="drive" value="$(arg drive)"/>
     <param name="planner" value="$(arg planner)"/>
+    <param name="planner_nice" value="$(arg planner_nice)"/>
     <param if="$(eval stabilizer != '')" name="stabilizer" value="$(arg stabilizer)"/>
   </node>
   <node if="$(arg base_footprint)" pkg="dynamic_kick" type="base_footprint_publisher"

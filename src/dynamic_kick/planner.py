@@ -6,7 +6,8 @@ model, so it can run anywhere. `PlannerProcess` runs it in a child Python proces
 model: on a robot the kick node's control loop runs at 500 Hz in the same Python process, and a plan
 made in a thread beside it shares one interpreter lock with the loop and its sensor callbacks (the
 plan took 1.3-2.3x its CPU time in wall time there, and the loop's periods stretched while it ran).
-The child plans on its own core; the plan comes back pickled (~0.3 ms each way).
+The child plans on its own core, PLANNER_NICE steps of niceness above the node where the system lets
+it (raise_priority); the plan comes back pickled (~0.3 ms each way).
 
 Run as `python3 -m dynamic_kick.planner`, the module is that child: it reads pickled requests on stdin
 and writes pickled answers on stdout.
@@ -33,6 +34,10 @@ SAME_BALL, SAME_YAW, SAME_SPEED = 0.005, math.radians(1.0), 0.02
 SAME_VELOCITY = 0.03   # m/s: a rolling ball's velocity estimate within this is the same (its place: where
                        # the two predict it at the running kick's contact, within SAME_BALL)
 PROTOCOL = pickle.HIGHEST_PROTOCOL
+# the planner process's niceness against the node's: a goal's plan is ~10 ms of CPU on the goal's way
+# to its first command, and on a busy machine it waited as long again for a core (run_queue_wait: 9-56
+# ms of waiting in 12-73 ms plans at load 2.6-3.8 on two cores); idle between goals, it takes nothing
+PLANNER_NICE = -10
 
 
 @dataclass
@@ -126,6 +131,22 @@ def _prepare(controller, goal_id, goal, snap, lead):
     return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
 
 
+def raise_priority(pid: int, nice: int) -> str:
+    """Give process pid `nice` steps of niceness against this process's (negative: a larger share of a
+    busy core; its threads made later inherit it): what was done, for the log. Lowering niceness needs
+    CAP_SYS_NICE or an RLIMIT_NICE (limits.conf `nice`); without them it stays at this process's."""
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    want = max(-20, min(19, mine + nice))
+    if nice == 0 or want == mine:
+        return "at the node's niceness %d" % mine
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, want)
+    except OSError as e:
+        return "at the node's niceness %d (niceness %d refused: %s; it needs CAP_SYS_NICE or a nice limit)" % (
+            mine, want, e.strerror)
+    return "at niceness %d (the node's %d)" % (want, mine)
+
+
 class PlannerDied(RuntimeError):
     """The planner process is gone (it crashed or was killed); its stderr went to the node's."""
 
@@ -134,10 +155,11 @@ class PlannerProcess:
     """`prepare` in a child process with its own robot model (same robot, same URDF). One request at a
     time (a lock keeps callers in turn). The child ends when this process closes the pipe or ends."""
 
-    def __init__(self, robot, urdf_xml: str, python: str = sys.executable):
+    def __init__(self, robot, urdf_xml: str, python: str = sys.executable, nice: int = PLANNER_NICE):
         # the child finds this package as this process did: the sourced workspace's PYTHONPATH
         self.proc = subprocess.Popen([python, "-m", "dynamic_kick.planner"], stdin=subprocess.PIPE,
                                      stdout=subprocess.PIPE)
+        self.priority = raise_priority(self.proc.pid, nice)
         self.lock = threading.Lock()
         self._send((robot, urdf_xml))
         answer = self._receive()

@@ -67,6 +67,25 @@ def test_the_answer_says_the_plans_wall_cpu_and_wait_for_a_core_there(kinematics
         assert 0.0 <= wait <= wall and cpu + wait == pytest.approx(wall, abs=max(0.002, 0.2 * wall))
 
 
+def test_the_planner_process_runs_at_the_niceness_asked_or_says_why_not(kinematics):
+    """Higher niceness is always allowed, lower only with the privilege: either way it plans."""
+    import os
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    with open(DEFAULT_URDF) as f:
+        urdf = f.read()
+    for nice in (3, -5):
+        p = PlannerProcess(ROBOT, urdf, nice=nice)
+        try:
+            got = os.getpriority(os.PRIO_PROCESS, p.proc.pid)
+            if nice > 0 or "refused" not in p.priority:
+                assert got == max(-20, min(19, mine + nice)) and ("niceness %d" % got) in p.priority
+            else:
+                assert got == mine and "CAP_SYS_NICE" in p.priority
+            assert p.prepare("n", GOAL, session(kinematics).snapshot(0.0)).plan is not None
+        finally:
+            p.close()
+
+
 def test_a_refusal_comes_back_with_its_reason(kinematics, planner):
     snap = session(kinematics).snapshot(0.0)
     with pytest.raises(GoalUnreachable) as there:
