@@ -6,8 +6,9 @@ model, so it can run anywhere. `PlannerProcess` runs it in a child Python proces
 model: on a robot the kick node's control loop runs at 500 Hz in the same Python process, and a plan
 made in a thread beside it shares one interpreter lock with the loop and its sensor callbacks (the
 plan took 1.3-2.3x its CPU time in wall time there, and the loop's periods stretched while it ran).
-The child plans on its own core, PLANNER_NICE steps of niceness above the node where the system lets
-it (raise_priority); the plan comes back pickled (~0.3 ms each way).
+The child plans on its own core, a kick from standing PLANNER_NICE steps of niceness above the node where
+the system lets it (raise_priority), a goal beside a running kick at the node's niceness (the control
+loop first); the plan comes back pickled (~0.3 ms each way).
 
 Run as `python3 -m dynamic_kick.planner`, the module is that child: it reads pickled requests on stdin
 and writes pickled answers on stdout.
@@ -36,7 +37,8 @@ SAME_VELOCITY = 0.03   # m/s: a rolling ball's velocity estimate within this is 
 PROTOCOL = pickle.HIGHEST_PROTOCOL
 # the planner process's niceness against the node's: a goal's plan is ~10 ms of CPU on the goal's way
 # to its first command, and on a busy machine it waited as long again for a core (run_queue_wait: 9-56
-# ms of waiting in 12-73 ms plans at load 2.6-3.8 on two cores); idle between goals, it takes nothing
+# ms of waiting in 12-73 ms plans at load 2.6-3.8 on two cores); idle between goals, it takes nothing.
+# Beside a running kick it plans at the node's niceness (serve)
 PLANNER_NICE = -10
 
 
@@ -131,20 +133,41 @@ def _prepare(controller, goal_id, goal, snap, lead):
     return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
 
 
-def raise_priority(pid: int, nice: int) -> str:
+def raise_priority(pid: int, nice: int):
     """Give process pid `nice` steps of niceness against this process's (negative: a larger share of a
-    busy core; its threads made later inherit it): what was done, for the log. Lowering niceness needs
+    busy core; its threads made later inherit it), and its autogroup (Linux, when pid leads a session
+    of its own: the share its session gets against the others) the same: (what was done, for the log;
+    (this process's niceness, pid's) when pid may go between them, else None). Lowering niceness needs
     CAP_SYS_NICE or an RLIMIT_NICE (limits.conf `nice`); without them it stays at this process's."""
     mine = os.getpriority(os.PRIO_PROCESS, 0)
     want = max(-20, min(19, mine + nice))
     if nice == 0 or want == mine:
-        return "at the node's niceness %d" % mine
+        return "at the node's niceness %d" % mine, None
     try:
         os.setpriority(os.PRIO_PROCESS, pid, want)
     except OSError as e:
         return "at the node's niceness %d (niceness %d refused: %s; it needs CAP_SYS_NICE or a nice limit)" % (
-            mine, want, e.strerror)
-    return "at niceness %d (the node's %d)" % (want, mine)
+            mine, want, e.strerror), None
+    done = "at niceness %d (the node's %d) while it plans a kick from standing, at the node's while a kick runs" % (
+        want, mine)
+    if not set_niceness(want, pid):
+        done += " (its autogroup's niceness refused)"
+    return done, (mine, want)
+
+
+def set_niceness(level: int, pid: int = 0) -> bool:
+    """Process pid (0: this one) and, when it leads a session of its own, its autogroup at niceness
+    `level`; False when refused (nothing raised)."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, level)
+        me = pid or os.getpid()
+        group = "/proc/%d/autogroup" % me
+        if os.getsid(me) == me and os.path.exists(group):
+            with open(group, "w") as f:
+                f.write("%d" % level)
+    except OSError:
+        return False
+    return True
 
 
 class PlannerDied(RuntimeError):
@@ -157,11 +180,14 @@ class PlannerProcess:
 
     def __init__(self, robot, urdf_xml: str, python: str = sys.executable, nice: int = PLANNER_NICE):
         # the child finds this package as this process did: the sourced workspace's PYTHONPATH
+        # a session of its own when it is to run above the node: Linux's autogroups share the CPU
+        # between sessions first, so its niceness counts against every session's load, not only the
+        # node's (it ignores SIGINT and ends with the pipe either way)
         self.proc = subprocess.Popen([python, "-m", "dynamic_kick.planner"], stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE)
-        self.priority = raise_priority(self.proc.pid, nice)
+                                     stdout=subprocess.PIPE, start_new_session=nice < 0)
+        self.priority, levels = raise_priority(self.proc.pid, nice)
         self.lock = threading.Lock()
-        self._send((robot, urdf_xml))
+        self._send((robot, urdf_xml, levels))
         answer = self._receive()
         if answer != "ready":
             raise PlannerDied("the planner process did not start: %r" % (answer,))
@@ -200,10 +226,14 @@ class PlannerProcess:
 
 
 def serve(inp, out):
-    """The child's loop: (robot, urdf_xml) first, then (goal_id, goal, snapshot, lead) requests, each
-    answered (True, Prepared) or (False, the exception); ends at the end of its input."""
+    """The child's loop: (robot, urdf_xml, levels) first, then (goal_id, goal, snapshot, lead) requests,
+    each answered (True, Prepared) or (False, the exception); ends at the end of its input. levels:
+    (the node's niceness, the planner's) from raise_priority, or None: a kick from standing is planned
+    at the planner's (the robot stands still: the node's loop has nothing to command), a goal beside a
+    running kick at the node's (its control loop must not wait for the planner)."""
     from .kinematics import Kinematics
-    robot, urdf_xml = pickle.load(inp)
+    robot, urdf_xml, levels = pickle.load(inp)
+    level = levels[1] if levels else None
     controller = KickController(robot, Kinematics(robot, urdf_xml),
                                 KickParams.from_dict(robot.kick_defaults))
     pickle.dump("ready", out, protocol=PROTOCOL)
@@ -213,6 +243,9 @@ def serve(inp, out):
             goal_id, goal, snap, lead = pickle.load(inp)
         except EOFError:
             return
+        if levels and levels[snap.running is None] != level:
+            level = levels[snap.running is None]
+            set_niceness(level)
         try:
             answer = (True, prepare(controller, goal_id, goal, snap, lead))
         except (GoalRejected, GoalUnreachable) as e:

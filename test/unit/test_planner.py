@@ -82,8 +82,37 @@ def test_the_planner_process_runs_at_the_niceness_asked_or_says_why_not(kinemati
             else:
                 assert got == mine and "CAP_SYS_NICE" in p.priority
             assert p.prepare("n", GOAL, session(kinematics).snapshot(0.0)).plan is not None
+            assert os.getpriority(os.PRIO_PROCESS, p.proc.pid) == got
         finally:
             p.close()
+
+
+def test_beside_a_running_kick_the_planner_plans_at_the_node_s_niceness(kinematics):
+    """A kick from standing at the planner's niceness, a re-aim beside the running kick (its control loop
+    must not wait for the planner) at the node's, then a kick from standing at the planner's again."""
+    import os
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    with open(DEFAULT_URDF) as f:
+        p = PlannerProcess(ROBOT, f.read(), nice=-5)
+    if "refused" in p.priority:
+        p.close()
+        pytest.skip("lowering niceness needs CAP_SYS_NICE or a nice limit here: %s" % p.priority)
+    try:
+        assert os.getsid(p.proc.pid) == p.proc.pid, "a session (and so an autogroup) of its own"
+        s = session(kinematics, p)
+        s.commit(s.prepare("a", GOAL, s.snapshot(0.0)))
+        assert os.getpriority(os.PRIO_PROCESS, p.proc.pid) == mine - 5
+        t = 0.0
+        while s.controller.plan.phase_at(t) != "raise_foot":
+            t += DT
+            feed(s, t)
+            s.step(t)
+        assert s.prepare("b", replace(GOAL, kick_yaw=math.radians(15)), s.snapshot(t), lead=0.1).plan is not None
+        assert os.getpriority(os.PRIO_PROCESS, p.proc.pid) == mine
+        assert p.prepare("c", GOAL, session(kinematics).snapshot(0.0)).plan is not None
+        assert os.getpriority(os.PRIO_PROCESS, p.proc.pid) == mine - 5
+    finally:
+        p.close()
 
 
 def test_a_refusal_comes_back_with_its_reason(kinematics, planner):
