@@ -2,7 +2,7 @@
 so a spline through keyframes is C2 continuous (no jumps in acceleration, which servos cannot follow)."""
 import bisect
 from dataclasses import dataclass
-from typing import List, Sequence
+from typing import List, Optional, Sequence
 
 import numpy as np
 
@@ -40,12 +40,23 @@ class QuinticSpline:
     def __init__(self, keyframes: Sequence[Keyframe]):
         if not keyframes:
             raise ValueError("a spline needs at least one keyframe")
-        self.keyframes: List[Keyframe] = list(keyframes)
-        self.times = [k.t for k in self.keyframes]
-        if any(b.t <= a.t for a, b in zip(self.keyframes, self.keyframes[1:])):
+        self._keyframes: Optional[List[Keyframe]] = list(keyframes)
+        self.times = [k.t for k in self._keyframes]
+        if any(b.t <= a.t for a, b in zip(self._keyframes, self._keyframes[1:])):
             raise ValueError("keyframe times must increase: %s" % self.times)
         self.coeffs = [quintic_coefficients(a.pos, a.vel, a.acc, b.pos, b.vel, b.acc, b.t - a.t)
-                       for a, b in zip(self.keyframes, self.keyframes[1:])]
+                       for a, b in zip(self._keyframes, self._keyframes[1:])]
+        first, last = self._keyframes[0], self._keyframes[-1]
+        self._ends = ((first.pos, first.vel, first.acc), (last.pos, last.vel, last.acc))
+
+    @property
+    def keyframes(self) -> List[Keyframe]:
+        """The keyframes; a restored spline (restored, unpickled) makes them when first asked (sampling
+        needs only the times, the coefficients and the ends: the plan is unpickled on the goal's way to
+        its first command)."""
+        if self._keyframes is None:
+            self._keyframes = [Keyframe(*row) for row in self._rows]
+        return self._keyframes
 
     def __getstate__(self):
         # compact for the planner process's pipe: arrays, not one Keyframe object per value
@@ -65,22 +76,24 @@ class QuinticSpline:
         return spline
 
     def _restore(self, frames, coeffs):
-        self.keyframes = [Keyframe(*row) for row in frames]
-        self.times = [k.t for k in self.keyframes]
+        self._keyframes, self._rows = None, frames          # rows (t, pos, vel, acc): keyframes when asked
+        self.times = [row[0] for row in frames]
         self.coeffs = [tuple(c) for c in coeffs]
+        first, last = frames[0], frames[-1]
+        self._ends = (tuple(first[1:4]), tuple(last[1:4]))
 
     def shift(self, dt: float):
         """Move the whole spline dt later in time (the segments' shapes do not change)."""
-        self.keyframes = [Keyframe(k.t + dt, k.pos, k.vel, k.acc) for k in self.keyframes]
+        self._keyframes = [Keyframe(k.t + dt, k.pos, k.vel, k.acc) for k in self.keyframes]
         self.times = [t + dt for t in self.times]
         self.__dict__.pop("_time_array", None)
 
     def sample_array(self, ts) -> np.ndarray:
         """Positions at many times at once (numpy; the plan's checks sample whole trajectories)."""
         ts = np.asarray(ts, float)
-        first, last = self.keyframes[0], self.keyframes[-1]
-        if len(self.keyframes) == 1:
-            return np.full(ts.shape, first.pos)
+        (first, _, _), (last, _, _) = self._ends
+        if len(self.times) == 1:
+            return np.full(ts.shape, first)
         if not hasattr(self, "_time_array"):     # shift() drops the times
             self._coeff_array = np.array(self.coeffs)
             self._time_array = np.array(self.times)
@@ -88,19 +101,19 @@ class QuinticSpline:
         s = ts - self._time_array[i]
         c = self._coeff_array[i]
         out = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * (c[:, 3] + s * (c[:, 4] + s * c[:, 5]))))
-        out = np.where(ts <= first.t, first.pos, out)
-        return np.where(ts >= last.t, last.pos, out)
+        out = np.where(ts <= self.times[0], first, out)
+        return np.where(ts >= self.times[-1], last, out)
 
     def _segment(self, t):
         i = bisect.bisect_right(self.times, t) - 1
         return min(max(i, 0), len(self.coeffs) - 1)
 
     def sample(self, t: float, derivative: int = 0) -> float:
-        first, last = self.keyframes[0], self.keyframes[-1]
-        if len(self.keyframes) == 1 or t <= first.t:
-            return (first.pos, first.vel, first.acc)[derivative]
-        if t >= last.t:
-            return (last.pos, last.vel, last.acc)[derivative]
+        times = self.times
+        if len(times) == 1 or t <= times[0]:
+            return self._ends[0][derivative]
+        if t >= times[-1]:
+            return self._ends[1][derivative]
         i = self._segment(t)
         s = t - self.times[i]
         c = self.coeffs[i]
@@ -182,12 +195,12 @@ class PoseSpline:
         """(len(ts), 6) poses; the six axes at once (they share their keyframe times)."""
         ts = np.asarray(ts, float)
         first = self.splines[0]
-        if len(first.keyframes) == 1:
+        if len(first.times) == 1:
             return np.stack([s.sample_array(ts) for s in self.splines], axis=1)
         if "_arrays" not in self.__dict__:       # shift() drops them
             self._arrays = (np.array(first.times), np.stack([np.array(s.coeffs) for s in self.splines], axis=1),
-                            np.array([s.keyframes[0].pos for s in self.splines]),
-                            np.array([s.keyframes[-1].pos for s in self.splines]))
+                            np.array([s._ends[0][0] for s in self.splines]),
+                            np.array([s._ends[1][0] for s in self.splines]))
         times, coeffs, start, end = self._arrays              # coeffs: (segments, 6 axes, 6)
         i = np.clip(np.searchsorted(times, ts, side="right") - 1, 0, len(coeffs) - 1)
         u = (ts - times[i])[:, None]
