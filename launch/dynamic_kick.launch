@@ -11,7 +11,7 @@
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz (robot, tf, kick/markers)"/>
   <arg name="rviz_frame" default="base_footprint" doc="rviz's fixed frame: the YAML's frames.base_footprint"/>
   <arg name="planner" default="process" doc="process (goals planned in a child process, beside the control loop) or thread"/>
-  <arg name="planner_nice" default="-10" doc="niceness steps above the kick node's for a goal's way to its first command: the planner process's plan, the node's hand-offs (negative: more of a busy core; needs CAP_SYS_NICE or a nice limit, else nothing changes)"/>
+  <arg name="planner_nice" default="-10" doc="the planner process's niceness against the kick node's (negative: more of a busy core; needs CAP_SYS_NICE or a nice limit, else it stays at the node's)"/>
 
   <group if="$(arg load_robot)">
     <param name="robot_description" textfile="$(arg urdf)"/>

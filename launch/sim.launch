@@ -17,7 +17,7 @@
   <arg name="rviz" default="false" doc="open rviz with launch/dynamic_kick.rviz"/>
   <arg name="rviz_frame" default="base_footprint" doc="rviz's fixed frame: the YAML's frames.base_footprint"/>
   <arg name="planner" default="process" doc="process or thread: where the kick node plans its goals"/>
-  <arg name="planner_nice" default="-10" doc="niceness steps above the kick node's for a goal's way to its first command"/>
+  <arg name="planner_nice" default="-10" doc="the planner process's niceness against the kick node's"/>
   <arg name="urdf" default="$(find dynamic_kick)/urdf/kid_humanoid.urdf"/>
   <arg name="robot_yaml" default="$(find dynamic_kick)/urdf/kid_humanoid.yaml"/>
 

@@ -7,7 +7,7 @@ model: on a robot the kick node's control loop runs at 500 Hz in the same Python
 made in a thread beside it shares one interpreter lock with the loop and its sensor callbacks (the
 plan took 1.3-2.3x its CPU time in wall time there, and the loop's periods stretched while it ran).
 The child plans on its own core, a kick from standing PLANNER_NICE steps of niceness above the node where
-the system lets it (priority.raise_priority), a goal beside a running kick at the node's niceness (the control
+the system lets it (raise_priority), a goal beside a running kick at the node's niceness (the control
 loop first); the plan comes back pickled (~0.3 ms each way).
 
 Run as `python3 -m dynamic_kick.planner`, the module is that child: it reads pickled requests on stdin
@@ -28,7 +28,6 @@ from .controller import KickController, Sensors
 from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams, KickPlan
 from .geometry import wrap_angle
 from .intercept import is_rolling, motion_of
-from .priority import raise_priority, set_niceness
 
 # a goal within these of the running kick's is the same goal (a behaviour re-sending its decision): the
 # kick goes on for it unchanged instead of being re-planned at every re-send
@@ -132,6 +131,43 @@ def _prepare(controller, goal_id, goal, snap, lead):
     else:
         plan = controller.plan_kick(goal, snap.sensors)
     return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
+
+
+def raise_priority(pid: int, nice: int):
+    """Give process pid `nice` steps of niceness against this process's (negative: a larger share of a
+    busy core; its threads made later inherit it), and its autogroup (Linux, when pid leads a session
+    of its own: the share its session gets against the others) the same: (what was done, for the log;
+    (this process's niceness, pid's) when pid may go between them, else None). Lowering niceness needs
+    CAP_SYS_NICE or an RLIMIT_NICE (limits.conf `nice`); without them it stays at this process's."""
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    want = max(-20, min(19, mine + nice))
+    if nice == 0 or want == mine:
+        return "at the node's niceness %d" % mine, None
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, want)
+    except OSError as e:
+        return "at the node's niceness %d (niceness %d refused: %s; it needs CAP_SYS_NICE or a nice limit)" % (
+            mine, want, e.strerror), None
+    done = "at niceness %d (the node's %d) while it plans a kick from standing, at the node's while a kick runs" % (
+        want, mine)
+    if not set_niceness(want, pid):
+        done += " (its autogroup's niceness refused)"
+    return done, (mine, want)
+
+
+def set_niceness(level: int, pid: int = 0) -> bool:
+    """Process pid (0: this one) and, when it leads a session of its own, its autogroup at niceness
+    `level`; False when refused (nothing raised)."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, level)
+        me = pid or os.getpid()
+        group = "/proc/%d/autogroup" % me
+        if os.getsid(me) == me and os.path.exists(group):
+            with open(group, "w") as f:
+                f.write("%d" % level)
+    except OSError:
+        return False
+    return True
 
 
 class PlannerDied(RuntimeError):

@@ -24,8 +24,6 @@ from sensor_msgs.msg import Imu, JointState  # noqa: E402
 from dynamic_kick.controller import KickController  # noqa: E402
 from dynamic_kick.goal_timing import STAGES, stamps_from_key_values  # noqa: E402
 from dynamic_kick.kick_session import UNREACHABLE, KickSession, SensorParams  # noqa: E402
-from dynamic_kick.planner import PLANNER_NICE  # noqa: E402
-from dynamic_kick.priority import GoalPathPriority  # noqa: E402
 from dynamic_kick.msg import FootPressure, KickGoal as KickGoalMsg  # noqa: E402
 from dynamic_kick.robot_config import PACKAGE_ROOT, load_robot_yaml  # noqa: E402
 from dynamic_kick.stabilizer import StabilizerParams  # noqa: E402
@@ -104,7 +102,6 @@ def make_node(kinematics, drive):
     # a plan made on a loaded machine may take longer than joint_timeout: the sensors fed before it
     # stay fresh here (test_kick_session tests the timeouts)
     node.session = KickSession(node.controller, SensorParams(joint_timeout=10.0, sensor_timeout=10.0))
-    node.path_priority = GoalPathPriority(PLANNER_NICE)     # as the node's default (its thread only here)
     node.handles, node.timelines, node.tick_held = {}, {}, False
     node.waiting, node.waiting_cv = collections.deque(), threading.Condition()
     node.pressure_msg = node.imu_msg = node.joints_stamp = node.last_step_stamp = None

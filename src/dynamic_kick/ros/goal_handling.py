@@ -9,8 +9,7 @@ the node's lock, then nothing; actionlib calls are made after it is released. Th
 held while a goal is planned (in either drive); a kick's first command is given as soon as its plan
 is committed, before the goal is answered.
 
-Uses the node's `lock`, `session` (KickSession), `controller`, `robot`, `drive`, `tf_buffer`, `path_priority`
-(priority.GoalPathPriority),
+Uses the node's `lock`, `session` (KickSession), `controller`, `robot`, `drive`, `tf_buffer`,
 `handles`, `waiting` and `waiting_cv`, `last_step_stamp` and `joints_stamp`, `tick_held`, `fallen`
 and `fallen_pub`, `plan_marker_pub`, `sole_of`, `check_srv`, `last_feedback`, its `try_step`,
 `control_step` and `run`, and GoalTimelines' `mark`, `answer` and `close_timeline`."""
@@ -184,14 +183,10 @@ class GoalHandling:
             self.answer([GoalEvent(gid, "rejected", REJECTED, reason)])
             return
         start = time.monotonic()
-        with self.path_priority.raised():      # the goal's way to its first command and its answer first
-            events, after = self.plan_goal(gid, goal)
-            planned = time.monotonic()
-            self.answer(events)            # the first command is out; then the answer, the log, the markers
-            self.run(after)
-        if "refused" in self.path_priority.note and not getattr(self, "priority_said", False):
-            self.priority_said = True
-            rospy.logwarn("dynamic_kick: the goal path's priority (~planner_nice) %s", self.path_priority.note)
+        events, after = self.plan_goal(gid, goal)
+        planned = time.monotonic()
+        self.answer(events)                # the first command is out; then the answer, the log, the markers
+        self.run(after)
         where = ""
         if self.session.last_planning is not None:
             wall, on_cpu = self.session.last_planning[:2]
