@@ -62,7 +62,7 @@ def test_the_process_plans_what_the_thread_plans(kinematics, planner):
 def test_the_answer_says_the_plans_wall_cpu_and_wait_for_a_core_there(kinematics, planner):
     here = session(kinematics)
     wall, cpu, wait = planner.prepare("t", GOAL, here.snapshot(0.0)).planning
-    assert 0.0 < cpu <= wall
+    assert 0.0 < cpu <= wall + 0.001       # (the two clocks' reads and their accounting differ a little)
     if wait is not None:       # Linux: the plan's wall is its CPU and its wait, within the clocks' reads
         assert 0.0 <= wait <= wall and cpu + wait == pytest.approx(wall, abs=max(0.002, 0.2 * wall))
 
