@@ -6,7 +6,9 @@ model, so it can run anywhere. `PlannerProcess` runs it in a child Python proces
 model: on a robot the kick node's control loop runs at 500 Hz in the same Python process, and a plan
 made in a thread beside it shares one interpreter lock with the loop and its sensor callbacks (the
 plan took 1.3-2.3x its CPU time in wall time there, and the loop's periods stretched while it ran).
-The child plans on its own core; the plan comes back pickled (~0.3 ms each way).
+The child plans on its own core, a kick from standing PLANNER_NICE steps of niceness above the node where
+the system lets it (raise_priority), a goal beside a running kick at the node's niceness (the control
+loop first); the plan comes back pickled (~0.3 ms each way).
 
 Run as `python3 -m dynamic_kick.planner`, the module is that child: it reads pickled requests on stdin
 and writes pickled answers on stdout.
@@ -33,6 +35,11 @@ SAME_BALL, SAME_YAW, SAME_SPEED = 0.005, math.radians(1.0), 0.02
 SAME_VELOCITY = 0.03   # m/s: a rolling ball's velocity estimate within this is the same (its place: where
                        # the two predict it at the running kick's contact, within SAME_BALL)
 PROTOCOL = pickle.HIGHEST_PROTOCOL
+# the planner process's niceness against the node's: a goal's plan is ~10 ms of CPU on the goal's way
+# to its first command, and on a busy machine it waited as long again for a core (run_queue_wait: 9-56
+# ms of waiting in 12-73 ms plans at load 2.6-3.8 on two cores); idle between goals, it takes nothing.
+# Beside a running kick it plans at the node's niceness (serve)
+PLANNER_NICE = -10
 
 
 @dataclass
@@ -55,7 +62,7 @@ class Prepared:
     replaces: Optional[KickPlan]       # the running plan it re-aims, or None (a kick from standing)
     held_time: float = 0.0
     same_as: Optional[str] = None      # the running goal's id when plan is None
-    planning: tuple = (0.0, 0.0)       # (wall, CPU) seconds prepare() took where it ran
+    planning: tuple = (0.0, 0.0, None)  # (wall, CPU, waiting for a core or None) s prepare() took where it ran
     stamps: tuple = ()                 # (start, end) of it there, time.monotonic (goal_timing.py)
 
 
@@ -72,21 +79,38 @@ def same_goal(a: KickGoal, b: KickGoal, at: Optional[float] = None, params: Opti
     return math.hypot(*(pa - pb)) <= SAME_BALL and math.hypot(*(va - vb)) <= SAME_VELOCITY
 
 
+def run_queue_wait() -> Optional[float]:
+    """s this thread has waited, runnable, for a core since it started (Linux's schedstat), or None
+    where the kernel does not say: a plan neither sleeps nor reads, so its wall time is its CPU time
+    and this wait (on a busy machine most of the difference: the planner's core was given to others)."""
+    try:
+        with open("/proc/thread-self/schedstat") as f:
+            return int(f.read().split()[1]) * 1e-9
+    except (OSError, IndexError, ValueError):
+        return None
+
+
+def _waited(before: Optional[float]) -> Optional[float]:
+    after = run_queue_wait() if before is not None else None
+    return None if after is None else after - before
+
+
 def prepare(controller: KickController, goal_id: str, goal: KickGoal, snap: Snapshot, lead: float = 0.0) -> Prepared:
     """Plan the goal from the snapshot (raises GoalRejected / GoalUnreachable); changes nothing but the
     controller's engine parameters (set to the snapshot's). A re-aimed kick takes over `lead` s after
     the snapshot. The kick direction is wrapped to -pi..pi first (345 deg is -15 deg). The same goal
     as the running kick's (within SAME_BALL, SAME_YAW, SAME_SPEED) is not re-planned. The answer (or
-    the exception, as its `planning`) carries the wall and CPU time it took where it ran, and its start
-    and end there (`stamps`, time.monotonic: comparable between processes)."""
-    start, cpu, began = time.perf_counter(), time.thread_time(), time.monotonic()
+    the exception, as its `planning`) carries the wall and CPU time it took where it ran and how long
+    it waited there for a core (run_queue_wait; None where unknown), and its start and end there
+    (`stamps`, time.monotonic: comparable between processes)."""
+    start, cpu, began, waited = time.perf_counter(), time.thread_time(), time.monotonic(), run_queue_wait()
     try:
         prepared = _prepare(controller, goal_id, goal, snap, lead)
     except (GoalRejected, GoalUnreachable) as e:
-        e.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+        e.planning = (time.perf_counter() - start, time.thread_time() - cpu, _waited(waited))
         e.stamps = (began, time.monotonic())
         raise
-    prepared.planning = (time.perf_counter() - start, time.thread_time() - cpu)
+    prepared.planning = (time.perf_counter() - start, time.thread_time() - cpu, _waited(waited))
     prepared.stamps = (began, time.monotonic())
     return prepared
 
@@ -109,6 +133,43 @@ def _prepare(controller, goal_id, goal, snap, lead):
     return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
 
 
+def raise_priority(pid: int, nice: int):
+    """Give process pid `nice` steps of niceness against this process's (negative: a larger share of a
+    busy core; its threads made later inherit it), and its autogroup (Linux, when pid leads a session
+    of its own: the share its session gets against the others) the same: (what was done, for the log;
+    (this process's niceness, pid's) when pid may go between them, else None). Lowering niceness needs
+    CAP_SYS_NICE or an RLIMIT_NICE (limits.conf `nice`); without them it stays at this process's."""
+    mine = os.getpriority(os.PRIO_PROCESS, 0)
+    want = max(-20, min(19, mine + nice))
+    if nice == 0 or want == mine:
+        return "at the node's niceness %d" % mine, None
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, want)
+    except OSError as e:
+        return "at the node's niceness %d (niceness %d refused: %s; it needs CAP_SYS_NICE or a nice limit)" % (
+            mine, want, e.strerror), None
+    done = "at niceness %d (the node's %d) while it plans a kick from standing, at the node's while a kick runs" % (
+        want, mine)
+    if not set_niceness(want, pid):
+        done += " (its autogroup's niceness refused)"
+    return done, (mine, want)
+
+
+def set_niceness(level: int, pid: int = 0) -> bool:
+    """Process pid (0: this one) and, when it leads a session of its own, its autogroup at niceness
+    `level`; False when refused (nothing raised)."""
+    try:
+        os.setpriority(os.PRIO_PROCESS, pid, level)
+        me = pid or os.getpid()
+        group = "/proc/%d/autogroup" % me
+        if os.getsid(me) == me and os.path.exists(group):
+            with open(group, "w") as f:
+                f.write("%d" % level)
+    except OSError:
+        return False
+    return True
+
+
 class PlannerDied(RuntimeError):
     """The planner process is gone (it crashed or was killed); its stderr went to the node's."""
 
@@ -117,12 +178,16 @@ class PlannerProcess:
     """`prepare` in a child process with its own robot model (same robot, same URDF). One request at a
     time (a lock keeps callers in turn). The child ends when this process closes the pipe or ends."""
 
-    def __init__(self, robot, urdf_xml: str, python: str = sys.executable):
+    def __init__(self, robot, urdf_xml: str, python: str = sys.executable, nice: int = PLANNER_NICE):
         # the child finds this package as this process did: the sourced workspace's PYTHONPATH
+        # a session of its own when it is to run above the node: Linux's autogroups share the CPU
+        # between sessions first, so its niceness counts against every session's load, not only the
+        # node's (it ignores SIGINT and ends with the pipe either way)
         self.proc = subprocess.Popen([python, "-m", "dynamic_kick.planner"], stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE)
+                                     stdout=subprocess.PIPE, start_new_session=nice < 0)
+        self.priority, levels = raise_priority(self.proc.pid, nice)
         self.lock = threading.Lock()
-        self._send((robot, urdf_xml))
+        self._send((robot, urdf_xml, levels))
         answer = self._receive()
         if answer != "ready":
             raise PlannerDied("the planner process did not start: %r" % (answer,))
@@ -161,10 +226,14 @@ class PlannerProcess:
 
 
 def serve(inp, out):
-    """The child's loop: (robot, urdf_xml) first, then (goal_id, goal, snapshot, lead) requests, each
-    answered (True, Prepared) or (False, the exception); ends at the end of its input."""
+    """The child's loop: (robot, urdf_xml, levels) first, then (goal_id, goal, snapshot, lead) requests,
+    each answered (True, Prepared) or (False, the exception); ends at the end of its input. levels:
+    (the node's niceness, the planner's) from raise_priority, or None: a kick from standing is planned
+    at the planner's (the robot stands still: the node's loop has nothing to command), a goal beside a
+    running kick at the node's (its control loop must not wait for the planner)."""
     from .kinematics import Kinematics
-    robot, urdf_xml = pickle.load(inp)
+    robot, urdf_xml, levels = pickle.load(inp)
+    level = levels[1] if levels else None
     controller = KickController(robot, Kinematics(robot, urdf_xml),
                                 KickParams.from_dict(robot.kick_defaults))
     pickle.dump("ready", out, protocol=PROTOCOL)
@@ -174,6 +243,9 @@ def serve(inp, out):
             goal_id, goal, snap, lead = pickle.load(inp)
         except EOFError:
             return
+        if levels and levels[snap.running is None] != level:
+            level = levels[snap.running is None]
+            set_niceness(level)
         try:
             answer = (True, prepare(controller, goal_id, goal, snap, lead))
         except (GoalRejected, GoalUnreachable) as e:
