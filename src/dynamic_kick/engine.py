@@ -23,8 +23,8 @@ from .kick_plan import (PHASES, REPLANNABLE_PHASES, GoalRejected, GoalUnreachabl
                         KickSample)
 from .reach import LegReach
 from .robot_config import RobotConfig, other_side
-from .feet_search import plan_feet
-from .search import SEARCHES, FootSearch, Start
+from .feet_search import plan_feet, replan_foot
+from .search import SEARCHES, Start
 from .stop_plan import stop_plan
 from .trunk_lean import TrunkLean
 
@@ -213,7 +213,7 @@ class KickEngine:
         if is_rolling(goal) or goal.kick_distance > 0:
             def plan_lying(lying):
                 self.validate_goal(lying)
-                ok, result = self._first_feasible(lying, plan.kicking_foot, start)
+                ok, result = self._first_feasible(lying, plan.kicking_foot, start, plan.search_pass)
                 if not ok:
                     raise GoalUnreachable(result)
                 return result
@@ -227,7 +227,7 @@ class KickEngine:
             except GoalUnreachable as e:
                 raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
                                       % (plan.kicking_foot, e))
-        ok, result = self._first_feasible(goal, plan.kicking_foot, start)
+        ok, result = self._first_feasible(goal, plan.kicking_foot, start, plan.search_pass)
         if not ok:
             raise GoalUnreachable("the %s foot, already lifted for the kick, cannot reach it: %s"
                                   % (plan.kicking_foot, result))
@@ -251,9 +251,11 @@ class KickEngine:
                              balance=balance, servo_time=lambda a, b: check.servo_time(support, a, b), slow=slow)
         return keys.build(start.t0, start.trunk, start.foot, start.first_phase, start.com_bias, start.bias_now)
 
-    def _first_feasible(self, goal, kicking, start):
-        """(True, plan) for the kick the search finds, or (False, the closest candidate's reason)."""
-        plan, reason = FootSearch(self, goal, kicking, start, self.search).run()
+    def _first_feasible(self, goal, kicking, start, search_pass=None):
+        """(True, plan) for the kick the search finds from a running kick's state (the pass that planned
+        it first, then the others that can continue from there: feet_search.replan_foot), or (False, the
+        closest candidate's reason)."""
+        plan, reason = replan_foot(self, goal, kicking, start, self.search, search_pass)
         return (True, plan) if plan is not None else (False, reason)
 
 

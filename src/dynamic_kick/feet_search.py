@@ -4,8 +4,10 @@ plan found is the kick; when no pass finds one, each pass's kicks whose poses be
 are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); then the late passes
 (the CoM held toward the ball, search.LATE_PASSES), each with its retries; when those find none
 either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
-what stopped it."""
+what stopped it. A running kick's new goal (replan_foot): the pass that planned it first, then the
+others that can continue from where the kick is."""
 from . import search as search_module
+from .kick_plan import PHASES
 from .search import SEARCHES, FootSearch
 
 
@@ -48,6 +50,43 @@ def plan_feet(engine, goal, starts, search="default"):
                                          or f.best[0] > later[f.kicking].best[0]):
                 later[f.kicking] = f
     return None, [FootMiss(foot, first[foot], later.get(foot)) for foot in starts]
+
+
+def replan_foot(engine, goal, kicking, start, search="default", own=None):
+    """(plan, "") of a running kick's new goal from its state (`start`, the same kicking foot), or (None,
+    what stopped it). own: the pass that planned the running kick (KickPlan.search_pass): tried first, so
+    that the trunk goes on as it was planned (its height, its turn, where it holds the CoM); then the
+    search's other passes (SEARCHES[search]["passes"], the late ones when max_com_shift > 0) whose
+    foot can be at the ball (search.CONTACT_GATE), those holding the CoM where the running kick holds it
+    first. Once the weight is on the support foot (the trunk's shift over: raise_foot, windup) only
+    those: a plan that moves the CoM across the support sole (from toward the ball back over the
+    stabilizing point, com_shift.py, or the other way) while the robot stands on it is not the kick the
+    robot is in. The trunk's height and turn may change (the CoM stays over the same point)."""
+    own = dict(own or {})
+    mode = SEARCHES[search]
+    on_one_foot = start.first_phase > PHASES.index("trunk_to_support")
+    first = FootSearch(engine, goal, kicking, start, search, own)
+    plan, reason = first.run()
+    if plan is not None:
+        return plan, ""
+    late = mode["late_passes"] if engine.params.max_com_shift > 0.0 else ()
+    held = bool(own.get("com_shift"))
+    # those that hold the CoM where the running kick holds it first (the CoM need not move across the sole)
+    others = sorted((v for v in list(mode["passes"]) + list(late) if dict(v) != own),
+                    key=lambda v: bool(v.get("com_shift")) != held)
+    nearest = None
+    for variant in others:
+        if on_one_foot and bool(variant.get("com_shift")) != held:
+            continue
+        f = FootSearch(engine, goal, kicking, start, search, variant)
+        if not gated([f]):
+            continue
+        plan, _ = f.run()
+        if plan is not None:
+            return plan, ""
+        if f.best is not None and (nearest is None or f.best[0] > nearest.best[0]):
+            nearest = f
+    return None, FootMiss(kicking, first, nearest).reason()
 
 
 def fallback(searches):

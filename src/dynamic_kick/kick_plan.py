@@ -69,6 +69,10 @@ class KickPlan:
     ball_motion: Optional[object] = None
     # a safe end in a hurry (the balance lost: stop_plan): the foot meets the ground at its own speed
     hurried: bool = False
+    # the search's pass that planned it (search.PASSES, LATE_PASSES: what defines its trunk, the CoM's
+    # target, the stretch), so that a new goal is replanned with the same trunk (feet_search.replan_foot);
+    # None: not planned by a search (the first pass's trunk)
+    search_pass: Optional[dict] = None
 
     def first_step_delay(self, t) -> float:
         """How much later the plan must start when its first control step comes at t: a plan that

@@ -409,6 +409,7 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
         slow = {}
         for _ in range(4):
             plan = self.engine.build(self.goal, c, self.start, slow, balance=self.balance)
+            plan.search_pass = dict(self.variant)
             samples = plan.samples()
             verdict = self.check.check(plan, samples)
             if verdict.overload:
