@@ -24,6 +24,10 @@ class KickParams:
                                          # toward the ball, the CoM may be held over in single support for a
                                          # kick the flying leg cannot reach otherwise (the search's late
                                          # passes: com_shift.py); 0: never
+    com_margin: float = 0.25             # of the cleats' half extents: in the kick's poses (the trunk held
+                                         # as through the kick) the planned CoM keeps this far inside the
+                                         # support foot's cleats, room for the stabilizer to put the centre
+                                         # of pressure past it (com_shift.com_verdict); 0: no check
     foot_distance: float = 0.16
     windup_distance: float = 0.13
     follow_through: float = 0.03

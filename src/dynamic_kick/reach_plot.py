@@ -14,6 +14,7 @@ LIMITS = (("S", "the leg's span", r"would have to reach"),
           ("T", "the legs' torque", r"torque"),
           ("V", "the servos' speed", r"servos|fall behind|catch up"),
           ("L", "room at a joint limit", r"of its limit"),
+          ("M", "the CoM's margin over the support foot", r"centre of mass would come"),
           ("I", "IK: out of reach or a joint limit", r"cannot reach|outside joint limits|out of reach"))
 
 

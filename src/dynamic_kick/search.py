@@ -10,7 +10,7 @@ them cost a whole trajectory, tried in the order kick_order.py gives.
      balanced trunk (the first pass's first kick, which mostly passes, goes straight to stage 2);
   2. the kick's poses with the trunk balanced for the kick-ready pose (as the plan holds it through
      the kick) in one call to the robot model: IK, joint limits, the legs' self-collision, room at the
-     limits; then the servos' speed along the straight stretch through the contact (exact: the plan
+     limits; the CoM's margin inside the support foot's cleats at those poses (com_shift.com_verdict); then the servos' speed along the straight stretch through the contact (exact: the plan
      runs it at constant speed with the trunk held) and the leg's torque on the run-up to it (exact
      too: one quintic from rest at the kick-ready pose, the trunk held);
   3. the path: the lifted foot's way there against the ball, the raise, the windup and the way back
@@ -33,7 +33,7 @@ from typing import Optional
 import numpy as np
 
 from .candidates import Candidate, back_paths, paths, shortest_stretch, windup_distances
-from .com_shift import shifted_target
+from .com_shift import com_verdict, shifted_target
 from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry, kick_times
@@ -384,6 +384,11 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage):
         verdict.reason = verdict.reason.replace(" (t=0.00 s)", "")
         if not verdict.ok:
             return verdict
+        if self.engine.com_model is not None and self.params.com_margin > 0.0:
+            verdict = com_verdict(self.engine.com_model, self.robot, self.params, self.support, trunk,
+                                  {name: s.flying_foot for name, s in zip(poses, samples)})
+            if not verdict.ok:
+                return verdict
         # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
         velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
         return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,

@@ -16,7 +16,7 @@ from .leg_dynamics import torque_pace
 from .spline import quintic_coefficients
 
 # how far a candidate got, for naming the one that came closest: a later stage is closer
-STAGES = ("reach", "ball", "ground", "ik", "collision", "limits", "contact_speed", "servo_speed", "final", "")
+STAGES = ("reach", "ball", "ground", "ik", "collision", "limits", "balance", "contact_speed", "servo_speed", "final", "")
 
 
 @dataclass
