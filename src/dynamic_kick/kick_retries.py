@@ -7,6 +7,7 @@ from dataclasses import replace
 import numpy as np
 
 from .candidates import Candidate, approaches
+from .com_shift import com_verdict
 from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry, kick_times
@@ -90,6 +91,11 @@ class RunUpRetries:
         verdict.reason = verdict.reason.replace(" (t=0.00 s)", "")
         if not verdict.ok:
             return verdict
+        if self.engine.com_model is not None and self.params.com_margin > 0.0:
+            verdict = com_verdict(self.engine.com_model, self.robot, self.params, self.support, trunk,
+                                  {name: s.flying_foot for name, s in zip(poses, samples)})
+            if not verdict.ok:
+                return verdict
         # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
         velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
         return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
