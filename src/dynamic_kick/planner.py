@@ -133,6 +133,25 @@ def _prepare(controller, goal_id, goal, snap, lead):
     return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
 
 
+def may_lower_niceness(nice: int) -> bool:
+    """Whether this process may give a child `nice` (< 0) steps of niceness below its own: root or
+    CAP_SYS_NICE, or an RLIMIT_NICE that reaches it (its ceiling is 20 - the limit). Where not, the
+    planner stays in the node's session too (a session of its own would change its CPU share alone)."""
+    want = os.getpriority(os.PRIO_PROCESS, 0) + nice
+    if os.geteuid() == 0:
+        return True
+    try:
+        with open("/proc/self/status") as f:
+            caps = next((int(line.split()[1], 16) for line in f if line.startswith("CapEff:")), 0)
+        if caps & (1 << 23):       # CAP_SYS_NICE
+            return True
+    except (OSError, ValueError):
+        pass
+    import resource
+    soft = resource.getrlimit(resource.RLIMIT_NICE)[0]
+    return soft == resource.RLIM_INFINITY or want >= 20 - soft
+
+
 def raise_priority(pid: int, nice: int):
     """Give process pid `nice` steps of niceness against this process's (negative: a larger share of a
     busy core; its threads made later inherit it), and its autogroup (Linux, when pid leads a session
@@ -184,7 +203,7 @@ class PlannerProcess:
         # between sessions first, so its niceness counts against every session's load, not only the
         # node's (it ignores SIGINT and ends with the pipe either way)
         self.proc = subprocess.Popen([python, "-m", "dynamic_kick.planner"], stdin=subprocess.PIPE,
-                                     stdout=subprocess.PIPE, start_new_session=nice < 0)
+                                     stdout=subprocess.PIPE, start_new_session=nice < 0 and may_lower_niceness(nice))
         self.priority, levels = raise_priority(self.proc.pid, nice)
         self.lock = threading.Lock()
         self._send((robot, urdf_xml, levels))

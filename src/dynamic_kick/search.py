@@ -10,9 +10,10 @@ them cost a whole trajectory, tried in the order kick_order.py gives.
      balanced trunk (the first pass's first kick, which mostly passes, goes straight to stage 2);
   2. the kick's poses with the trunk balanced for the kick-ready pose (as the plan holds it through
      the kick) in one call to the robot model: IK, joint limits, the legs' self-collision, room at the
-     limits; the CoM's margin inside the support foot's cleats at those poses (com_shift.com_verdict); then the servos' speed along the straight stretch through the contact (exact: the plan
-     runs it at constant speed with the trunk held) and the leg's torque on the run-up to it (exact
-     too: one quintic from rest at the kick-ready pose, the trunk held);
+     limits; the CoM's margin inside the support foot's cleats at those poses (com_shift.com_verdict);
+     then the servos' speed along the straight stretch through the contact (exact: the plan runs it
+     at constant speed with the trunk held) and the leg's torque on the run-up to it (exact too: one
+     quintic from rest at the kick-ready pose, the trunk held);
   3. the path: the lifted foot's way there against the ball, the raise, the windup and the way back
      through the robot model (exact for a phase of one straight segment; waypoint legs timed by their
      distances, which the servos rarely stretch);

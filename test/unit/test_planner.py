@@ -87,6 +87,32 @@ def test_the_planner_process_runs_at_the_niceness_asked_or_says_why_not(kinemati
             p.close()
 
 
+def test_without_the_privilege_the_planner_stays_in_the_node_s_session(kinematics, monkeypatch):
+    """A session of its own changes the planner's CPU share by itself (Linux's autogroups): where the
+    node may not lower the planner's niceness (an unprivileged user here), it keeps the node's session."""
+    import os
+    import shutil
+    import subprocess
+    import sys
+    from dynamic_kick import planner as planner_module
+    if os.geteuid() == 0:
+        assert planner_module.may_lower_niceness(-5)
+    if os.geteuid() == 0 and shutil.which("setpriv"):
+        probe = "from dynamic_kick.planner import may_lower_niceness; print(may_lower_niceness(-5))"
+        out = subprocess.run(["setpriv", "--reuid", "65534", "--regid", "65534", "--clear-groups",
+                              sys.executable, "-c", probe], capture_output=True, text=True, check=True,
+                             env=dict(os.environ, HOME="/tmp"))
+        assert out.stdout.strip() == "False", out.stderr
+    monkeypatch.setattr(planner_module, "may_lower_niceness", lambda nice: False)
+    with open(DEFAULT_URDF) as f:
+        p = PlannerProcess(ROBOT, f.read(), nice=-5)
+    try:
+        assert os.getsid(p.proc.pid) == os.getsid(0)
+        assert p.prepare("n", GOAL, session(kinematics).snapshot(0.0)).plan is not None
+    finally:
+        p.close()
+
+
 def test_beside_a_running_kick_the_planner_plans_at_the_node_s_niceness(kinematics):
     """A kick from standing at the planner's niceness, a re-aim beside the running kick (its control loop
     must not wait for the planner) at the node's, then a kick from standing at the planner's again."""
