@@ -61,7 +61,8 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     first. Once the weight is on the support foot (the trunk's shift over: raise_foot, windup) only
     those: a plan that moves the CoM across the support sole (from toward the ball back over the
     stabilizing point, com_shift.py, or the other way) while the robot stands on it is not the kick the
-    robot is in. The trunk's height and turn may change (the CoM stays over the same point)."""
+    robot is in. The trunk's height and turn may change; the CoM is held by the same rule (over the
+    stabilizing point, or moved toward the new goal's ball: com_shift.shifted_target)."""
     own = dict(own or {})
     mode = SEARCHES[search]
     on_one_foot = start.first_phase > PHASES.index("trunk_to_support")

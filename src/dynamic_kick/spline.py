@@ -58,9 +58,15 @@ class QuinticSpline:
             self._keyframes = [Keyframe(*row) for row in self._rows]
         return self._keyframes
 
+    def rows(self) -> list:
+        """The keyframes as rows (t, pos, vel, acc); a restored spline's own rows (no Keyframe made)."""
+        if self._keyframes is None:
+            return self._rows
+        return [(k.t, k.pos, k.vel, k.acc) for k in self._keyframes]
+
     def __getstate__(self):
         # compact for the planner process's pipe: arrays, not one Keyframe object per value
-        return {"frames": np.array([(k.t, k.pos, k.vel, k.acc) for k in self.keyframes], float),
+        return {"frames": np.array(self.rows(), float),
                 "coeffs": np.array(self.coeffs, float).reshape(-1, 6)}
 
     def __setstate__(self, state):
@@ -173,7 +179,7 @@ class PoseSpline:
         if "_packed" in self.__dict__:
             state["frames"], state["coeffs"] = self._packed
             return state
-        state["frames"] = np.array([[(k.t, k.pos, k.vel, k.acc) for k in s.keyframes] for s in self.splines], float)
+        state["frames"] = np.array([s.rows() for s in self.splines], float)
         state["coeffs"] = np.array([s.coeffs for s in self.splines], float).reshape(len(self.splines), -1, 6)
         return state
 
