@@ -9,6 +9,7 @@ others that can continue from where the kick is."""
 from . import search as search_module
 from .kick_plan import PHASES
 from .search import SEARCHES, FootSearch
+from .wide_run_up import wide_passes, wide_turn
 
 
 def plan_feet(engine, goal, starts, search="default"):
@@ -42,6 +43,11 @@ def plan_feet(engine, goal, starts, search="default"):
         if plan is not None:
             return plan, None
         tried.append(searches)
+    # then the run-up turned past max_run_up_turn (wide_run_up.py), each pass with its shorter-stretch
+    # retries; what stopped the foot is still named by the passes above (their closest misses)
+    plan = wide_run_ups(engine, goal, starts, search)
+    if plan is not None:
+        return plan, None
     for searches in tried:
         for f in searches:
             if f.kicking not in first:
@@ -88,6 +94,24 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
         if f.best is not None and (nearest is None or f.best[0] > nearest.best[0]):
             nearest = f
     return None, FootMiss(kicking, first, nearest).reason()
+
+
+def wide_run_ups(engine, goal, starts, search="default"):
+    """The first plan of the wide passes (wide_run_up.wide_passes of the later passes, the late ones
+    when max_com_shift > 0; default search only, none when the run-up may not turn), or None."""
+    mode = SEARCHES[search]
+    if search != "default" or wide_turn(engine.params) <= abs(engine.params.max_run_up_turn):
+        return None
+    late = mode["late_passes"] if engine.params.max_com_shift > 0.0 else ()
+    for variant in wide_passes(list(mode["passes"][1:]) + list(late)):
+        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+        plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
+        if plan is None:
+            plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
+                               FootSearch.stretched_steps) or fallback(searches)
+        if plan is not None:
+            return plan
+    return None
 
 
 def fallback(searches):

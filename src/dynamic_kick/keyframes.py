@@ -26,6 +26,8 @@ class Phase:
                    # no shorter than the servos need; "kick_speed": the goal's foot speed at contact
 
 
+# the run-up's longest time, in s / v times cos(its turn): the foot never moves away from the ball
+RUN_UP_ADVANCE = 2.5
 # The seven phases (Sect. 3.1 of the paper), in order. The windup is defined here and by the
 # candidate's path (candidates.windup_waypoints); the kick by Eq. (2) and the contact (KickGeometry).
 PHASE_TABLE = (
@@ -62,12 +64,19 @@ def foot_distance(a, b):
     return float(np.linalg.norm(np.asarray(b[:3]) - np.asarray(a[:3])) + 0.1 * abs(b[5] - a[5]))
 
 
-def kick_times(windup, v, params):
+def kick_times(windup, v, params, approach=0.0):
     """(accelerate, constant speed, stop) durations of the kick phase at foot speed v: from rest over
-    the windup less the constant stretch, contact_margin either side of the contact, follow_through."""
+    the windup less the constant stretch, contact_margin either side of the contact, follow_through.
+    The run-up (one quintic from rest to v along the kick direction, its chord turned by `approach`)
+    takes 2 s / v, but no longer than RUN_UP_ADVANCE s cos(approach) / v: longer, the foot would first
+    move away from the ball (the quintic's start along the kick direction goes as 30 s cos(approach) -
+    12 v T). The bound binds only past acos(2 / RUN_UP_ADVANCE) (0.64 rad: wide_run_up.py's turns)."""
     p = params
     s_accel = max(windup - p.contact_radius - p.contact_margin, 0.005)
-    return (max(2 * s_accel / v, p.min_phase_time / 2), 2 * p.contact_margin / v,
+    accel = 2 * s_accel / v
+    if approach:
+        accel = min(accel, RUN_UP_ADVANCE * s_accel * math.cos(approach) / v)
+    return (max(accel, p.min_phase_time / 2), 2 * p.contact_margin / v,
             max(2 * max(p.follow_through, 0.005) / v, p.min_phase_time / 2))
 
 
@@ -225,7 +234,7 @@ class KickKeyframes:
 
     def _kick(self, phase):
         p, v, d = self.params, self.g.foot_velocity, self.g.direction
-        T_acc, T_const, T_stop = kick_times(self.candidate.windup, v, p)
+        T_acc, T_const, T_stop = kick_times(self.candidate.windup, v, p, self.candidate.approach)
         vel = np.concatenate([v * d, [0, 0, 0, 0]])
         t = self.t
         self.foot.append((t + T_acc, self.kick["contact_in"], vel))

@@ -99,4 +99,4 @@ class RunUpRetries:
         # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
         velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
         return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
-                                       kick_times(c.windup, g.foot_velocity, self.params))
+                                       kick_times(c.windup, g.foot_velocity, self.params, c.approach))

@@ -44,6 +44,7 @@ from .kick_retries import RunUpRetries
 from .path_stage import PathStage
 from .stretch_retries import StretchRetries
 from .whole_stage import WholeStage
+from .wide_run_up import wide_turn
 
 # The default search's passes, each run for both feet only when the ones before found no kick:
 # Eq. (2)'s kicks at trunk_height; then, with a smaller budget, the trunk max_trunk_drop lower (the hip
@@ -127,6 +128,9 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage, StretchRetrie
         # flying leg twists less
         towards = np.sign(goal.kick_yaw) if abs(goal.kick_yaw) > 1e-3 else (-1.0 if kicking == "left" else 1.0)
         self.trunk_yaw = max(engine.params.max_trunk_turn, 0.0) * towards * float(self.variant.get("pelvis_turn", 0))
+        if self.variant.get("wide_run_up"):
+            # the run-up turned past max_run_up_turn (wide_run_up.py): the pass's only turns
+            self.params = replace(self.params, max_run_up_turn=wide_turn(self.params))
         self.stretch = 0.0
         if self.variant.get("stretch"):
             self.stretch = shortest_stretch(engine.params, goal.kick_speed, float(self.variant["stretch"]))

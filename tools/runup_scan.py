@@ -1,0 +1,100 @@
+#!/usr/bin/env python3
+"""The refused goals of a reach_benchmark --json file planned again with this tree: which plan now, by
+which pass, with what run-up turn, and what the kick phase's foot path looks like (the run-up from the
+kick-ready point: how far the foot ever moves back from the ball along the kick direction, how far it
+swings across the kick line past the constant-speed stretch's line; the contact's heading off the
+kick direction), and each goal's planning CPU.
+
+  python3 tools/runup_scan.py REACH.json [--max-dir 45 | --min-dir 60] [--every N] [--json OUT]
+      [--urdf U --robot-yaml Y]
+(the workspace sourced)
+"""
+import argparse
+import json
+import math
+import time
+
+import numpy as np
+
+
+
+def kick_path(plan, step=0.002):
+    """(back, across, heading) of the kick phase's run-up and contact: the most the flying foot moves
+    away from the ball along the kick direction (m), the most it crosses the kick line through the
+    stretch's start to the side away from the kick-ready point (m), the largest angle of its velocity
+    off the kick direction within contact_margin of the contact (rad)."""
+    t0, t1 = plan.phase_times("kick") if hasattr(plan, "phase_times") else next(
+        (a, b) for n, a, b in plan.phases if n == "kick")
+    samples = plan.samples(step, ts=list(np.arange(t0, min(t1, plan.t_contact + 0.05), step)))
+    xy = np.array([s.flying_foot[:2, 3] for s in samples])
+    d = np.asarray(plan.direction, float)
+    n = np.array([-d[1], d[0]])
+    along, side = xy @ d, xy @ n
+    back = float(max(0.0, np.max(np.maximum.accumulate(along) - along)))
+    end_side = side[-1]
+    start_side = side[0] - end_side
+    across = float(max(0.0, np.max(-(side - end_side) * np.sign(start_side)))) if abs(start_side) > 1e-6 else 0.0
+    ts = np.array([s.t for s in samples])
+    near = np.abs(ts - plan.t_contact) < 0.5 * (ts[1] - ts[0]) * 0 + 0.02
+    v = np.diff(xy, axis=0)
+    ang = [abs(math.atan2(vv @ n, vv @ d)) for vv, k in zip(v, near[1:]) if k and np.linalg.norm(vv) > 1e-9]
+    velocity = np.array([plan.foot.sample(s.t, 1)[:2] for s in samples])
+    off_stretch = np.nonzero(np.linalg.norm(velocity - plan.foot_velocity * d, axis=1) > 1e-6)[0]
+    entry = int(off_stretch[-1]) + 1 if len(off_stretch) else 0
+    run = xy[min(entry, len(xy) - 1)] - xy[0]
+    turn = math.atan2(run @ n, run @ d)
+    peak = float(np.max(np.linalg.norm(velocity, axis=1)))
+    return back, across, float(max(ang) if ang else 0.0), turn, peak
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("reach")
+    ap.add_argument("--max-dir", type=float, default=90.0)
+    ap.add_argument("--min-dir", type=float, default=0.0)
+    ap.add_argument("--every", type=int, default=1)
+    ap.add_argument("--json")
+    ap.add_argument("--urdf")
+    ap.add_argument("--robot-yaml")
+    a = ap.parse_args()
+    from dynamic_kick.controller import KickController
+    from dynamic_kick.engine import GoalUnreachable, KickGoal, KickParams
+    from dynamic_kick.kinematics import Kinematics
+    from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
+    from dynamic_kick.urdf_text import read_urdf
+    robot = load_robot_yaml(a.robot_yaml or DEFAULT_YAML)
+    kinematics = Kinematics(robot, read_urdf(a.urdf or DEFAULT_URDF))
+    engine = KickController(robot, kinematics, KickParams.from_dict(robot.kick_defaults)).engine
+    left, right = kinematics.soles_in_base(dict(robot.standing_joints))
+    rows = [r for r in json.load(open(a.reach)) if r["status"] == "unreachable"
+            and a.min_dir - 1e-6 <= abs(math.degrees(r["goal"]["kick_yaw"])) <= a.max_dir + 1e-6][::a.every]
+    out = []
+    for r in rows:
+        g = KickGoal(**r["goal"])
+        c = time.process_time()
+        try:
+            plan = engine.plan(g, left, right)
+        except GoalUnreachable:
+            plan = None
+        cpu = time.process_time() - c
+        row = dict(goal=r["goal"], cpu=cpu, planned=plan is not None)
+        if plan is not None:
+            back, across, heading, turn, peak = kick_path(plan)
+            row.update(turn=turn, peak=peak, foot=plan.kicking_foot, search_pass=plan.search_pass, back=back, across=across,
+                       heading=heading)
+        out.append(row)
+        print("%.2f %+.2f %+4.0f %.1f  %s %s" % (g.ball_x, g.ball_y, math.degrees(g.kick_yaw), g.kick_speed,
+              "PLANNED" if plan is not None else "-      ", "turn %+.2f rad, peak %.2f m/s %s back %.1f mm across %.1f mm heading %.3f rad"
+              % (turn, peak, row["search_pass"], 1000 * row["back"], 1000 * row["across"], row["heading"])
+              if plan is not None else ""), "%.0f ms" % (1000 * cpu), flush=True)
+    cpus = sorted(o["cpu"] for o in out)
+    print("planned %d of %d refused; CPU median %.1f ms, max %.1f ms" % (
+        sum(o["planned"] for o in out), len(out), 1000 * cpus[len(cpus) // 2], 1000 * cpus[-1]))
+    if a.json:
+        with open(a.json, "w") as fh:
+            json.dump(out, fh, indent=0)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
