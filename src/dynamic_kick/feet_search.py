@@ -2,8 +2,9 @@
 foot, take turns (so that a foot that cannot kick does not spend the time the other needs); the first
 plan found is the kick; when no pass finds one, each pass's kicks whose poses before the contact failed
 are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); then the late passes
-(the CoM held toward the ball, search.LATE_PASSES), each with its retries; when those find none
-either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
+(the CoM held toward the ball, search.LATE_PASSES), each with its retries; then the later and late
+passes with the run-up turned past max_run_up_turn (wide_run_up.py); when those find none either, each
+foot's closest miss (the first pass's, and the later passes' where they came nearer) names
 what stopped it. A running kick's new goal (replan_foot): the pass that planned it first, then the
 others that can continue from where the kick is."""
 from . import search as search_module
@@ -35,11 +36,7 @@ def plan_feet(engine, goal, starts, search="default"):
     # then the late passes (the CoM held toward the ball: com_shift.py), each with its shorter-stretch
     # retries; every plan found before stays as it was
     for variant in SEARCHES[search]["late_passes"] if engine.params.max_com_shift > 0.0 else ():
-        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
-        plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
-        if plan is None:
-            plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
-                               FootSearch.stretched_steps) or fallback(searches)
+        plan, searches = late_pass(engine, goal, starts, search, variant)
         if plan is not None:
             return plan, None
         tried.append(searches)
@@ -104,14 +101,22 @@ def wide_run_ups(engine, goal, starts, search="default"):
         return None
     late = mode["late_passes"] if engine.params.max_com_shift > 0.0 else ()
     for variant in wide_passes(list(mode["passes"][1:]) + list(late)):
-        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
-        plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
-        if plan is None:
-            plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
-                               FootSearch.stretched_steps) or fallback(searches)
+        plan, _searches = late_pass(engine, goal, starts, search, variant)
         if plan is not None:
             return plan
     return None
+
+
+def late_pass(engine, goal, starts, search, variant):
+    """(plan or None, the FootSearches) of one pass run after the others, both feet taking turns, then
+    its kicks whose poses before the contact failed on the shorter stretch (feet whose foot cannot be
+    at the ball left out)."""
+    searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+    plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
+    if plan is None:
+        plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
+                           FootSearch.stretched_steps) or fallback(searches)
+    return plan, searches
 
 
 def fallback(searches):
