@@ -10,6 +10,7 @@ others that can continue from where the kick is."""
 from . import search as search_module
 from .kick_plan import PHASES
 from .search import SEARCHES, FootSearch
+from . import wide_run_up
 from .wide_run_up import wide_passes, wide_turn
 
 
@@ -42,7 +43,7 @@ def plan_feet(engine, goal, starts, search="default"):
         tried.append(searches)
     # then the run-up turned past max_run_up_turn (wide_run_up.py), each pass with its shorter-stretch
     # retries; what stopped the foot is still named by the passes above (their closest misses)
-    plan = wide_run_ups(engine, goal, starts, search)
+    plan = wide_run_ups(engine, goal, starts, search, tried[1:])
     if plan is not None:
         return plan, None
     for searches in tried:
@@ -93,17 +94,25 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     return None, FootMiss(kicking, first, nearest).reason()
 
 
-def wide_run_ups(engine, goal, starts, search="default"):
+def wide_run_ups(engine, goal, starts, search="default", tried=None):
     """The first plan of the wide passes (wide_run_up.wide_passes of the later passes, the late ones
-    when max_com_shift > 0; default search only, none when the run-up may not turn), or None."""
+    when max_com_shift > 0; default search only, none when the run-up may not turn), or None. tried:
+    the later and late passes' FootSearches, in that order: a foot's wide pass runs only where its
+    pass turned a run-up (a kick-ready pose failed: wide_run_up.READY_GATE)."""
     mode = SEARCHES[search]
     if search != "default" or wide_turn(engine.params) <= abs(engine.params.max_run_up_turn):
         return None
     late = mode["late_passes"] if engine.params.max_com_shift > 0.0 else ()
-    for variant in wide_passes(list(mode["passes"][1:]) + list(late)):
-        plan, _searches = late_pass(engine, goal, starts, search, variant)
-        if plan is not None:
-            return plan
+    for n, variant in enumerate(wide_passes(list(mode["passes"][1:]) + list(late))):
+        feet = starts
+        if wide_run_up.READY_GATE and tried is not None:
+            turned = {f.kicking for f in tried[n] if f.ready_misses or (
+                f._stretched is not None and f._stretched.ready_misses)}
+            feet = {foot: start for foot, start in starts.items() if foot in turned}
+        if feet:
+            plan, _searches = late_pass(engine, goal, feet, search, variant)
+            if plan is not None:
+                return plan
     return None
 
 

@@ -28,6 +28,7 @@ class RunUpRetries:
         if not verdict.ok and verdict.phase == "windup":
             # the kick-ready pose failed (inside the other leg, beyond the reach): the run-up
             # turned, the turn that brings the kick-ready point nearest the hip first
+            self.ready_misses += 1
             for turned in self.turned_run_ups(base, geometry):
                 again = self.screened_kick_poses(turned, geometry)
                 if again.ok:

@@ -152,6 +152,7 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage, StretchRetrie
         self.near = None            # (badness, kick) of the kick whose poses nearly passed
         self.full_checks = 0
         self.kick_checks = 0
+        self.ready_misses = 0       # kicks whose kick-ready pose failed (their run-ups turned)
         side = 1.0 if kicking == "left" else -1.0
         self.home = np.array([0.0, side * self.params.foot_distance, 0.0, 0.0, 0.0, 0.0])
 

@@ -17,6 +17,9 @@ import math
 # how much wider than max_run_up_turn the wide passes turn the run-up: twice, so that the configured
 # turns are the wide grid's midpoints (candidates.approaches with 5 turns: 0, +-wide/2, +-wide)
 WIDE_FACTOR = 2.0
+# a foot's wide pass runs only where its pass turned a run-up (a kick-ready pose failed: inside the
+# other leg, beyond the reach): elsewhere the wider turn is not what stops the kick
+READY_GATE = True
 
 
 def wide_turn(params) -> float:
