@@ -19,32 +19,29 @@ import numpy as np
 
 
 def kick_path(plan, step=0.002):
-    """(back, across, heading) of the kick phase's run-up and contact: the most the flying foot moves
-    away from the ball along the kick direction (m), the most it crosses the kick line through the
-    stretch's start to the side away from the kick-ready point (m), the largest angle of its velocity
-    off the kick direction within contact_margin of the contact (rad)."""
-    t0, t1 = plan.phase_times("kick") if hasattr(plan, "phase_times") else next(
-        (a, b) for n, a, b in plan.phases if n == "kick")
-    samples = plan.samples(step, ts=list(np.arange(t0, min(t1, plan.t_contact + 0.05), step)))
-    xy = np.array([s.flying_foot[:2, 3] for s in samples])
+    """(back, across, heading, turn, peak) of the kick phase up to the contact: the most the flying foot
+    moves away from the ball along the kick direction (m), the most it crosses the line of the
+    constant-speed stretch to the side away from the kick-ready point (m), the largest angle of its way
+    off the kick direction on the stretch (rad), the run-up's turn (kick-ready point to the stretch's
+    start against the kick direction, rad), its peak speed (m/s)."""
+    t0, _t1 = plan.phase_times("kick")
+    ts = np.arange(t0, plan.t_contact + 1e-9, step)
+    xy = np.array([plan.foot.sample(t)[:2] for t in ts])
+    velocity = np.array([plan.foot.sample(t, 1)[:2] for t in ts])
     d = np.asarray(plan.direction, float)
     n = np.array([-d[1], d[0]])
     along, side = xy @ d, xy @ n
-    back = float(max(0.0, np.max(np.maximum.accumulate(along) - along)))
-    end_side = side[-1]
-    start_side = side[0] - end_side
-    across = float(max(0.0, np.max(-(side - end_side) * np.sign(start_side)))) if abs(start_side) > 1e-6 else 0.0
-    ts = np.array([s.t for s in samples])
-    near = np.abs(ts - plan.t_contact) < 0.5 * (ts[1] - ts[0]) * 0 + 0.02
-    v = np.diff(xy, axis=0)
-    ang = [abs(math.atan2(vv @ n, vv @ d)) for vv, k in zip(v, near[1:]) if k and np.linalg.norm(vv) > 1e-9]
-    velocity = np.array([plan.foot.sample(s.t, 1)[:2] for s in samples])
+    back = float(np.max(np.maximum.accumulate(along) - along))
     off_stretch = np.nonzero(np.linalg.norm(velocity - plan.foot_velocity * d, axis=1) > 1e-6)[0]
-    entry = int(off_stretch[-1]) + 1 if len(off_stretch) else 0
-    run = xy[min(entry, len(xy) - 1)] - xy[0]
+    entry = min(int(off_stretch[-1]) + 1 if len(off_stretch) else 0, len(ts) - 1)
+    start = side[0] - side[entry]
+    across = float(max(0.0, np.max(-(side[:entry + 1] - side[entry]) * np.sign(start)))) if abs(start) > 1e-6 else 0.0
+    way = np.diff(xy[entry:], axis=0)
+    heading = max([abs(math.atan2(q @ n, q @ d)) for q in way if np.linalg.norm(q) > 1e-9] or [0.0])
+    run = xy[entry] - xy[0]
     turn = math.atan2(run @ n, run @ d)
     peak = float(np.max(np.linalg.norm(velocity, axis=1)))
-    return back, across, float(max(ang) if ang else 0.0), turn, peak
+    return back, across, heading, turn, peak
 
 
 def main():
