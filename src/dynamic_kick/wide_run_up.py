@@ -11,7 +11,9 @@ along the kick direction, and across it the foot moves one way only (the quintic
 run-up may turn up to (not including) a right angle: there the kick-ready point lies beside the
 stretch's start and the foot no longer runs toward the ball. The wide passes turn it twice the
 configured max_run_up_turn (whose turns are then the wide grid's midpoints), short of a right angle.
-Plain Python."""
+The price of a wide turn is speed across the kick direction: timed so, the run-up's peak speed is
+about 0.75 tan(turn) times the contact's (1.9x at 1.2 rad; within max_run_up_turn it stays below the
+contact's), which the servo checks pass or refuse like any other. Plain Python."""
 import math
 
 # how much wider than max_run_up_turn the wide passes turn the run-up: twice, so that the configured
