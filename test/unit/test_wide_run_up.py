@@ -35,7 +35,8 @@ def standing():
 def test_the_run_up_is_timed_so_the_foot_never_moves_away_from_the_ball():
     """Within acos(2 / RUN_UP_ADVANCE) the run-up takes 2 s / v as it always did; turned further, no
     longer than RUN_UP_ADVANCE s cos(turn) / v, where the quintic's start along the kick direction is
-    at rest and never backwards; the wide turn lies past max_run_up_turn and short of a right angle."""
+    at rest and never backwards; the wide turn lies past max_run_up_turn and short of a right angle,
+    where the run-up is no faster than the contact."""
     v, w = 1.4 / PARAMS.kick_speed_gain, 0.2
     s = w - PARAMS.contact_radius - PARAMS.contact_margin
     for u in (0.0, 0.3, -0.6):
@@ -44,16 +45,22 @@ def test_the_run_up_is_timed_so_the_foot_never_moves_away_from_the_ball():
     assert PARAMS.max_run_up_turn < wide < math.pi / 2
     T = kick_times(w, v, PARAMS, wide)[0]
     assert T == pytest.approx(max(RUN_UP_ADVANCE * s * math.cos(wide) / v, PARAMS.min_phase_time / 2))
-    if T > PARAMS.min_phase_time / 2:
-        # the quintic from rest over the chord (s long, turned by `wide`) to v along the kick direction
-        x = np.linspace(0.0, 1.0, 201)
-        along = s * math.cos(wide) * (10 * x**3 - 15 * x**4 + 6 * x**5) + v * T * (-4 * x**3 + 7 * x**4 - 3 * x**5)
-        assert np.all(np.diff(along) >= -1e-12)
+    assert T > PARAMS.min_phase_time / 2
+    # the quintic from rest over the chord (s long, turned by `wide`) to v along the kick direction
+    x = np.linspace(0.0, 1.0, 2001)
+    chord = s * (10 * x**3 - 15 * x**4 + 6 * x**5)
+    end = v * T * (-4 * x**3 + 7 * x**4 - 3 * x**5)
+    along, across = math.cos(wide) * chord + end, math.sin(wide) * chord
+    assert np.all(np.diff(along) >= -1e-12) and np.all(np.diff(across) >= -1e-12)
+    # and never faster than the contact's foot speed
+    speed = np.hypot(np.diff(along), np.diff(across)) / (T * (x[1] - x[0]))
+    assert np.max(speed) <= v * 1.001
 
 
 def run_up(plan):
     """(turn, the most the foot moves back from the ball along the kick direction, the largest angle
-    of its way off the kick direction through the constant-speed stretch) of a plan's kick phase."""
+    of its way off the kick direction through the constant-speed stretch, its peak speed) of a plan's
+    kick phase up to the contact."""
     start, _end = plan.phase_times("kick")
     d = np.asarray(plan.direction, float)
     ts = np.linspace(start, plan.t_contact, 400)
@@ -69,7 +76,7 @@ def run_up(plan):
     back = float(np.max(np.maximum.accumulate(along) - along))
     way = np.diff(xy[entry:], axis=0)
     off = max(abs(math.atan2(d[0] * q[1] - d[1] * q[0], q @ d)) for q in way)
-    return turn, back, off
+    return turn, back, off, float(np.max(np.linalg.norm(velocity, axis=1)))
 
 
 @pytest.mark.parametrize("place", BETWEEN)
@@ -83,10 +90,11 @@ def test_a_ball_between_the_feet_kicked_across_plans_only_with_the_run_up_turned
     assert "foot:" in str(refused.value)
     plan = controller.plan_kick(goal, standing())
     assert plan.search_pass.get("wide_run_up")
-    turn, back, off = run_up(plan)
+    turn, back, off, peak = run_up(plan)
     assert abs(turn) > PARAMS.max_run_up_turn + 0.1
     assert back < 1e-4          # the foot never moves away from the ball on its way in
     assert off < 1e-3           # and meets it along the kick direction
+    assert peak <= 1.001 * plan.foot_velocity   # no faster than it meets the ball
 
 
 @pytest.fixture(scope="module")
