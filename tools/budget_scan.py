@@ -5,39 +5,22 @@ whole plans lifted; a goal some pass then plans is one the budget stops: printed
 foot, how many kicks that pass's order tried before the planning one (against its budget), the kick
 (search.describe), and the first pass that plans it within how many kicks.
 
-  python3 tools/budget_scan.py REACH.json [--max-dir 45] [--every N] [--json OUT] [--urdf U --robot-yaml Y]
+  python3 tools/budget_scan.py REACH.json [--max-dir 45] [--min-dir D] [--every N] [--json OUT] [--urdf U --robot-yaml Y]
 (the workspace sourced)
 """
-import argparse
 import json
 import math
 
-import numpy as np
+from runup_scan import arguments, refused   # tools/, beside this script
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("reach")
-    ap.add_argument("--max-dir", type=float, default=45.0)
-    ap.add_argument("--every", type=int, default=1)
-    ap.add_argument("--json")
-    ap.add_argument("--urdf")
-    ap.add_argument("--robot-yaml")
-    a = ap.parse_args()
-    from dynamic_kick.controller import KickController
-    from dynamic_kick.engine import KickGoal, KickParams
-    from dynamic_kick.kinematics import Kinematics
-    from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
+    a = arguments(__doc__.splitlines()[0], max_dir=45.0)
+    from dynamic_kick.engine import KickGoal
     from dynamic_kick.search import SEARCHES, FootSearch, describe
-    from dynamic_kick.urdf_text import read_urdf
-    robot = load_robot_yaml(a.robot_yaml or DEFAULT_YAML)
-    kinematics = Kinematics(robot, read_urdf(a.urdf or DEFAULT_URDF))
-    engine = KickController(robot, kinematics, KickParams.from_dict(robot.kick_defaults)).engine
-    left, right = kinematics.soles_in_base(dict(robot.standing_joints))
+    engine, left, right, rows = refused(a)
     mode = SEARCHES["default"]
     variants = list(mode["passes"]) + list(mode["late_passes"])
-    rows = [r for r in json.load(open(a.reach)) if r["status"] == "unreachable"
-            and abs(math.degrees(r["goal"]["kick_yaw"])) <= a.max_dir + 1e-6][::a.every]
     out = []
     for r in rows:
         goal = KickGoal(**r["goal"])

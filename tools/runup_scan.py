@@ -44,18 +44,23 @@ def kick_path(plan, step=0.002):
     return back, across, heading, turn, peak
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def arguments(description, max_dir=90.0):
+    """The command line both scans take (this one, budget_scan.py): REACH.json, the directions, the sample."""
+    ap = argparse.ArgumentParser(description=description)
     ap.add_argument("reach")
-    ap.add_argument("--max-dir", type=float, default=90.0)
+    ap.add_argument("--max-dir", type=float, default=max_dir)
     ap.add_argument("--min-dir", type=float, default=0.0)
     ap.add_argument("--every", type=int, default=1)
     ap.add_argument("--json")
     ap.add_argument("--urdf")
     ap.add_argument("--robot-yaml")
-    a = ap.parse_args()
+    return ap.parse_args()
+
+
+def refused(a):
+    """(engine, left sole, right sole, the refused goals' rows of a.reach in a's directions, every a.every-th)."""
     from dynamic_kick.controller import KickController
-    from dynamic_kick.engine import GoalUnreachable, KickGoal, KickParams
+    from dynamic_kick.engine import KickParams
     from dynamic_kick.kinematics import Kinematics
     from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
     from dynamic_kick.urdf_text import read_urdf
@@ -65,6 +70,13 @@ def main():
     left, right = kinematics.soles_in_base(dict(robot.standing_joints))
     rows = [r for r in json.load(open(a.reach)) if r["status"] == "unreachable"
             and a.min_dir - 1e-6 <= abs(math.degrees(r["goal"]["kick_yaw"])) <= a.max_dir + 1e-6][::a.every]
+    return engine, left, right, rows
+
+
+def main():
+    a = arguments(__doc__.splitlines()[0])
+    from dynamic_kick.engine import GoalUnreachable, KickGoal
+    engine, left, right, rows = refused(a)
     out = []
     for r in rows:
         g = KickGoal(**r["goal"])
