@@ -23,6 +23,7 @@ from .engine import GoalRejected, GoalUnreachable, KickGoal, KickParams
 from .geometry import tilt_of_quaternion, wrap_angle, yaw_of_quaternion
 from .pressure import MIN_LOAD
 from .planner import PlannerDied, Prepared, Snapshot, prepare
+from .replan_lead import ReplanLead
 from .sensor_inputs import SensorInputs, names_of
 
 # result codes, numbered as in action/Kick.action
@@ -70,7 +71,7 @@ def direction_in_base(goal_q, frame_q) -> float:
 @dataclass
 class GoalEvent:
     goal_id: str
-    status: str          # "accepted", "rejected", "succeeded", "aborted" or "canceled"
+    status: str          # "accepted", "rejected", "succeeded", "aborted", "canceled" (or "late": plan again)
     code: int = SUCCESS  # the result code (not used for "accepted")
     reason: str = ""
     same: bool = False   # "accepted": the same goal as the running kick's, which goes on unchanged
@@ -89,6 +90,7 @@ class KickSession:
         self.controller = controller
         self.planner = planner
         self.last_planning = None      # (wall, CPU, wait for a core) s of the last goal's planning where it ran
+        self.replan_lead = ReplanLead()  # how far ahead a replan beside the running loop takes over
         self.notices: List[str] = []    # for the next step's StepResult (said outside a step)
         self.robot = controller.robot
         self.params = params or SensorParams.from_dict(self.robot.kick_defaults)
@@ -167,11 +169,15 @@ class KickSession:
         self.last_planning = prepared.planning
         return prepared
 
-    def commit(self, prepared: Prepared, now: Optional[float] = None) -> List[GoalEvent]:
+    def commit(self, prepared: Prepared, now: Optional[float] = None, retry_late: bool = False) -> List[GoalEvent]:
         """Start the prepared plan (the first control step starts a kick from standing; a re-aimed
         one takes over at its start time). `now`: the control loop's time, when planning ran beside
-        it (a plan whose take-over time has passed is refused)."""
+        it (a plan whose take-over time has passed is refused; with `retry_late` the answer is a
+        "late" event instead: plan it again, from a new snapshot, `replan_lead.lead` ahead, which has
+        learned how long this one took)."""
         gid = prepared.goal_id
+        if now is not None and prepared.replaces is not None and prepared.snapshot_t is not None:
+            self.replan_lead.record(now - prepared.snapshot_t)
         if gid in self.cancel_requested:
             self.cancel_requested.discard(gid)
             return [GoalEvent(gid, "canceled", ABORTED, "canceled before the kick started; nothing moved")]
@@ -189,8 +195,15 @@ class KickSession:
                     raise GoalRejected("the kick is being brought to an end; send the goal again once it has "
                                        "ended")
                 if now is not None and now >= prepared.plan.start_time:
-                    raise GoalRejected("re-planning took longer than the kick could wait; the kick goes "
-                                       "on toward the old goal")
+                    if retry_late:
+                        return [GoalEvent(gid, "late", REJECTED, "re-planned %.0f ms too late to take over"
+                                          % ((now - prepared.plan.start_time) * 1e3))]
+                    raise GoalRejected("re-planning took longer than the kick could wait (%.0f ms from the "
+                                       "snapshot, the kick could wait %.0f); the kick goes on toward the old "
+                                       "goal" % ((now - prepared.snapshot_t) * 1e3 if prepared.snapshot_t is not None
+                                                 else float("nan"),
+                                                 (prepared.plan.start_time - prepared.snapshot_t) * 1e3
+                                                 if prepared.snapshot_t is not None else float("nan")))
                 self.controller.switch_at(prepared.plan, prepared.replaces)
             elif self.controller.active:
                 raise GoalRejected("another kick started while this goal was planned; send it again")

@@ -64,6 +64,7 @@ class Prepared:
     same_as: Optional[str] = None      # the running goal's id when plan is None
     planning: tuple = (0.0, 0.0, None)  # (wall, CPU, waiting for a core or None) s prepare() took where it ran
     stamps: tuple = ()                 # (start, end) of it there, time.monotonic (goal_timing.py)
+    snapshot_t: Optional[float] = None  # the time of the snapshot it was planned from
 
 
 def same_goal(a: KickGoal, b: KickGoal, at: Optional[float] = None, params: Optional[KickParams] = None) -> bool:
@@ -125,12 +126,13 @@ def _prepare(controller, goal_id, goal, snap, lead):
     if snap.running is not None and snap.running_goal is not None and same_goal(
             goal, snap.running_goal, snap.running.t_contact, engine.params):
         return Prepared(goal_id=goal_id, goal=goal, plan=None, replaces=snap.running,
-                        held_time=snap.held_time, same_as=snap.running_id)
+                        held_time=snap.held_time, same_as=snap.running_id, snapshot_t=snap.t)
     if snap.running is not None:
         plan = engine.replan(goal, snap.running, snap.t + lead)
     else:
         plan = controller.plan_kick(goal, snap.sensors)
-    return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time)
+    return Prepared(goal_id=goal_id, goal=goal, plan=plan, replaces=snap.running, held_time=snap.held_time,
+                    snapshot_t=snap.t)
 
 
 def may_lower_niceness(nice: int) -> bool:

@@ -31,9 +31,6 @@ from dynamic_kick.ros.goal_timelines import MAX_TIMELINES
 from dynamic_kick.ros.markers import clear_markers, plan_markers
 from dynamic_kick.srv import CheckTrajectory
 
-REPLAN_LEAD = 0.1        # s: a goal replanned beside a running kick takes over this far ahead
-
-
 def rotate_vector(q, v):
     """The vector v rotated by the unit quaternion q = (x, y, z, w)."""
     x, y, z, w = q
@@ -200,30 +197,39 @@ class GoalHandling:
         """Plan the goal beside the control loop and start it: (events, the actionlib calls of the
         first control step). The first command is given as soon as the plan is committed, if the
         controller says it is due (a kick from standing), in this thread. On a robot (timer drive)
-        the loop never waits: a re-aimed kick takes over REPLAN_LEAD ahead, the running plan goes on
-        until then. In lockstep the tick the simulation waits on is held while the goal is planned
-        (its sensors are taken in, it is not answered), then answered: with the kick's first command,
-        or, if none is due, as the loop would have."""
+        the loop never waits: a re-aimed kick takes over `session.replan_lead` ahead (what replans
+        took here: replan_lead.py), the running plan goes on until then; a replan too late to take
+        over is made once more, from a new snapshot, with the lead it needed. In lockstep the tick the
+        simulation waits on is held while the goal is planned (its sensors are taken in, it is not
+        answered), then answered: with the kick's first command, or, if none is due, as the loop
+        would have."""
         lockstep = self.drive == "joint_states"
         try:
-            with self.lock:
-                if lockstep:
-                    stamp = self.last_step_stamp if self.last_step_stamp is not None else self.joints_stamp
-                    t = stamp.to_sec() if stamp is not None else 0.0
-                    self.tick_held = True
-                else:
-                    t = rospy.Time.now().to_sec()
-                snap = self.session.snapshot(t)
-            self.mark(gid, "snapshot")
-            prepared = self.session.prepare(gid, goal, snap, lead=0.0 if lockstep else REPLAN_LEAD)
-            self.mark_plan(gid, prepared)
-            with self.lock:
-                events = self.session.commit(prepared, now=None if lockstep else rospy.Time.now().to_sec())
-                self.mark(gid, "committed")
-                if gid in self.timelines and self.controller.first_command_due and any(
-                        e.goal_id == gid and e.status == "accepted" and not e.same for e in events):
-                    self.timelines[gid].expects_command = True
-                return events, self.held_step(lockstep)
+            for attempt in (1, 2):
+                with self.lock:
+                    if lockstep:
+                        stamp = self.last_step_stamp if self.last_step_stamp is not None else self.joints_stamp
+                        t = stamp.to_sec() if stamp is not None else 0.0
+                        self.tick_held = True
+                    else:
+                        t = rospy.Time.now().to_sec()
+                    snap = self.session.snapshot(t)
+                self.mark(gid, "snapshot")
+                prepared = self.session.prepare(gid, goal, snap, lead=0.0 if lockstep else self.session.replan_lead.lead)
+                self.mark_plan(gid, prepared)
+                with self.lock:
+                    events = self.session.commit(prepared, now=None if lockstep else rospy.Time.now().to_sec(),
+                                                 retry_late=attempt == 1)
+                    if any(e.status == "late" for e in events):
+                        # too slow for the lead it had: once more, from now, with the lead it has learned
+                        rospy.logwarn("kick goal %s %s; planned again %.0f ms ahead", goal, events[0].reason,
+                                      self.session.replan_lead.lead * 1e3)
+                        continue
+                    self.mark(gid, "committed")
+                    if gid in self.timelines and self.controller.first_command_due and any(
+                            e.goal_id == gid and e.status == "accepted" and not e.same for e in events):
+                        self.timelines[gid].expects_command = True
+                    return events, self.held_step(lockstep)
         except (GoalRejected, GoalUnreachable) as e:
             self.mark_plan(gid, e)
             code = UNREACHABLE if isinstance(e, GoalUnreachable) else REJECTED

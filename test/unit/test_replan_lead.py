@@ -1,0 +1,89 @@
+"""A goal re-aimed beside the running loop (the timer drive) whose replan comes too late to take over:
+the running kick goes on untouched, the replan is made again with the lead the robot has shown it
+needs, and that one takes over smoothly (replan_lead.py, KickSession.commit)."""
+import math
+from dataclasses import replace
+
+import numpy as np
+import pytest
+
+from dynamic_kick.replan_lead import MAX_LEAD, MIN_LEAD, ReplanLead
+from test_kick_session import DT, GOAL, fed, feed, kinematics  # noqa: F401  (the fixture)
+
+
+def test_the_lead_follows_the_slowest_recent_replan_within_its_bounds():
+    lead = ReplanLead(margin=1.5, memory=3)
+    assert lead.lead == MIN_LEAD                  # nothing measured: the quiet machine's lead
+    lead.record(0.02)
+    assert lead.lead == MIN_LEAD                  # a fast replan does not shorten it
+    lead.record(0.2)
+    assert lead.lead == pytest.approx(0.3)
+    for _ in range(3):                            # it forgets a slow replan once faster ones follow
+        lead.record(0.03)
+    assert lead.lead == MIN_LEAD
+    lead.record(5.0)
+    assert lead.lead == MAX_LEAD
+
+
+def step_for(s, t, seconds, cmds):
+    end = t + seconds
+    while t < end - 1e-9:
+        t += DT
+        feed(s, t)
+        cmds.append(s.step(t).command)
+    return t
+
+
+def shifting(kinematics):
+    """A kick whose trunk is moving over the support foot (there is time for a slow replan)."""
+    s = fed(kinematics)
+    s.submit("a", GOAL, 0.0)
+    s.step(0.0)
+    t0, t1 = next((a, b) for name, a, b in s.controller.plan.phases if name == "trunk_to_support")
+    cmds, t = [], 0.0
+    t = step_for(s, t, t0 + 0.5 * (t1 - t0), cmds)
+    return s, t, cmds
+
+
+def test_a_replan_too_late_is_made_again_with_a_longer_lead_and_kicks_the_new_goal(kinematics):
+    s, t, cmds = shifting(kinematics)
+    new_goal = replace(GOAL, kick_yaw=math.radians(15))
+    running = s.controller.plan
+    lead = s.replan_lead.lead
+    prepared = s.prepare("b", new_goal, s.snapshot(t), lead=lead)
+    slow = lead + 0.1                            # the planner took longer than the lead it had
+    t = step_for(s, t, slow, cmds)
+    events = s.commit(prepared, now=t, retry_late=True)
+    assert [(e.goal_id, e.status) for e in events] == [("b", "late")]
+    assert s.controller.plan is running and s.goal_id == "a"      # nothing changed
+    assert s.replan_lead.lead >= 1.5 * slow - 1e-9                  # it learned what this robot takes
+    again = s.prepare("b", new_goal, s.snapshot(t), lead=s.replan_lead.lead)
+    t = step_for(s, t, slow, cmds)                # as slow again: within the learned lead now
+    events = s.commit(again, now=t, retry_late=False)
+    assert [(e.goal_id, e.status) for e in events] == [("b", "accepted"), ("a", "aborted")]
+    done, took_over = [], False
+    while not done and t < 10.0:
+        t += DT
+        feed(s, t)
+        out = s.step(t)
+        done = out.events
+        cmds.append(out.command)
+        took_over = took_over or s.controller.plan is again.plan
+    assert took_over                              # the new goal's plan ran
+    assert [(e.goal_id, e.status) for e in done] == [("b", "succeeded")]
+    feet = np.array([c.flying_foot[:3, 3] for c in cmds if c is not None])
+    jumps = np.linalg.norm(np.diff(feet, axis=0), axis=1)
+    # at most the kick's own foot speed per step: no jump where the new plan took over
+    assert jumps.max() < 2.5 * GOAL.kick_speed * DT, jumps.max()
+
+
+def test_a_replan_too_late_without_a_retry_is_rejected_and_the_kick_goes_on(kinematics):
+    s, t, cmds = shifting(kinematics)
+    running = s.controller.plan
+    lead = s.replan_lead.lead
+    prepared = s.prepare("b", replace(GOAL, kick_yaw=math.radians(15)), s.snapshot(t), lead=lead)
+    t = step_for(s, t, lead + 0.05, cmds)
+    events = s.commit(prepared, now=t)
+    assert [(e.goal_id, e.status) for e in events] == [("b", "rejected")]
+    assert "took longer than the kick could wait" in events[0].reason
+    assert s.controller.plan is running and s.goal_id == "a"
