@@ -366,5 +366,10 @@ PYBIND11_MODULE(_leg_ik, m) {
           "has_closed_form", [](const PyLegIK& s, const std::string& name) { return s.ik->hasClosedForm(side(name)); },
           py::arg("side"))
       .def_property_readonly("total_mass", [](const PyLegIK& s) { return s.ik->totalMass(); })
+      .def_property_readonly("position_tolerance", [](const PyLegIK& s) { return s.ik->config().position_tolerance; },
+                             "m: the largest sole position error a solution may have")
+      .def_property_readonly("orientation_tolerance",
+                             [](const PyLegIK& s) { return s.ik->config().orientation_tolerance; },
+                             "rad: the largest sole orientation error a solution may have")
       .def("reset_warm_start", [](PyLegIK& s) { s.ik->resetWarmStart(); }, "Forget the live warm start.");
 }

@@ -80,14 +80,15 @@ class LegReach:
                 T = sole({knee: angle})
                 spans.append(float(np.linalg.norm(T[:3, :3] @ ankle[side] + T[:3, 3] - hip[side])))
             beyond.append(cls._beyond(kinematics, sole, turned_points, joints, hip[side], ankle_base,
-                                      ankle[side]))
+                                      ankle[side], kinematics.ik.position_tolerance,
+                                      kinematics.ik.orientation_tolerance))
         return cls(hip=hip, ankle=ankle, span_max=max(spans), span_min=min(spans), beyond=max(beyond))
 
     @staticmethod
     def _beyond(kinematics, sole, turned_points, joints, hip, ankle_base, ankle_in_sole,
-                position_tolerance=1e-3, orientation_tolerance=1e-2, numerics=2e-3):
-        """The hip-to-ankle distance no pose of the leg reaches within the IK's tolerances (LegIK's
-        defaults, as Kinematics builds it): the knee turned all the way round (the largest distance
+                position_tolerance, orientation_tolerance, numerics=2e-3):
+        """The hip-to-ankle distance no pose of the leg reaches within the IK's tolerances (the robot
+        model's LegIK's): the knee turned all the way round (the largest distance
         between the hip and the ankle as the knee turns, C++ LegIK's reach_max) plus the position
         tolerance and what the orientation tolerance moves the ankle, and `numerics` for the axes found
         from the forward kinematics; inf unless the hip yaw's axis passes through the hip, and the hip's
