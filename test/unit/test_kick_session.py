@@ -504,17 +504,27 @@ def test_a_goal_planned_beside_the_loop_takes_over_smoothly_after_a_hold(kinemat
     assert s.holding
     events = s.commit(prepared, now=t)
     assert [(e.goal_id, e.status) for e in events] == [("b", "accepted"), ("a", "aborted")]
+    done = run_commands_until_done(s, t, cmds)
+    assert [(e.goal_id, e.status) for e in done] == [("b", "succeeded")]
+    assert_no_jump(cmds)
+
+
+def run_commands_until_done(s, t, cmds, limit=10.0):
+    """Step the standing robot's session until the kick ends, the commands appended to cmds: its events."""
     done = []
-    while not done and t < 10.0:
+    while not done and t < limit:
         t += DT
         feed(s, t)
         out = s.step(t)
         done = out.events
         cmds.append(out.command)
-    assert [(e.goal_id, e.status) for e in done] == [("b", "succeeded")]
+    return done
+
+
+def assert_no_jump(cmds):
     feet = np.array([c.flying_foot[:3, 3] for c in cmds if c is not None])
     jumps = np.linalg.norm(np.diff(feet, axis=0), axis=1)
-    # at most the kick's own foot speed per step (1 m/s here): no jump where the new plan took over
+    # at most the kick's own foot speed per step (1 m/s here): no jump where a new plan took over
     assert jumps.max() < 2.5 * GOAL.kick_speed * DT, jumps.max()
 
 

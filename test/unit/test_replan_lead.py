@@ -4,11 +4,11 @@ needs, and that one takes over smoothly (replan_lead.py, KickSession.commit)."""
 import math
 from dataclasses import replace
 
-import numpy as np
 import pytest
 
 from dynamic_kick.replan_lead import MAX_LEAD, MIN_LEAD, ReplanLead
-from test_kick_session import DT, GOAL, fed, feed, kinematics  # noqa: F401  (the fixture)
+from test_kick_session import (DT, GOAL, assert_no_jump, fed, feed, kinematics,  # noqa: F401  (the fixture)
+                                run_commands_until_done)
 
 
 def test_the_lead_follows_the_slowest_recent_replan_within_its_bounds():
@@ -61,20 +61,11 @@ def test_a_replan_too_late_is_made_again_with_a_longer_lead_and_kicks_the_new_go
     t = step_for(s, t, slow, cmds)                # as slow again: within the learned lead now
     events = s.commit(again, now=t, retry_late=False)
     assert [(e.goal_id, e.status) for e in events] == [("b", "accepted"), ("a", "aborted")]
-    done, took_over = [], False
-    while not done and t < 10.0:
-        t += DT
-        feed(s, t)
-        out = s.step(t)
-        done = out.events
-        cmds.append(out.command)
-        took_over = took_over or s.controller.plan is again.plan
-    assert took_over                              # the new goal's plan ran
+    t = step_for(s, t, again.plan.start_time - t + DT, cmds)
+    assert s.controller.plan is again.plan         # the new goal's plan took over
+    done = run_commands_until_done(s, t, cmds)
     assert [(e.goal_id, e.status) for e in done] == [("b", "succeeded")]
-    feet = np.array([c.flying_foot[:3, 3] for c in cmds if c is not None])
-    jumps = np.linalg.norm(np.diff(feet, axis=0), axis=1)
-    # at most the kick's own foot speed per step: no jump where the new plan took over
-    assert jumps.max() < 2.5 * GOAL.kick_speed * DT, jumps.max()
+    assert_no_jump(cmds)
 
 
 def test_a_replan_too_late_without_a_retry_is_rejected_and_the_kick_goes_on(kinematics):
