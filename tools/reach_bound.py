@@ -31,7 +31,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from dynamic_kick.candidates import kicks as candidate_kicks
+from dynamic_kick.candidates import approaches, kicks as candidate_kicks, windup_distances
 from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
 from dynamic_kick.geometry import inverse, pose_matrix
@@ -104,6 +104,17 @@ def random_trunk_possible(engine, goal, kicking, start, draws, rng):
         if verdict.ok:
             return k + 1
     return None
+
+
+def windup_grid(fs, c, turns):
+    """(candidate, its KickGeometry, its four kick poses) for candidate c at each of the default windups (nine, the
+    longest 3x the shortest run-up) and `turns` run-up turns: the grid reach_gap and trunk_scan walk."""
+    p = fs.params
+    for w in windup_distances(p, fs.engine.min_run_up, count=9, longest=3.0):
+        for u in approaches(p, turns):
+            k = replace(c, windup=w, approach=u)
+            g = KickGeometry.of(fs.goal, k, fs.start.footprint, fs.robot, p)
+            yield k, g, g.kick_poses(k.windup, p, k.approach)
 
 
 def plate_contains(plate, com):

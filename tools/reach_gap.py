@@ -19,17 +19,16 @@ from dataclasses import replace
 
 import numpy as np
 
-from dynamic_kick.candidates import approaches, paths, windup_distances
+from dynamic_kick.candidates import paths
 from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
 from dynamic_kick.geometry import inverse, pose_matrix
-from dynamic_kick.keyframes import KickGeometry
 from dynamic_kick.kick_plan import KickSample
 from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
 from dynamic_kick.search import FootSearch
 from dynamic_kick.urdf_text import read_urdf
-from reach_bound import contact_verdicts   # tools/, beside this script
+from reach_bound import contact_verdicts, windup_grid   # tools/, beside this script
 
 POSES = ("ready", "contact_in", "contact_out", "end")
 
@@ -56,45 +55,41 @@ def follow(fs, c):
     best = (0, "no windup")
     singles = {}        # a pose that alone fails at some windup and turn: the first such verdict's kind
     p = fs.params
-    for w in windup_distances(p, fs.engine.min_run_up, count=9, longest=3.0):
-        for u in approaches(p, 5):
-            k = replace(c, windup=w, approach=u)
-            g = KickGeometry.of(fs.goal, k, fs.start.footprint, fs.robot, p)
-            poses = g.kick_poses(k.windup, p, k.approach)
-            trunk = pose_matrix(fs.balance(poses["ready"])[0])
-            failed = []
-            for name in POSES:
-                v = fs.check.poses([sample(fs, poses[name], trunk, "windup" if name == "ready" else "kick")])
-                if not v.ok:
-                    failed.append((name, v))
-            if failed:
-                names = "+".join(n for n, _ in failed)
-                # the contact's own trunk passes (the bound); the held trunk (balanced for the kick-ready pose)
-                stage = (1, "pose %s: %s" % (names, v.kind if len(failed) > 1 else failed[0][1].kind))
-                if len(failed) == 1:
-                    singles.setdefault(names, failed[0][1].kind)
-                    stage = (1 + 0.1 * (4 - len(failed)), "")
-                best = max(best, stage)
-                continue
-            v = fs.kick_poses(k, g)
+    for k, g, poses in windup_grid(fs, c, 5):
+        trunk = pose_matrix(fs.balance(poses["ready"])[0])
+        failed = []
+        for name in POSES:
+            v = fs.check.poses([sample(fs, poses[name], trunk, "windup" if name == "ready" else "kick")])
             if not v.ok:
-                best = max(best, (2, "stretch/servos: %s: %s" % (v.kind, short(v.reason))))
+                failed.append((name, v))
+        if failed:
+            names = "+".join(n for n, _ in failed)
+            # the contact's own trunk passes (the bound); the held trunk (balanced for the kick-ready pose)
+            stage = (1, "pose %s: %s" % (names, v.kind if len(failed) > 1 else failed[0][1].kind))
+            if len(failed) == 1:
+                singles.setdefault(names, failed[0][1].kind)
+                stage = (1 + 0.1 * (4 - len(failed)), "")
+            best = max(best, stage)
+            continue
+        v = fs.kick_poses(k, g)
+        if not v.ok:
+            best = max(best, (2, "stretch/servos: %s: %s" % (v.kind, short(v.reason))))
+            continue
+        reached = False
+        for pc in paths(k, p, 3):
+            v, pc = fs.path(pc, g)
+            if not v.ok:
+                best = max(best, (3, "path: %s %s: %s" % (v.kind, v.phase, short(v.reason))))
                 continue
-            reached = False
-            for pc in paths(k, p, 3):
-                v, pc = fs.path(pc, g)
-                if not v.ok:
-                    best = max(best, (3, "path: %s %s: %s" % (v.kind, v.phase, short(v.reason))))
-                    continue
-                fs.full_checks = 0
-                plan, v = fs.whole(pc)
-                if plan is not None:
-                    return (5, "PLANS: %s" % describe(pc))
-                best = max(best, (4, "whole: %s %s: %s" % (v.kind, v.phase, short(v.reason))))
-                reached = True
-                break
-            if reached:
-                continue
+            fs.full_checks = 0
+            plan, v = fs.whole(pc)
+            if plan is not None:
+                return (5, "PLANS: %s" % describe(pc))
+            best = max(best, (4, "whole: %s %s: %s" % (v.kind, v.phase, short(v.reason))))
+            reached = True
+            break
+        if reached:
+            continue
     if abs(best[0] - 1.3) < 1e-9:
         # the kicks whose only failing pose is one of the four: which poses (at different windups and
         # turns a different one may fail alone), not the one whose name sorts last

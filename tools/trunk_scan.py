@@ -23,17 +23,16 @@ import collections
 import json
 import math
 import sys
-from dataclasses import replace
 
 import numpy as np
 
-from dynamic_kick.candidates import approaches, kicks as candidate_kicks, windup_distances
+from dynamic_kick.candidates import kicks as candidate_kicks
 from dynamic_kick.engine import KickGoal
 from dynamic_kick.geometry import pose_matrix
 from dynamic_kick.keyframes import KickGeometry
 from dynamic_kick.kick_plan import KickSample
 from dynamic_kick.search import FootSearch
-from reach_bound import contact_possible, plate_contains, standing_robot, tool_arguments
+from reach_bound import contact_possible, plate_contains, standing_robot, tool_arguments, windup_grid
 
 
 def sample(fs, pose, trunk, phase="kick"):
@@ -55,19 +54,14 @@ def centred(engine, fs, trunk, foot, target):
 def kick_passes(fs, c, trunk_of):
     """Whether some default windup and run-up turn of candidate c passes all four kick poses with the
     trunk trunk_of(kick-ready pose) held (None: no such trunk)."""
-    p = fs.params
-    for w in windup_distances(p, fs.engine.min_run_up, count=9, longest=3.0):
-        for u in approaches(p, 3):
-            k = replace(c, windup=w, approach=u)
-            g = KickGeometry.of(fs.goal, k, fs.start.footprint, fs.robot, p)
-            poses = g.kick_poses(k.windup, p, k.approach)
-            trunk = trunk_of(poses["ready"])
-            if trunk is None:
-                continue
-            v = fs.check.poses([sample(fs, poses[n], trunk, "windup" if n == "ready" else "kick")
-                                for n in ("ready", "contact_in", "contact_out", "end")])
-            if v.ok:
-                return True
+    for _, _, poses in windup_grid(fs, c, 3):
+        trunk = trunk_of(poses["ready"])
+        if trunk is None:
+            continue
+        v = fs.check.poses([sample(fs, poses[n], trunk, "windup" if n == "ready" else "kick")
+                            for n in ("ready", "contact_in", "contact_out", "end")])
+        if v.ok:
+            return True
     return False
 
 
