@@ -205,6 +205,7 @@ struct LegSelfCollision::Model {
   std::vector<Pair> pairs;
   std::vector<ExcludedPair> excluded;
   LegAngles standing{};
+  LegAngles reach{};  // per leg joint: the farthest its geometry can be from its axis (motionBound)
   fcl::DistanceRequestd request, mesh_request;  // signed (primitive pairs), unsigned (pairs with a mesh)
   int checked_link_pairs = 0;
 
@@ -441,6 +442,21 @@ LegSelfCollision::LegSelfCollision(const std::string& urdf_xml, const LegIKConfi
   for (const auto& [link, T] : trunk)
     if (addGeometries(*link, kTrunk, 0, T)) m.links[kTrunk].push_back(link->name);
 
+  // Each leg joint's reach: a point of a shape riding on joint f lies within its bounding sphere (about
+  // the frame's origin: |offset * box centre| + the box's half diagonal) of joint f's origin, and joint
+  // m's origin lies |before[m]'s translation| from joint m-1's in every pose, so from joint k <= f the
+  // point is at most the sum of those lengths plus the sphere's radius away, whatever the angles.
+  for (const auto& g : m.geometries) {
+    if (g.side == kTrunk) continue;
+    const double radius = (g.offset * g.box_center).norm() + g.box_half.norm();
+    double along = 0.0;
+    for (int k = g.frame; k >= 0; --k) {
+      double& r = m.reach[g.side * kJoints + k];
+      r = std::max(r, along + radius);
+      along += m.before[g.side][k].translation().norm();
+    }
+  }
+
   // Pairs: every (left link, right link) and (leg link, trunk link) pair, less the adjacent ones and
   // those near in the standing pose. Exact distances here (every geometry pair, no bounds): this runs once.
   Workspace ws(m);
@@ -545,13 +561,21 @@ LegDistance LegSelfCollision::distance(const LegAngles& q, Workspace& ws) const 
 }
 
 bool LegSelfCollision::closerThan(const LegAngles& q, double min_distance, LegDistance& closest, Workspace& ws) const {
+  double clearance;
+  return closerThan(q, min_distance, closest, ws, clearance);
+}
+
+bool LegSelfCollision::closerThan(const LegAngles& q, double min_distance, LegDistance& closest, Workspace& ws,
+                                  double& clearance) const {
   const Model& m = *model_;
   place(m, q, ws);
   // Only pairs whose boxes come within min_distance can fail; touching boxes can always intersect.
   ws.candidates.clear();
+  clearance = std::numeric_limits<double>::infinity();
   for (size_t p = 0; p < m.pairs.size(); ++p) {
     const double bound = boxGap(ws, m.pairs[p].left, m.pairs[p].right);
     if (bound < min_distance || bound <= 0) ws.candidates.push_back({bound, static_cast<int>(p)});
+    else clearance = std::min(clearance, bound);
   }
   // Nearest boxes first: a colliding pair is usually among them, and the search stops there.
   std::sort(ws.candidates.begin(), ws.candidates.end());
@@ -573,8 +597,18 @@ bool LegSelfCollision::closerThan(const LegAngles& q, double min_distance, LegDi
     closest.left_link = m.linkName(m.pairs[closest_pair].left);
     closest.right_link = m.linkName(m.pairs[closest_pair].right);
   }
+  clearance = std::min(clearance, closest.distance);  // clear: every candidate was measured
   return collides;
 }
+
+double LegSelfCollision::motionBound(const LegAngles& a, const LegAngles& b) const {
+  const LegAngles& reach = model_->reach;
+  double moved = 0.0;
+  for (size_t i = 0; i < reach.size(); ++i) moved += std::abs(b[i] - a[i]) * reach[i];
+  return moved;
+}
+
+const LegAngles& LegSelfCollision::jointReach() const { return model_->reach; }
 
 const std::vector<std::string>& LegSelfCollision::links(Side side) const { return model_->links[int(side)]; }
 const std::vector<std::string>& LegSelfCollision::trunkLinks() const { return model_->links[kTrunk]; }

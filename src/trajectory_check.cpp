@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 
 namespace dynamic_kick {
 
@@ -27,6 +28,10 @@ std::shared_ptr<LegTrajectoryChecker::State> LegTrajectoryChecker::makeState() c
 }
 
 namespace {
+
+// m: the margin over min_leg_distance a pose must be proved clear by to go unmeasured, far above
+// FCL's distance tolerance (the measured distance it starts from, and the one it stands for).
+constexpr double kClearanceSlack = 1e-4;
 
 std::string where(const std::vector<TrajectorySample>& samples, size_t i) {
   char buf[64];
@@ -57,6 +62,12 @@ void LegTrajectoryChecker::check(const std::vector<TrajectorySample>& samples, d
   out = TrajectoryVerdict();
   out.angles.reserve(samples.size());
   LegDistance closest;
+  // The legs' distance at the last pose measured bounds it from below at the next ones, less how far
+  // the joints' way there can move them (LegSelfCollision::motionBound): a pose it proves clear by
+  // kClearanceSlack more than min_leg_distance is not measured (it would pass), so the verdict, the
+  // first bad sample and its reason are the dense check's.
+  LegAngles measured{};
+  double clearance = -std::numeric_limits<double>::infinity();
   for (size_t i = 0; i < samples.size(); ++i) {
     const TrajectorySample& s = samples[i];
     if (!ik_->solve(s.support, s.trunk, s.flying, state.result, *state.ik)) {
@@ -67,7 +78,10 @@ void LegTrajectoryChecker::check(const std::vector<TrajectorySample>& samples, d
       std::copy(state.result.left.begin(), state.result.left.end(), q.begin());
       std::copy(state.result.right.begin(), state.result.right.end(), q.begin() + LegIK::kLegJoints);
       out.angles.push_back(q);
-      if (min_leg_distance < 0 || !collision_->closerThan(q, min_leg_distance, closest, *state.collision)) continue;
+      if (min_leg_distance < 0) continue;
+      if (clearance - collision_->motionBound(measured, q) >= min_leg_distance + kClearanceSlack) continue;
+      measured = q;
+      if (!collision_->closerThan(q, min_leg_distance, closest, *state.collision, clearance)) continue;
       out.failure = TrajectoryFailure::Collision;
       out.collision = closest;
       out.reason = where(samples, i) + collisionReason(closest, min_leg_distance, *collision_);

@@ -91,6 +91,20 @@ class LegSelfCollision {
   /// count, even with min_distance 0. Stops at the first such pair and returns it in `closest`; when
   /// the legs are clear, `closest` is the closest pair measured (+inf when the bounds alone sufficed).
   bool closerThan(const LegAngles& q, double min_distance, LegDistance& closest, Workspace& ws) const;
+  /// closerThan, and when the legs are clear, `clearance`: a lower bound of their distance over the
+  /// checked pairs (the distance of each pair measured, the gap of the others' boxes; +inf without
+  /// pairs), for motionBound.
+  bool closerThan(const LegAngles& q, double min_distance, LegDistance& closest, Workspace& ws,
+                  double& clearance) const;
+
+  /// An upper bound (m) of how far any point of the legs' collision geometry moves, relative to any
+  /// other (the trunk's or the other leg's), when the 12 angles go straight from a to b: the sum over
+  /// the joints of |b - a| times the joint's reach (the farthest the geometry below it can be from
+  /// its axis in any pose: the links' lengths along the chain plus each shape's bounding sphere). So
+  /// the legs' distance at b is at least their distance at a less this.
+  double motionBound(const LegAngles& a, const LegAngles& b) const;
+  /// Each leg joint's reach (m), LegIK order (left hip..ankle, then right).
+  const LegAngles& jointReach() const;
 
   /// The pose in base_link of any link of either leg's subtree (e.g. the sole, for comparison with
   /// LegIK::forward). Throws std::invalid_argument for other links.

@@ -3,6 +3,7 @@
 // other shapes (a box turned by rpy, cylinders, a sphere, an STL mesh): nothing is robot-specific.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
@@ -272,6 +273,43 @@ TEST(KidSelfCollision, CloserThanAgreesWithTheExactDistance) {
   }
   std::printf("  %d of 2000 random poses intersect\n", colliding);
   EXPECT_GT(colliding, 20);  // the sample covers both verdicts
+}
+
+// Where the legs are apart at a, their distance after the 12 angles go straight from a to b is at least
+// the distance at a less motionBound(a, b) (what the trajectory check relies on where that is still
+// positive): on random pairs of poses, near and far apart, on the robot given.
+void expectMotionBoundHolds(const LegSelfCollision& c, unsigned seed) {
+  auto ws = c.makeWorkspace();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-0.5, 0.5);
+  int proved = 0;
+  double used = 0.0;
+  for (int n = 0; n < 3000; ++n) {
+    LegAngles a = c.standingAngles(), b;
+    for (double& x : a) x += u(rng);
+    const double step = std::array<double, 4>{0.005, 0.02, 0.1, 0.4}[n % 4];
+    for (size_t i = 0; i < a.size(); ++i) b[i] = a[i] + step * 2 * u(rng);
+    const double da = c.distance(a, *ws).distance, bound = c.motionBound(a, b);
+    if (!(da - bound > 0)) continue;
+    const double db = c.distance(b, *ws).distance;
+    ASSERT_GE(db, da - bound - 1e-9) << "pose " << n << ": " << da << " -> " << db << ", bound " << bound;
+    ++proved;
+    used = std::max(used, (da - db) / bound);
+  }
+  std::printf("  %d pose pairs proved apart; at most %.0f%% of the bound used\n", proved, 100 * used);
+  EXPECT_GT(proved, 300);   // the sample covers the case
+}
+
+TEST(KidSelfCollision, MotionBoundBoundsTheChangeOfDistance) {
+  const LegSelfCollision c(kidUrdf(), kidConfig(), kidOptions());
+  const LegAngles& reach = c.jointReach();
+  // the hip's joints reach the whole leg (0.2 m and more), the ankle's the foot only
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_GT(reach[6 * s], 0.2);
+    EXPECT_GT(reach[6 * s], reach[6 * s + 5]);
+    EXPECT_GT(reach[6 * s + 5], 0.05);
+  }
+  expectMotionBoundHolds(c, 11);
 }
 
 // ---------------------------------------------------------------------------------------------------
@@ -565,6 +603,69 @@ TEST(KidTrajectoryCheck, IkFailureComesFirstAndIsNamed) {
   EXPECT_NE(v.reason.find("the legs would intersect by"), std::string::npos) << v.reason;
 }
 
+// The check measures the legs' distance only where the last measured one, less motionBound, cannot
+// prove them clear: its verdict is the dense one's, pose by pose. Random sweeps of the flying foot in
+// and out beside the support foot, turned and tilted, against every pose measured.
+void expectSparseCheckIsTheDenseOne(const LegTrajectoryChecker& checker, double trunk_z, double home_y,
+                                    double min_leg_distance, unsigned seed) {
+  auto state = checker.makeState();
+  auto dense_state = checker.makeState();
+  auto ws = checker.selfCollision().makeWorkspace();
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int failing = 0, passing = 0;
+  for (int n = 0; n < 60; ++n) {
+    const double in = home_y * (0.45 + 0.5 * u(rng)), ahead = 0.12 * (u(rng) - 0.5), yaw = 0.8 * (u(rng) - 0.5);
+    const double tilt = 0.3 * (u(rng) - 0.5), rise = 0.05 * u(rng);
+    std::vector<TrajectorySample> samples;
+    for (int i = 0; i <= 40; ++i) {
+      const double w = 0.5 - 0.5 * std::cos(M_PI * i / 40.0);   // at rest at both ends
+      TrajectorySample s;
+      s.support = Side::Left;
+      const double y = -(home_y + (in - home_y) * w);
+      s.trunk.translation() << 0.0, -home_y / 2, trunk_z;
+      s.flying = Eigen::Translation3d(ahead * w, y, rise * std::sin(M_PI * w)) *
+                 Eigen::AngleAxisd(yaw * w, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(tilt * w, Eigen::Vector3d::UnitY());
+      s.t = 0.01 * i;
+      samples.push_back(s);
+    }
+    TrajectoryVerdict sparse, ik_only;
+    checker.check(samples, min_leg_distance, sparse, *state);
+    checker.check(samples, -1.0, ik_only, *dense_state);
+    int first_bad = -1;
+    TrajectoryFailure failure = TrajectoryFailure::None;
+    LegDistance at_bad;
+    for (size_t i = 0; i < ik_only.angles.size() && first_bad < 0; ++i)
+      if (checker.selfCollision().closerThan(ik_only.angles[i], min_leg_distance, at_bad, *ws)) {
+        first_bad = static_cast<int>(i);
+        failure = TrajectoryFailure::Collision;
+      }
+    if (first_bad < 0 && !ik_only.ok) {
+      first_bad = ik_only.first_bad;
+      failure = TrajectoryFailure::IK;
+    }
+    ASSERT_EQ(sparse.first_bad, first_bad) << "sweep " << n << ": " << sparse.reason;
+    ASSERT_EQ(sparse.failure, failure) << "sweep " << n;
+    if (failure == TrajectoryFailure::Collision) {
+      EXPECT_EQ(sparse.collision.left_link, at_bad.left_link);
+      EXPECT_EQ(sparse.collision.right_link, at_bad.right_link);
+      EXPECT_EQ(sparse.collision.distance, at_bad.distance);
+    }
+    for (size_t i = 0; i < sparse.angles.size(); ++i) EXPECT_EQ(sparse.angles[i], ik_only.angles[i]);
+    failing += failure == TrajectoryFailure::Collision;
+    passing += sparse.ok;
+  }
+  std::printf("  %d sweeps collide, %d pass\n", failing, passing);
+  EXPECT_GT(failing, 5);   // the sweeps cover both verdicts
+  EXPECT_GT(passing, 5);
+}
+
+TEST(KidTrajectoryCheck, SparseCheckGivesTheDenseVerdict) {
+  const LegTrajectoryChecker checker(kidUrdf(), kidConfig(), kidOptions());
+  expectSparseCheckIsTheDenseOne(checker, 0.40, 0.16, 0.01, 5);
+  expectSparseCheckIsTheDenseOne(checker, 0.40, 0.16, 0.0, 6);
+}
+
 TEST(OtherBipedTrajectoryCheck, SameCheckOnAnotherRobot) {
   const LegTrajectoryChecker checker(bipedUrdf(), bipedConfig(), LegSelfCollision::Options());
   auto state = checker.makeState();
@@ -586,6 +687,16 @@ TEST(OtherBipedTrajectoryCheck, SameCheckOnAnotherRobot) {
   EXPECT_EQ(v.first_bad, 8);  // the gap 0.08 - 0.0095 i: 0.0135 m at 7, 0.004 m at 8
   EXPECT_EQ(v.collision.left_link, "left_foot_link");
   EXPECT_EQ(v.collision.right_link, "right_foot_link");
+}
+
+TEST(OtherBipedTrajectoryCheck, SparseCheckGivesTheDenseVerdict) {
+  const LegTrajectoryChecker checker(bipedUrdf(), bipedConfig(), LegSelfCollision::Options());
+  expectSparseCheckIsTheDenseOne(checker, 0.55, 0.2, 0.01, 8);
+}
+
+TEST(OtherBiped, MotionBoundBoundsTheChangeOfDistance) {
+  const LegSelfCollision c(bipedUrdf(), bipedConfig());
+  expectMotionBoundHolds(c, 12);
 }
 
 int main(int argc, char** argv) {
