@@ -80,8 +80,11 @@ class Feasibility(ServoChecks, ZeroErrorCheck):
         if not v.ok:
             return v
         angles = np.zeros((len(samples), len(self.servos.joint_names)))
+        # a plan's samples (kick_plan.Samples) go in as the arrays they already have
+        rows = getattr(samples, "trunks", None) is not None and getattr(self.servos, "validate_rows", None)
         for part in parts:
-            c = self.servos.validate([samples[i] for i in part], self.params.min_leg_distance)
+            c = rows(samples, part, self.params.min_leg_distance) if rows else \
+                self.servos.validate([samples[i] for i in part], self.params.min_leg_distance)
             if not c.ok:
                 i = part[c.index]
                 # the reason counts from the part's first sample: from the trajectory's instead
@@ -121,7 +124,8 @@ class Feasibility(ServoChecks, ZeroErrorCheck):
                         "move_back", "lower_foot", "trunk_back", "done"):
                     break
                 before.append(s)
-            feet = np.array([s.flying_foot for s in before])
+            feet = samples.feet[:len(before)] if getattr(samples, "feet", None) is not None else \
+                np.array([s.flying_foot for s in before])
         else:
             before = samples
         if len(feet) == 0:
@@ -147,7 +151,8 @@ class Feasibility(ServoChecks, ZeroErrorCheck):
         swinging = [i for i, s in enumerate(samples) if s.phase in RISKY_PHASES]
         if not swinging:
             return Verdict(True)
-        feet = np.array([samples[i].flying_foot for i in swinging])
+        feet = samples.feet[swinging] if getattr(samples, "feet", None) is not None else \
+            np.array([samples[i].flying_foot for i in swinging])
         lowest = plate_bottom(feet, self.robot, other_side(samples[swinging[0]].support))
         low = lowest < self.params.ground_clearance
         if not low.any():

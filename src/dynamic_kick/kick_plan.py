@@ -141,8 +141,17 @@ class KickPlan:
         phase_index = np.searchsorted(ends, ts, side="right").tolist()
         end, support = self.end_time, self.support
         # Python floats and ints (tolist), not a numpy scalar per sample
-        return [KickSample(t, names[i], support, trunk, foot, t >= end)
-                for t, i, trunk, foot in zip(ts.tolist(), phase_index, trunks, feet)]
+        return Samples([KickSample(t, names[i], support, trunk, foot, t >= end)
+                        for t, i, trunk, foot in zip(ts.tolist(), phase_index, trunks, feet)], trunks, feet)
+
+
+class Samples(list):
+    """A plan's KickSamples (a list), with their trunks and flying feet as the (N, 4, 4) arrays they
+    are views of, so that the checks need not stack them again."""
+
+    def __init__(self, samples, trunks, feet):
+        super().__init__(samples)
+        self.trunks, self.feet = trunks, feet
 
 
 def dedupe(frames):

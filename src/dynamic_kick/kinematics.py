@@ -173,6 +173,15 @@ class Kinematics:
         result = self._solve_trajectory(samples, self.min_leg_distance if min_leg_distance is None else min_leg_distance)
         return self._verdict(result, lambda i: (samples[i].phase, samples[i].t - samples[0].t))
 
+    def validate_rows(self, samples: Sequence, rows, min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
+        """validate() of samples[rows] for a plan's samples (kick_plan.Samples: one support foot, their
+        poses as arrays): the same check and verdict, the poses taken from the arrays."""
+        rows = np.asarray(rows, int)
+        first = samples[int(rows[0])]
+        result = self._planning_ik.check_arrays(first.support, samples.trunks[rows], samples.feet[rows], self.min_leg_distance
+                                                if min_leg_distance is None else min_leg_distance)
+        return self._verdict(result, lambda i: (samples[int(rows[i])].phase, samples[int(rows[i])].t - first.t))
+
     def validate_poses(self, support: str, trunks: np.ndarray, feet: np.ndarray, phase: str,
                        min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
         """validate() for poses given as two (N, 4, 4) arrays (trunk and flying sole in the support sole's
