@@ -128,6 +128,12 @@ class Kinematics:
         ok, _index, _reason, angles, _kind, _collision = self._solve_trajectory(samples, None)
         return np.asarray(angles) if ok else None
 
+    def pose_angles(self, support: str, trunks: np.ndarray, feet: np.ndarray):
+        """trajectory_angles of poses of one support foot given as two (N, 4, 4) arrays (trunk and
+        flying sole in the support sole's frame)."""
+        ok, _index, _reason, angles, _kind, _collision = self._planning_ik.check_arrays(support, trunks, feet, None)
+        return np.asarray(angles) if ok else None
+
     def leg_distance(self, angles):
         """(distance m, left link, right link): the legs' closest pair for 12 leg angles (joint_names
         order), through the planning solver's collision model."""

@@ -59,9 +59,14 @@ class ServoChecks:
         (the checks then say so)."""
         if self.servos is None:
             return 0.0
-        q = self.servos.trajectory_angles([
-            KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
-                       done=False) for tr, ft in (start, end)])
+        poses = getattr(self.servos, "pose_angles", None)     # the two poses as arrays, no sample objects
+        if poses is not None:
+            q = poses(support, np.array([pose_matrix(start[0]), pose_matrix(end[0])]),
+                      np.array([pose_matrix(start[1]), pose_matrix(end[1])]))
+        else:
+            q = self.servos.trajectory_angles([
+                KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
+                           done=False) for tr, ft in (start, end)])
         if q is None:
             return 0.0
         limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
