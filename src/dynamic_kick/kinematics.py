@@ -115,6 +115,8 @@ class Kinematics:
         """The binding's (ok, index, reason, angles, kind, collision) with the planning solver's own warm
         start; min_leg_distance None: IK only. Samples of one support foot go in as two (N, 4, 4) arrays
         (check_arrays: the same check, no Python object per sample)."""
+        if samples and getattr(samples, "trunks", None) is not None:    # kick_plan.Samples: one support foot
+            return self._planning_ik.check_arrays(samples[0].support, samples.trunks, samples.feet, min_leg_distance)
         if samples and len({s.support for s in samples}) == 1:
             return self._planning_ik.check_arrays(samples[0].support, np.array([s.trunk for s in samples], float),
                                                   np.array([s.flying_foot for s in samples], float), min_leg_distance)

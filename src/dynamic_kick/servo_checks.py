@@ -11,7 +11,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from .geometry import pose_matrices, pose_matrix
-from .kick_plan import KickPlan, KickSample
+from .kick_plan import KickPlan, KickSample, Samples
 from .leg_dynamics import torque_pace
 from .spline import quintic_coefficients
 
@@ -306,5 +306,6 @@ def kick_window(support, trunk, poses, velocity, times, step=0.004):
         on = ts >= t0 - 1e-12
         s = (ts[on] - t0)[:, None]        # the six axes at once, Horner's rule (as numpy.polyval)
         feet[on] = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * (c[:, 3] + s * (c[:, 4] + s * c[:, 5]))))
-    return ts, [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
-                for t, f in zip(ts, pose_matrices(feet))]
+    feet = pose_matrices(feet)
+    return ts, Samples([KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
+                        for t, f in zip(ts, feet)], np.repeat(np.asarray(trunk, float)[None], len(ts), axis=0), feet)
