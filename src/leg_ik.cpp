@@ -21,6 +21,7 @@
 #include <cstdarg>
 #include <limits>
 #include <cmath>
+#include <cstring>
 #include <cstdio>
 #include <sstream>
 #include <stdexcept>
@@ -199,6 +200,13 @@ struct LegWork {
   KDL::Jacobian J;
   LegIK::LegJoints last{};
   bool has_last = false;
+  // The last successful solve's inputs (the target, the warm start) and its answer. A solve is a
+  // function of those alone, so the same inputs, bit for bit, get the same answer without solving
+  // again: a trunk held still (the support leg's target repeats) or both feet held.
+  bool memo = false, memo_has_last = false;
+  Eigen::Isometry3d memo_target;
+  LegIK::LegJoints memo_ref{}, memo_q{};
+  double memo_p = 0.0, memo_r = 0.0;
   // Plain KDL Newton-Raphson with joint limits, for comparison.
   KDL::ChainIkSolverVel_pinv vel;
   KDL::ChainIkSolverPos_NR_JL nr_jl;
@@ -721,6 +729,21 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
     return true;
   };
 
+  if (w.memo && w.memo_has_last == w.has_last &&
+      std::memcmp(w.memo_ref.data(), ref.data(), sizeof(LegJoints)) == 0 &&
+      std::memcmp(w.memo_target.data(), target_eigen.data(), sizeof(double) * 16) == 0)
+    return accept(w.memo_q, w.memo_p, w.memo_r);
+  const auto remember = [&](const LegJoints& q, double p, double r) {
+    w.memo = true;
+    w.memo_has_last = w.has_last;
+    w.memo_ref = ref;
+    w.memo_target = target_eigen;
+    w.memo_q = q;
+    w.memo_p = p;
+    w.memo_r = r;
+    return accept(q, p, r);
+  };
+
   SeedInfo info;
   LegJoints q;
   double p, r;
@@ -728,7 +751,7 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
   if (L.closed_form) {
     closedFormSeed(L, target_eigen, ref, q, info);
     refine(w, target, q, 20, p, r, at);
-    if (refinedOk(w, q, p, r)) return accept(q, p, r);
+    if (refinedOk(w, q, p, r)) return remember(q, p, r);
     consider(q, p, r);
     // The closed form enumerates every solution: out of reach, or all branches outside the joint
     // limits, means there is none. Only one iterative try (from the warm start) for degenerate
@@ -737,7 +760,7 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
     if (info.limit_joint >= 0) {
       q = ref;
       refine(w, target, q, 30, p, r, at);
-      if (refinedOk(w, q, p, r)) return accept(q, p, r);
+      if (refinedOk(w, q, p, r)) return remember(q, p, r);
       consider(q, p, r);
       goto failed;
     }
@@ -745,18 +768,18 @@ bool LegIK::solveLegImpl(int leg_index, const Isometry3d& target_eigen, LegResul
   // Iterative: warm start, neutral, then spread seeds.
   q = ref;
   refine(w, target, q, 60, p, r, at);
-  if (refinedOk(w, q, p, r)) return accept(q, p, r);
+  if (refinedOk(w, q, p, r)) return remember(q, p, r);
   consider(q, p, r);
   if (w.has_last) {
     q = L.neutral;
     refine(w, target, q, 60, p, r, at);
-    if (refinedOk(w, q, p, r)) return accept(q, p, r);
+    if (refinedOk(w, q, p, r)) return remember(q, p, r);
     consider(q, p, r);
   }
   for (const auto& s : L.extra_seeds) {
     q = s;
     refine(w, target, q, 60, p, r, at);
-    if (refinedOk(w, q, p, r)) return accept(q, p, r);
+    if (refinedOk(w, q, p, r)) return remember(q, p, r);
     consider(q, p, r);
   }
 
