@@ -11,7 +11,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from .geometry import pose_matrices, pose_matrix
-from .kick_plan import KickPlan, KickSample
+from .kick_plan import KickPlan, KickSample, Samples
 from .leg_dynamics import torque_pace
 from .spline import quintic_coefficients
 
@@ -59,9 +59,14 @@ class ServoChecks:
         (the checks then say so)."""
         if self.servos is None:
             return 0.0
-        q = self.servos.trajectory_angles([
-            KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
-                       done=False) for tr, ft in (start, end)])
+        poses = getattr(self.servos, "pose_angles", None)     # the two poses as arrays, no sample objects
+        if poses is not None:
+            q = poses(support, np.array([pose_matrix(start[0]), pose_matrix(end[0])]),
+                      np.array([pose_matrix(start[1]), pose_matrix(end[1])]))
+        else:
+            q = self.servos.trajectory_angles([
+                KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
+                           done=False) for tr, ft in (start, end)])
         if q is None:
             return 0.0
         limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
@@ -301,5 +306,6 @@ def kick_window(support, trunk, poses, velocity, times, step=0.004):
         on = ts >= t0 - 1e-12
         s = (ts[on] - t0)[:, None]        # the six axes at once, Horner's rule (as numpy.polyval)
         feet[on] = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * (c[:, 3] + s * (c[:, 4] + s * c[:, 5]))))
-    return ts, [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
-                for t, f in zip(ts, pose_matrices(feet))]
+    feet = pose_matrices(feet)
+    return ts, Samples([KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
+                        for t, f in zip(ts, feet)], np.repeat(np.asarray(trunk, float)[None], len(ts), axis=0), feet)
