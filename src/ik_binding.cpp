@@ -5,6 +5,7 @@
 //   ok, left, right, reason = ik.solve("left", trunk_in_support_4x4, flying_in_support_4x4)
 //   ok, index, reason, angles, kind, collision = ik.solve_trajectory(samples, min_leg_distance=0.01)
 //   ok, index, reason, angles, kind, collision = ik.check_arrays("left", trunks_Nx4x4, flying_Nx4x4, 0.01)
+//   [(ok, index, reason, kind, collision), ...] = ik.check_groups("left", trunks_Kx4x4, flying_Mx4x4, 0.0)
 //   distance, left_link, right_link = ik.leg_distance(joint_map_or_12_angles)
 //   distances, left_links, right_links = ik.leg_distances(angles_Mx12)
 //   (x, y, z), mass = ik.centre_of_mass_at("left", trunk_in_support_4x4, flying_in_support_4x4)  # or None
@@ -301,6 +302,44 @@ PYBIND11_MODULE(_leg_ik, m) {
           py::arg("support"), py::arg("trunks_in_support"), py::arg("flying_in_support"), py::arg("min_leg_distance") = 0.0,
           "solve_trajectory for samples of one support foot given as two (N, 4, 4) arrays (trunk, flying sole in "
           "the support sole frame): the same check and the same answer, without a Python object per sample.")
+      .def(
+          "check_groups",
+          [](PyLegIK& s, const std::string& support, const Matrices& trunks, const Matrices& flying,
+             const py::object& min_leg_distance) {
+            const Side sup = side(support);
+            const auto T = toIsometries(trunks, "trunks_in_support"), F = toIsometries(flying, "flying_in_support");
+            const double min_distance = min_leg_distance.is_none() ? -1.0 : py::cast<double>(min_leg_distance);
+            if (!std::isfinite(min_distance)) throw py::value_error("min_leg_distance must be finite or None");
+            std::vector<TrajectoryVerdict> verdicts;
+            verdicts.reserve(T.size());
+            {
+              py::gil_scoped_release release;  // before the lock: a waiting thread must not hold the GIL
+              std::lock_guard<std::mutex> lock(s.check_mutex);
+              std::vector<TrajectorySample> in(F.size());
+              for (size_t i = 0; i < in.size(); ++i) {
+                in[i].support = sup;
+                in[i].flying = F[i];
+              }
+              for (const auto& trunk : T) {
+                for (auto& sample : in) sample.trunk = trunk;
+                verdicts.emplace_back();
+                s.checker.check(in, min_distance, verdicts.back(), *s.check_state);
+                if (verdicts.back().ok) break;
+              }
+            }
+            py::list out;
+            for (const auto& v : verdicts) {
+              const py::object collision = v.failure == dynamic_kick::TrajectoryFailure::Collision
+                                               ? py::object(distanceTuple(v.collision)) : py::none();
+              out.append(py::make_tuple(v.ok, v.first_bad, v.reason, dynamic_kick::failureName(v.failure), collision));
+            }
+            return out;
+          },
+          py::arg("support"), py::arg("trunks_in_support"), py::arg("flying_in_support"), py::arg("min_leg_distance") = 0.0,
+          "check_arrays of the same flying sole poses (M, 4, 4) held with each trunk (K, 4, 4) in turn, in "
+          "order, until one passes, in one call (each group its own check, the warm start reset: the answers "
+          "of K check_arrays calls): [(ok, first_bad_index or -1, reason, kind, collision), ...] for the groups "
+          "checked, the last the first that passes (if any).")
       .def(
           "leg_distances",
           [](PyLegIK& s, const Matrices& angles) {

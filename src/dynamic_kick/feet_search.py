@@ -8,6 +8,7 @@ what stopped it. A running kick's new goal (replan_foot): the pass that planned 
 others that can continue from where the kick is."""
 from . import search as search_module
 from .kick_plan import PHASES
+from .pose_screens import PoseScreens
 from .search import SEARCHES, FootSearch
 
 
@@ -16,8 +17,9 @@ def plan_feet(engine, goal, starts, search="default"):
     (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
     pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
     first, later, tried = {}, {}, []
+    screens = PoseScreens(engine.servos) if engine.servos is not None else None   # shared by every pass
     for n, variant in enumerate(SEARCHES[search]["passes"]):
-        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+        searches = [FootSearch(engine, goal, foot, start, search, variant, screens) for foot, start in starts.items()]
         # after the first pass, a foot whose every contact pose fails in the robot model is not searched
         # (FootSearch.contact_possible: no windup or run-up reaches a contact the leg cannot be at)
         plan = search_feet(searches if n == 0 else gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
@@ -34,7 +36,8 @@ def plan_feet(engine, goal, starts, search="default"):
     # then the late passes (the CoM held toward the ball: com_shift.py), each with its shorter-stretch
     # retries; every plan found before stays as it was
     for variant in SEARCHES[search]["late_passes"] if engine.params.max_com_shift > 0.0 else ():
-        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+        searches = [FootSearch(engine, goal, foot, start, search, variant, screens)
+                    for foot, start in starts.items()]
         plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
         if plan is None:
             plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],
@@ -66,7 +69,8 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     own = dict(own or {})
     mode = SEARCHES[search]
     on_one_foot = start.first_phase > PHASES.index("trunk_to_support")
-    first = FootSearch(engine, goal, kicking, start, search, own)
+    screens = PoseScreens(engine.servos) if engine.servos is not None else None   # shared by every pass
+    first = FootSearch(engine, goal, kicking, start, search, own, screens)
     plan, reason = first.run()
     if plan is not None:
         return plan, ""
@@ -79,7 +83,7 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     for variant in others:
         if on_one_foot and bool(variant.get("com_shift")) != held:
             continue
-        f = FootSearch(engine, goal, kicking, start, search, variant)
+        f = FootSearch(engine, goal, kicking, start, search, variant, screens)
         if not gated([f]):
             continue
         plan, _ = f.run()

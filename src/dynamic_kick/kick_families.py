@@ -11,6 +11,7 @@ puts at the corners of the family's windups and run-up turns (and at the contact
 family that fails at every one cannot be kicked at any windup or turn, so
 kick_order.py leaves its kicks out and a foot whose every family fails stops searching. Cached per
 family: the shared poses cost one call for all of a family's kicks."""
+import itertools
 from dataclasses import replace
 
 import numpy as np
@@ -115,22 +116,18 @@ class KickFamilies:
         trunks[:, :2] += (readies - raised[None, :2]) @ gain.T
         rotation = pose_matrix(base)[:3, :3]
         hips = trunks[:, :3] + (rotation @ reach.hip[self.kicking])[None, :]
-        ankles = reach.ankles(self.kicking, pose_matrices(shared))
+        feet = pose_matrices(shared)
+        ankles = reach.ankles(self.kicking, feet)
         worst = np.max(np.linalg.norm(hips[:, None, :] - ankles[None, :, :], axis=2), axis=1)
-        first = None
-        feet, trunk_matrices = pose_matrices(shared), pose_matrices(trunks)
-        for k in np.argsort(worst):
-            if first is not None and worst[k] > reach.beyond:
-                # a pose of this trunk's, and of every later one's (the worst distance sorted), is beyond
-                # any the leg reaches (reach.LegReach.beyond): they fail as surely, and only the first
-                # failure is named
-                break
-            v = self.check.servos.validate_poses(self.support, np.repeat(trunk_matrices[k][None], len(feet), 0), feet,
-                                                 "kick", 0.0)
-            if v.ok:
-                return Verdict(True)
-            first = first or v
-        v = first
+        order = np.argsort(worst)
+        # after the first, a trunk one of whose poses is beyond any the leg reaches (reach.LegReach.beyond),
+        # and every later one (the worst distance sorted), fails as surely: only the first failure is
+        # named, so they are not checked. The rest in one call (PoseScreens.first_passing)
+        tried = [order[0]] + list(itertools.takewhile(lambda k: not worst[k] > reach.beyond, order[1:]))
+        passing, failures = self.screens.first_passing(self.support, pose_matrices(trunks)[tried], feet, "kick", 0.0)
+        if passing is not None:
+            return Verdict(True)
+        v = failures[0]
         name = SHARED_POSES[min(int(v.index), len(SHARED_POSES) - 1)]
         reason = v.reason.replace(" (t=0.00 s)", "").replace("sample %d" % v.index, "the %s pose" % name)
         return Verdict(False, reason + " at every windup and run-up turn", v.kind,

@@ -192,8 +192,8 @@ class KickOrder:
             ready = self.family_geometry(c).ready_pose(c.windup, p, c.approach)
             trunk = np.array(base, float)
             trunk[:2] += gain @ (ready[:2] - raised[:2])
-            cache[key] = self.check.servos.validate_poses(self.support, pose_matrix(trunk)[None],
-                                                          pose_matrix(ready)[None], "windup", p.min_leg_distance)
+            cache[key] = self.screens.validate_poses(self.support, pose_matrix(trunk)[None],
+                                                     pose_matrix(ready)[None], "windup", p.min_leg_distance)
         check = cache[key]
         if check.ok or apart is None:
             return check.ok, check
@@ -222,8 +222,8 @@ class KickOrder:
                     contact = g.foot_at(g.contact_point, p.kick_height)
                     trunk = np.array(base, float)
                     trunk[:2] += gain @ (contact[:2] - raised[:2])
-                    if self.check.servos.validate_poses(self.support, pose_matrix(trunk)[None],
-                                                        pose_matrix(contact)[None], "kick", 0.0).ok:
+                    if self.screens.validate_poses(self.support, pose_matrix(trunk)[None],
+                                                   pose_matrix(contact)[None], "kick", 0.0).ok:
                         self._contact_possible = True
                         break
         return self._contact_possible

@@ -178,14 +178,30 @@ class Kinematics:
         """validate() for poses given as two (N, 4, 4) arrays (trunk and flying sole in the support sole's
         frame) of one phase at one instant: the same check and verdict, without a sample object each
         (the search's screens check a few poses per call, thousands of calls per UNREACHABLE answer)."""
-        result = self._planning_ik.check_arrays(support, trunks, feet, self.min_leg_distance
-                                                if min_leg_distance is None else min_leg_distance)
+        return self.pose_verdict(self.check_poses(support, trunks, feet, min_leg_distance), phase)
+
+    def check_poses(self, support: str, trunks, feet, min_leg_distance: Optional[float] = None) -> tuple:
+        """validate_poses' answer as the binding gives it (check_arrays: ok, index, reason, angles, kind,
+        collision), for pose_verdict."""
+        return self._planning_ik.check_arrays(support, trunks, feet, self.min_leg_distance
+                                              if min_leg_distance is None else min_leg_distance)
+
+    def check_groups(self, support: str, trunks, feet, min_leg_distance: Optional[float] = None) -> list:
+        """check_poses of the flying sole poses `feet` (M, 4, 4) held with each trunk of `trunks` (K, 4, 4)
+        in turn, in order, until one passes, in one call of the binding (check_groups): the answers of the
+        trunks checked (no angles), the last the first that passes if one does."""
+        return [(ok, index, reason, None, kind, collision) for ok, index, reason, kind, collision in
+                self._planning_ik.check_groups(support, trunks, feet, self.min_leg_distance
+                                               if min_leg_distance is None else min_leg_distance)]
+
+    def pose_verdict(self, result, phase: str) -> TrajectoryCheck:
+        """The TrajectoryCheck of a check_poses (or check_groups) answer for poses of one phase."""
         return self._verdict(result, lambda i: (phase, 0.0))
 
     def _verdict(self, result, when_of) -> TrajectoryCheck:
         ok, index, reason, angles, kind, collision = result
         if ok:
-            return TrajectoryCheck(True, -1, "", "", np.asarray(angles))
+            return TrajectoryCheck(True, -1, "", "", None if angles is None else np.asarray(angles))
         when = "in phase %s (t=%.2f s)" % when_of(index)
         if kind == "collision":
             distance, left_link, right_link = collision

@@ -42,6 +42,7 @@ from .kick_families import KickFamilies
 from .kick_order import KickOrder
 from .kick_retries import RunUpRetries
 from .path_stage import PathStage
+from .pose_screens import PoseScreens
 from .stretch_retries import StretchRetries
 from .whole_stage import WholeStage
 
@@ -110,10 +111,11 @@ def describe(c: Candidate):
 
 
 class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage, StretchRetries, WholeStage):
-    def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None):
+    def __init__(self, engine, goal, kicking, start: Start, search="default", variant=None, screens=None):
         """variant: one of a search's passes (PASSES): run_up_turns overrides the mode's, crouch plans
         the kick with the trunk max_trunk_drop below trunk_height, stretch runs the foot at constant
-        speed that fraction of contact_margin either side of the contact (its candidates carry it)."""
+        speed that fraction of contact_margin either side of the contact (its candidates carry it).
+        screens: the planning call's PoseScreens (shared by its passes and feet; default: its own)."""
         self.engine, self.goal, self.kicking, self.start, self.search = engine, goal, kicking, start, search
         self.robot, self.params = engine.robot, engine.params
         self.variant = dict(variant or {})
@@ -132,6 +134,7 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage, StretchRetrie
             self.stretch = shortest_stretch(engine.params, goal.kick_speed, float(self.variant["stretch"]))
             self.params = replace(self.params, contact_margin=self.stretch)
         self.check = engine.feasibility(self.params)
+        self.screens = screens if screens is not None or self.check.servos is None else PoseScreens(self.check.servos)
         self.support = "right" if kicking == "left" else "left"
         # where the balanced trunks put the CoM: the stabilizing point, or toward the ball (com_shift.py)
         self.com_target = engine.stabilizing_target(self.support)

@@ -60,7 +60,7 @@ class StretchRetries:
         parameters and checks, the balanced trunks, the budgets and the misses shared with this one."""
         if self._stretched is None:
             other = type(self)(self.engine, self.goal, self.kicking, self.start, self.search,
-                               dict(self.variant, stretch=search_module.STRETCH_FRACTION))
+                               dict(self.variant, stretch=search_module.STRETCH_FRACTION), self.screens)
             other._balanced, other.miss = self._balanced, self.miss
             self._stretched = other
         return self._stretched
