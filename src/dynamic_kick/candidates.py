@@ -3,6 +3,7 @@ side meets the ball, how high the lifted foot rises and which path it takes to t
 
 Pure geometry and ordering; whether a candidate can be kicked is feasibility.py's question, and the
 keyframes of a candidate are keyframes.py's."""
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import List
@@ -110,11 +111,16 @@ def approaches(params, count=3) -> List[float]:
     off the line through the ball, away from the support leg or nearer the hip, where Eq. (2)'s point
     lies inside the other leg or beyond the leg's reach; the foot still meets the ball along the kick
     direction (the stretch of contact_margin before the contact stays straight)."""
-    t = abs(params.max_run_up_turn)
+    return list(_turns(abs(params.max_run_up_turn), count))
+
+
+@functools.lru_cache(maxsize=64)
+def _turns(t, count):
+    """approaches() for the turn's limit t and count (the search asks for them thousands of times a plan)."""
     if t < 1e-6 or count < 2:
-        return [0.0]
+        return (0.0,)
     steps = np.linspace(0.0, t, (count + 1) // 2)[1:]
-    return [0.0] + [float(s * sign) for s in steps for sign in (1.0, -1.0)]
+    return (0.0,) + tuple(float(s * sign) for s in steps for sign in (1.0, -1.0))
 
 
 def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approach_count=1) -> List[Candidate]:

@@ -17,7 +17,7 @@ def plan_feet(engine, goal, starts, search="default"):
     (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
     pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
     first, later, tried = {}, {}, []
-    screens = PoseScreens(engine.servos) if engine.servos is not None else None   # shared by every pass
+    screens = PoseScreens(engine.servos)    # shared by every pass
     for n, variant in enumerate(SEARCHES[search]["passes"]):
         searches = [FootSearch(engine, goal, foot, start, search, variant, screens) for foot, start in starts.items()]
         # after the first pass, a foot whose every contact pose fails in the robot model is not searched
@@ -69,7 +69,7 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     own = dict(own or {})
     mode = SEARCHES[search]
     on_one_foot = start.first_phase > PHASES.index("trunk_to_support")
-    screens = PoseScreens(engine.servos) if engine.servos is not None else None   # shared by every pass
+    screens = PoseScreens(engine.servos)    # shared by every pass
     first = FootSearch(engine, goal, kicking, start, search, own, screens)
     plan, reason = first.run()
     if plan is not None:

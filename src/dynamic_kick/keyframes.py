@@ -102,17 +102,23 @@ class KickGeometry:
 
     def run_up(self, approach):
         """The unit direction the foot runs up in: the kick direction turned by `approach` (rad)."""
+        return np.array(self._run_up(approach))
+
+    def _run_up(self, approach):
         c, s = math.cos(approach), math.sin(approach)
-        d = self.direction
-        return np.array([c * d[0] - s * d[1], s * d[0] + c * d[1]])
+        d0, d1 = float(self.direction[0]), float(self.direction[1])
+        return c * d0 - s * d1, s * d0 + c * d1
 
     def ready_surface_point(self, windup, params, approach=0.0):
         """Where the contact point is at the kick-ready pose: Eq. (2), windup behind the ball against
         the kick direction, when approach is 0; else the run-up from there to the constant-speed
         stretch (windup less contact_radius and contact_margin long) turned by approach."""
-        p = params
-        entry = self.contact_point - p.contact_margin * self.direction
-        return entry - (windup - p.contact_radius - p.contact_margin) * self.run_up(approach)
+        # in floats (the same arithmetic as on the arrays, element by element): the search asks for
+        # tens of thousands of these per refusal
+        m, run = params.contact_margin, windup - params.contact_radius - params.contact_margin
+        (d0, d1), (u0, u1) = (float(self.direction[0]), float(self.direction[1])), self._run_up(approach)
+        return np.array([(float(self.contact_point[0]) - m * d0) - run * u0,
+                         (float(self.contact_point[1]) - m * d1) - run * u1])
 
     def foot_at(self, surface_point, z):
         """The sole's pose that puts the contact point at surface_point, at height z (where an untilted

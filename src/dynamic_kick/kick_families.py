@@ -97,9 +97,17 @@ class KickFamilies:
     def _shared_poses_verdict(self, c: Candidate) -> Verdict:
         p, reach = self.params, self.engine.reach
         g = self.family_geometry(c)
-        four = g.kick_poses(0.0, p)
-        shared = np.array([g.foot_at(g.contact_point, p.kick_height), four["contact_in"], four["contact_out"],
-                           four["end"]])
+
+        def shared_poses():
+            # (the poses, their matrices, the ankles there): the same in every pass of this stretch
+            four = g.kick_poses(0.0, p)
+            poses = np.array([g.foot_at(g.contact_point, p.kick_height), four["contact_in"], four["contact_out"],
+                              four["end"]])
+            matrices = pose_matrices(poses)
+            return poses, matrices, reach.ankles(self.kicking, matrices)
+        shared, feet, ankles = self.screens.kept(
+            ("shared poses", self.kicking, family_key(c), p.contact_radius, p.contact_margin, p.kick_height,
+             p.follow_through, p.kick_speed_gain), shared_poses)
         base, gain, raised = self.trunk_model()
         # the trunk for the family's kick-ready poses at the corners of its windups and run-up turns
         # (the shortest and the longest windup the pass tries, straight and turned both ways as far as
@@ -116,15 +124,16 @@ class KickFamilies:
         trunks[:, :2] += (readies - raised[None, :2]) @ gain.T
         rotation = pose_matrix(base)[:3, :3]
         hips = trunks[:, :3] + (rotation @ reach.hip[self.kicking])[None, :]
-        feet = pose_matrices(shared)
-        ankles = reach.ankles(self.kicking, feet)
         worst = np.max(np.linalg.norm(hips[:, None, :] - ankles[None, :, :], axis=2), axis=1)
         order = np.argsort(worst)
         # after the first, a trunk one of whose poses is beyond any the leg reaches (reach.LegReach.beyond),
         # and every later one (the worst distance sorted), fails as surely: only the first failure is
         # named, so they are not checked. The rest in one call (PoseScreens.first_passing)
         tried = [order[0]] + list(itertools.takewhile(lambda k: not worst[k] > reach.beyond, order[1:]))
-        passing, failures = self.screens.first_passing(self.support, pose_matrices(trunks)[tried], feet, "kick", 0.0)
+        # the trunks differ from the trunk model's base only in x and y: its matrix, moved
+        matrices = np.repeat(pose_matrices(np.asarray(base, float)[None, :]), len(tried), 0)
+        matrices[:, :2, 3] = trunks[tried, :2]
+        passing, failures = self.screens.first_passing(self.support, matrices, feet, "kick", 0.0)
         if passing is not None:
             return Verdict(True)
         v = failures[0]

@@ -249,16 +249,23 @@ class KickOrder:
         p, reach = self.params, self.engine.reach
         if not kicks:
             return np.zeros((0, 4))
-        cache = self.__dict__.setdefault("_family_ankles", {})   # family -> (its kick-ready pose at windup 0, ankles)
-        keys = [family_key(c) for c in kicks]
-        for c, key in zip(kicks, keys):
-            if key not in cache:
-                four = self.family_geometry(c).kick_poses(0.0, p)
-                four = np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]])
-                cache[key] = (four[0, :2], reach.ankles(self.kicking, pose_matrices(four)))
-        rows = [cache[key] for key in keys]
-        ready = np.array([r for r, _ in rows])
-        ankles = np.array([a for _, a in rows])
+        def family_ankles(c):
+            # (its kick-ready pose at windup 0, the four poses' ankles): the same in every pass of this
+            # stretch (PoseScreens.kept)
+            four = self.family_geometry(c).kick_poses(0.0, p)
+            four = np.array([four["ready"], four["contact_in"], four["contact_out"], four["end"]])
+            return four[0, :2], reach.ankles(self.kicking, pose_matrices(four))
+        families, of_kick = {}, []                                # this call's families in order, each kick's
+        for c in kicks:
+            key = family_key(c)
+            if key not in families:
+                families[key] = (len(families), self.screens.kept(
+                    ("family ankles", self.kicking, key, p.contact_radius, p.contact_margin, p.kick_height,
+                     p.follow_through), lambda: family_ankles(c)))
+            of_kick.append(families[key][0])
+        rows = [row for _, row in families.values()]
+        ready = np.array([r for r, _ in rows])[of_kick]
+        ankles = np.array([a for _, a in rows])[of_kick]
         direction = self.family_geometry(kicks[0]).direction
         windups = np.array([c.windup for c in kicks])
         # the kick-ready pose lies `windup` behind the ball: Eq. (2), its run-up turned by approach;

@@ -1,10 +1,11 @@
 """The search's screens through the robot model for one planning call (kick_order.py's probes and contact
 gate, kick_families.py's shared poses), with what they already found: the passes and their shorter-stretch
-retries check many of the same poses with the same trunk (a family's contact pose held with the trunk at
-the contact, a contact pose of the gate), each check from a reset warm start, so a check whose first
-poses are those of one that failed on them fails the same way (the same pose, the same reason) and
-costs a look-up. Keyed exactly (the matrices' bytes, the support foot, the legs' distance); the IK's
-failure on the first pose does not depend on the distance (the IK comes before the legs' collision).
+retries check some of the same poses with the same trunk (a family's contact pose held with the trunk at
+the contact, a contact pose of the gate), each check from a reset warm start, so a check whose first pose
+is one that failed before with the same trunk fails the same way (the same reason) and costs a look-up.
+Keyed exactly (the matrices' bytes, the support foot; the legs' distance for a collision: the IK's failure
+does not depend on it, the IK coming before the legs' collision). Also what the passes share of a family
+(kept: its poses from the constant-speed stretch on, the same at every trunk).
 
 validate_poses: Kinematics.validate_poses; first_passing: the same flying sole poses held with each of
 several trunks in turn until one passes, the robot model's checks in one call (Kinematics.check_groups)."""
@@ -14,19 +15,19 @@ import numpy as np
 class PoseScreens:
     def __init__(self, model):
         self.model = model
-        # the binding's answers of failed checks: (support, distance, trunks and feet up to the failing pose)
-        # -> the answer; (support, first trunk, first foot) -> the IK's failure there (at any distance)
-        self._failed, self._unreached = {}, {}
+        # (support, trunk, first flying pose) -> (the binding's answer of a check failing there, the legs'
+        # distance it was asked for; None for the IK's failure, which holds at any)
+        self._failed = {}
+        self._kept = {}
 
     def validate_poses(self, support, trunks, feet, phase, min_leg_distance):
         """Kinematics.validate_poses(support, trunks, feet, phase, min_leg_distance) (the same answer)."""
         trunks, feet = np.ascontiguousarray(trunks, float), np.ascontiguousarray(feet, float)
-        known = self._known(support, min_leg_distance, [trunks[:i + 1].tobytes() for i in range(len(trunks))],
-                            [feet[:i + 1].tobytes() for i in range(len(feet))], phase)
-        if known is not None:
-            return known
-        result = self.model.check_poses(support, trunks, feet, min_leg_distance)
-        self._keep(support, min_leg_distance, trunks, feet, result)
+        key = (support, trunks[0].tobytes(), feet[0].tobytes())
+        result = self._known(key, min_leg_distance)
+        if result is None:
+            result = self.model.check_poses(support, trunks, feet, min_leg_distance)
+            self._keep(key, min_leg_distance, result)
         return self.model.pose_verdict(result, phase)
 
     def first_passing(self, support, trunks, feet, phase, min_leg_distance):
@@ -34,38 +35,39 @@ class PoseScreens:
         sole poses (M, 4, 4) passes (validate_poses of the trunk repeated, the poses), or None; failures:
         the TrajectoryChecks of those before it (of all when none passes), in order."""
         trunks, feet = np.ascontiguousarray(trunks, float), np.ascontiguousarray(feet, float)
-        prefixes = [feet[:i + 1].tobytes() for i in range(len(feet))]
-        checks = [self._known(support, min_leg_distance, [t.tobytes() * (i + 1) for i in range(len(feet))],
-                              prefixes, phase) for t in trunks]
-        todo = [k for k, c in enumerate(checks) if c is None]
+        first = feet[0].tobytes()
+        keys = [(support, t.tobytes(), first) for t in trunks]
+        results = [self._known(key, min_leg_distance) for key in keys]
+        todo = [k for k, r in enumerate(results) if r is None]
         if todo:
             for k, result in zip(todo, self.model.check_groups(support, trunks[todo], feet, min_leg_distance)):
-                checks[k] = self.model.pose_verdict(result, phase)
-                self._keep(support, min_leg_distance, np.repeat(trunks[k][None], len(feet), 0), feet, result)
+                results[k] = result
+                self._keep(keys[k], min_leg_distance, result)
         failures = []
-        for k, check in enumerate(checks):
-            if check is None:       # after the one that passed: not checked
+        for k, result in enumerate(results):
+            if result is None:       # after the one that passed: not checked
                 break
-            if check.ok:
+            if result[0]:
                 return k, failures
-            failures.append(check)
+            failures.append(self.model.pose_verdict(result, phase))
         return None, failures
 
-    def _known(self, support, distance, trunk_prefixes, foot_prefixes, phase):
-        """The check of poses whose first ones failed before (a TrajectoryCheck in this phase), or None."""
-        result = self._unreached.get((support, trunk_prefixes[0], foot_prefixes[0]))
-        for key in zip(trunk_prefixes, foot_prefixes) if result is None else ():
-            result = self._failed.get((support, distance) + key)
-            if result is not None:
-                break
-        return None if result is None else self.model.pose_verdict(result, phase)
+    def kept(self, key, make):
+        """make() the first time for key (what every pass computes alike), then the same object."""
+        if key not in self._kept:
+            self._kept[key] = make()
+        return self._kept[key]
 
-    def _keep(self, support, distance, trunks, feet, result):
-        """Keep a failed check's answer (the binding's: ok, index, reason, angles, kind, collision) under the
-        poses up to the failing one."""
-        ok, i, _reason, _angles, kind, _collision = result
-        if ok:
-            return
-        self._failed[(support, distance, trunks[:i + 1].tobytes(), feet[:i + 1].tobytes())] = result
-        if i == 0 and kind == "ik":
-            self._unreached[(support, trunks[:1].tobytes(), feet[:1].tobytes())] = result
+    def _known(self, key, distance):
+        """The binding's answer of a check failing at its first pose, as it would be again, or None."""
+        known = self._failed.get(key)
+        if known is None or (known[1] is not None and known[1] != distance):
+            return None
+        return known[0]
+
+    def _keep(self, key, distance, result):
+        """Keep the binding's answer (ok, index, reason, angles, kind, collision) of a check failing at
+        its first pose."""
+        ok, index, _reason, _angles, kind, _collision = result
+        if not ok and index == 0:
+            self._failed[key] = (result, None if kind == "ik" else distance)

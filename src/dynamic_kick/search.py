@@ -134,7 +134,7 @@ class FootSearch(KickOrder, KickFamilies, RunUpRetries, PathStage, StretchRetrie
             self.stretch = shortest_stretch(engine.params, goal.kick_speed, float(self.variant["stretch"]))
             self.params = replace(self.params, contact_margin=self.stretch)
         self.check = engine.feasibility(self.params)
-        self.screens = screens if screens is not None or self.check.servos is None else PoseScreens(self.check.servos)
+        self.screens = screens if screens is not None else PoseScreens(self.check.servos)
         self.support = "right" if kicking == "left" else "left"
         # where the balanced trunks put the CoM: the stabilizing point, or toward the ball (com_shift.py)
         self.com_target = engine.stabilizing_target(self.support)
