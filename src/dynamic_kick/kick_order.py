@@ -274,10 +274,11 @@ class KickOrder:
         base, gain, raised = self.trunk_model()
         trunk = pose_matrix(base)
         hip = trunk[:3, :3] @ reach.hip[self.kicking] + trunk[:3, 3]
-        extra = [u for u in approaches(p, self.mode.get("run_up_turns", 1))]
+        extra = approaches(p, self.mode.get("run_up_turns", 1))
         spans = None
+        own = np.array([c.approach for c in kicks])
         for turn in [None] + extra:
-            turns = np.array([c.approach if turn is None else turn for c in kicks])
+            turns = own if turn is None else np.full(len(kicks), float(turn))
             run_up = np.column_stack([np.cos(turns) * direction[0] - np.sin(turns) * direction[1],
                                       np.sin(turns) * direction[0] + np.cos(turns) * direction[1]])
             shift = -(entry * direction[None, :] + (windups - entry)[:, None] * run_up)
