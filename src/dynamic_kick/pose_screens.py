@@ -16,7 +16,7 @@ class PoseScreens:
     def __init__(self, model):
         self.model = model
         # (support, trunk, first flying pose) -> (the binding's answer of a check failing there, the legs'
-        # distance it was asked for; None for the IK's failure, which holds at any)
+        # distance it was asked for: an IK failure's answer holds at any)
         self._failed = {}
         self._kept = {}
 
@@ -61,13 +61,13 @@ class PoseScreens:
     def _known(self, key, distance):
         """The binding's answer of a check failing at its first pose, as it would be again, or None."""
         known = self._failed.get(key)
-        if known is None or (known[1] is not None and known[1] != distance):
+        if known is None or (known[0][4] != "ik" and known[1] != distance):
             return None
         return known[0]
 
     def _keep(self, key, distance, result):
         """Keep the binding's answer (ok, index, reason, angles, kind, collision) of a check failing at
         its first pose."""
-        ok, index, _reason, _angles, kind, _collision = result
+        ok, index = result[0], result[1]
         if not ok and index == 0:
-            self._failed[key] = (result, None if kind == "ik" else distance)
+            self._failed[key] = (result, distance)
