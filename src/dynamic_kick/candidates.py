@@ -36,6 +36,8 @@ class Candidate:
     stretch: float = 0.0         # m the foot runs at constant speed either side of the contact (0:
                                  # contact_margin); its plan and checks take it as their contact_margin
                                  # (stretch_params), so Eq. (2)'s windup and the run-up count from it
+    swing: float = 0.0           # rad/s the foot turns about its contact point through the constant-speed
+                                 # stretch (contact_swing.py: a kick the servos' speed limits stop)
 
     @property
     def support(self):

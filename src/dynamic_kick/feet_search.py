@@ -9,6 +9,7 @@ others that can continue from where the kick is."""
 from . import search as search_module
 from .kick_plan import PHASES
 from .search import SEARCHES, FootSearch
+from .swing_retries import kept_kicks, swung_steps
 
 
 def plan_feet(engine, goal, starts, search="default"):
@@ -42,6 +43,13 @@ def plan_feet(engine, goal, starts, search="default"):
         if plan is not None:
             return plan, None
         tried.append(searches)
+    # last, the kicks a joint's speed limit stopped through the contact, with the foot swung about its
+    # contact point (swing_retries.py); every plan found before stays as it was
+    for searches in tried:
+        plan = search_feet([f for f in searches if kept_kicks(f)], SEARCHES[search]["turn"], swung_steps) or \
+            fallback(searches)
+        if plan is not None:
+            return plan, None
     for searches in tried:
         for f in searches:
             if f.kicking not in first:

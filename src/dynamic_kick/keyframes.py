@@ -10,6 +10,7 @@ import numpy as np
 
 from .ball import raised_pose
 from .candidates import Candidate, back_paths, windup_waypoints
+from .contact_swing import stretch_velocities, swing_poses
 from .foot_selection import contact_point_in_foot, foot_yaw
 from .geometry import pose_matrix, rpy_matrix, wrap_angle
 from .kick_plan import PHASES, KickPlan, dedupe
@@ -83,6 +84,7 @@ class KickGeometry:
     ready_point: np.ndarray      # Eq. (2)
     contact_point: np.ndarray    # where the foot's edge meets the ball
     foot_velocity: float
+    swing: float = 0.0           # rad/s the foot turns about its contact point through the stretch (contact_swing.py)
 
     @classmethod
     def of(cls, goal, candidate: Candidate, footprint, robot, params):
@@ -96,7 +98,7 @@ class KickGeometry:
         offset = rpy_matrix(roll, pitch, sole_yaw) @ np.array([k[0], k[1], 0.0])
         geometry = cls(ball=ball, direction=d, sole_yaw=sole_yaw, roll=roll, pitch=pitch, contact_offset=offset,
                        ready_point=ball - candidate.windup * d, contact_point=ball - params.contact_radius * d,
-                       foot_velocity=goal.kick_speed / params.kick_speed_gain)
+                       foot_velocity=goal.kick_speed / params.kick_speed_gain, swing=candidate.swing)
         geometry.ready_point = geometry.ready_surface_point(candidate.windup, params, candidate.approach)
         return geometry
 
@@ -127,13 +129,13 @@ class KickGeometry:
     def kick_poses(self, windup, params, approach=0.0):
         """The flying sole's poses of the kick, at kick_height: kick-ready (Eq. (2), its run-up turned
         by approach), entering and leaving the constant-speed stretch around the contact, the end of
-        the follow-through."""
+        the follow-through; a swung foot turned about its contact point (contact_swing.py)."""
         p, d = params, self.direction
-        return {"ready": self.ready_pose(windup, p, approach),
+        return swing_poses(self, {"ready": self.ready_pose(windup, p, approach),
                 "contact_in": self.foot_at(self.contact_point - p.contact_margin * d, p.kick_height),
                 "contact_out": self.foot_at(self.contact_point + p.contact_margin * d, p.kick_height),
                 "end": self.foot_at(self.contact_point + (p.contact_margin + p.follow_through) * d,
-                                    p.kick_height)}
+                                    p.kick_height)}, p, kick_times(windup, self.foot_velocity, p))
 
 
 def balanced_trunk(com_model, target, support, trunk, foot, fallback_bias):
@@ -224,12 +226,12 @@ class KickKeyframes:
         self._move_foot(phase, windup_waypoints(self.candidate.via, here, ready, self.candidate.rise))
 
     def _kick(self, phase):
-        p, v, d = self.params, self.g.foot_velocity, self.g.direction
+        p, v = self.params, self.g.foot_velocity
         T_acc, T_const, T_stop = kick_times(self.candidate.windup, v, p)
-        vel = np.concatenate([v * d, [0, 0, 0, 0]])
+        entering, leaving = stretch_velocities(self.g, self.kick, p)
         t = self.t
-        self.foot.append((t + T_acc, self.kick["contact_in"], vel))
-        self.foot.append((t + T_acc + T_const, self.kick["contact_out"], vel))
+        self.foot.append((t + T_acc, self.kick["contact_in"], entering))
+        self.foot.append((t + T_acc + T_const, self.kick["contact_out"], leaving))
         self.t_contact = t + T_acc + T_const / 2
         self._end(phase, T_acc + T_const + T_stop)
         self.foot.append((self.t, self.kick["end"]))

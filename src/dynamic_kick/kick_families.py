@@ -74,7 +74,7 @@ class KickFamilies:
         """KickGeometry.of for c: the family's (the ball, the direction, the contact; computed once per
         family and pass) with c's kick-ready point (its windup and run-up turn)."""
         g = self.family_geometry(c)
-        return replace(g, ready_point=g.ready_surface_point(c.windup, self.params, c.approach))
+        return replace(g, ready_point=g.ready_surface_point(c.windup, self.params, c.approach), swing=c.swing)
 
     def family_geometry(self, c: Candidate) -> KickGeometry:
         """The KickGeometry c's family shares (its ready_point that of c's family's first kick asked for:

@@ -24,6 +24,10 @@ class KickParams:
                                          # toward the ball, the CoM may be held over in single support for a
                                          # kick the flying leg cannot reach otherwise (the search's late
                                          # passes: com_shift.py); 0: never
+    max_swing_turn: float = 0.1          # rad the foot may turn about its contact point through the
+                                         # constant-speed stretch, either side of square at the contact's
+                                         # middle, for a kick the servos' speed limits stop otherwise (the
+                                         # search's last retries: contact_swing.py); 0: never
     com_margin: float = 0.25             # of the cleats' half extents: in the kick's poses (the trunk held
                                          # as through the kick) the planned CoM keeps this far inside the
                                          # support foot's cleats, room for the stabilizer to put the centre

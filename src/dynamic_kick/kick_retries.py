@@ -8,10 +8,12 @@ import numpy as np
 
 from .candidates import Candidate, approaches
 from .com_shift import com_verdict
+from .contact_swing import stretch_velocities
 from .feasibility import Verdict
 from .geometry import pose_matrix
 from .keyframes import KickGeometry, kick_times
 from .kick_plan import KickSample
+from .swing_retries import keep as keep_for_swing
 
 TURNS_TRIED = 2                         # turned run-ups tried per kick whose kick-ready pose failed
 # a kick whose kick-ready pose fails with the trunk model's trunk and the legs merely apart is refused
@@ -41,6 +43,8 @@ class RunUpRetries:
             if again.ok:
                 return longer, geometry, again
             self.miss(longer, again, 1)
+        if not verdict.ok:
+            keep_for_swing(self, base, verdict)     # tried last, swung through the contact (swing_retries.py)
         return base, geometry, verdict
 
     def screened_kick_poses(self, c: Candidate, g: KickGeometry):
@@ -98,5 +102,7 @@ class RunUpRetries:
                 return verdict
         # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
         velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
+        if g.swing:     # the foot turning about its contact point: its velocities entering and leaving the stretch
+            velocity = np.array(stretch_velocities(g, poses, self.params))
         return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
                                        kick_times(c.windup, g.foot_velocity, self.params))

@@ -31,6 +31,7 @@ class Verdict:
     angles: Optional[np.ndarray] = None                       # (N, 12) when the IK reached all samples
     overload: Dict[str, Tuple[float, str]] = field(default_factory=dict)   # phase -> (ratio, joint)
     pace: Optional[float] = None   # a run-up the legs' torque cannot drive: the fraction of its pace it can
+    slow: bool = False             # a joint's speed limit slows the foot through the contact (contact_swing.py)
 
     @property
     def closeness(self):
@@ -50,7 +51,7 @@ class ServoChecks:
                  "not forward at all, against")
         return Verdict(False, "the servos would move the foot %s the %.2f m/s the kick needs through the "
                        "contact (%s is at its speed limit)" % (moved, speed, joint),
-                       "contact_speed", badness=self.params.min_contact_speed_fraction - fraction)
+                       "contact_speed", badness=self.params.min_contact_speed_fraction - fraction, slow=True)
 
     def servo_time(self, support, start, end):
         """The shortest rest-to-rest quintic (peak speed 1.875 x mean) in which no leg joint moves
@@ -156,7 +157,7 @@ class ServoChecks:
         ts, samples = kick_window(support, trunk, poses, velocity, times, step)
         accelerate = times[0]
         angles = self.servos.trajectory_angles(samples)
-        speed = float(np.linalg.norm(np.asarray(velocity)[:3]))
+        speed = float(np.linalg.norm(np.atleast_2d(velocity)[0, :3]))
         if angles is None:
             return self.contact_verdict(0.0, "the IK", speed)
         first = int(np.searchsorted(ts, accelerate - 1e-12))
@@ -287,13 +288,16 @@ def servo_path(angles, steps):
 
 def kick_window(support, trunk, poses, velocity, times, step=0.004):
     """(times from the kick phase's start, KickSamples) of the kick phase from the kick-ready pose to
-    the contact stretch's end, as keyframes.py plans it (see ServoChecks.kick_verdict)."""
+    the contact stretch's end, as keyframes.py plans it (see ServoChecks.kick_verdict). velocity: the
+    sole's (6-vector) through the stretch, or its two at the stretch's ends (2, 6) for a swung foot
+    (contact_swing.py)."""
     accelerate, stretch, stop = times
     ts = np.arange(0.0, accelerate + stretch + step / 2, step)
     moving = np.asarray(velocity, float)
-    segments = ((0.0, poses["ready"], 0.0 * moving, poses["contact_in"], moving, accelerate),
-                (accelerate, poses["contact_in"], moving, poses["contact_out"], moving, stretch),
-                (accelerate + stretch, poses["contact_out"], moving, poses["end"], 0.0 * moving, stop))
+    entering, leaving = (moving, moving) if moving.ndim == 1 else moving
+    segments = ((0.0, poses["ready"], 0.0 * entering, poses["contact_in"], entering, accelerate),
+                (accelerate, poses["contact_in"], entering, poses["contact_out"], leaving, stretch),
+                (accelerate + stretch, poses["contact_out"], leaving, poses["end"], 0.0 * leaving, stop))
     feet = np.zeros((len(ts), 6))
     for t0, a, va, b, vb, T in segments:
         c = np.stack(quintic_coefficients(np.asarray(a, float), va, np.zeros(6), np.asarray(b, float), vb, np.zeros(6),
