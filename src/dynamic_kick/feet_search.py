@@ -2,8 +2,9 @@
 foot, take turns (so that a foot that cannot kick does not spend the time the other needs); the first
 plan found is the kick; when no pass finds one, each pass's kicks whose poses before the contact failed
 are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); then the late passes
-(the CoM held toward the ball, search.LATE_PASSES), each with its retries; when those find none
-either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
+(the CoM held toward the ball, search.LATE_PASSES), each with its retries; then the kicks a joint's
+speed limit stopped through the contact, with the foot swung about its contact point (swing_retries.py);
+when those find none either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
 what stopped it. A running kick's new goal (replan_foot): the pass that planned it first, then the
 others that can continue from where the kick is."""
 from . import search as search_module

@@ -105,6 +105,7 @@ def describe(c: Candidate):
     tilt = ", tilted %.2f rad" % c.tilt if c.tilt else ""
     turn = ", run-up turned %.2f rad" % c.approach if c.approach else ""
     stretch = ", constant speed %.3f m either side of the contact" % c.stretch if c.stretch else ""
+    stretch += ", swung %.1f rad/s about the contact point" % c.swing if c.swing else ""
     return "windup %.2f m%s, contact %s%s, foot up to %.2f m, %s%s" % (c.windup, turn, where, tilt, c.rise, path,
                                                                         stretch)
 
