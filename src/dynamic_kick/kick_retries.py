@@ -105,4 +105,4 @@ class RunUpRetries:
         if g.swing:     # the foot turning about its contact point: its velocities entering and leaving the stretch
             velocity = np.array(stretch_velocities(g, poses, self.params))
         return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
-                                       kick_times(c.windup, g.foot_velocity, self.params))
+                                       kick_times(c.windup, g.foot_velocity, self.params), speed=g.foot_velocity)

@@ -144,7 +144,7 @@ class ServoChecks:
         return self.window_verdict(plan.support, plan.kicking_foot, plan.foot_velocity, ts, samples, angles,
                                    plan.t_contact - half, step)
 
-    def kick_verdict(self, support, kicking, trunk, poses, velocity, times, step=0.004) -> Verdict:
+    def kick_verdict(self, support, kicking, trunk, poses, velocity, times, step=0.004, speed=None) -> Verdict:
         """Everything the servos decide about the kick phase, without a plan, as keyframes.py plans it:
         the foot leaves the kick-ready pose at rest, meets contact_in at `velocity` (6-vector) after
         times[0] s on one quintic, runs straight at that speed to contact_out in times[1] s and stops
@@ -157,7 +157,8 @@ class ServoChecks:
         ts, samples = kick_window(support, trunk, poses, velocity, times, step)
         accelerate = times[0]
         angles = self.servos.trajectory_angles(samples)
-        speed = float(np.linalg.norm(np.atleast_2d(velocity)[0, :3]))
+        if speed is None:     # the kick's speed (a swung foot's sole moves faster: give it)
+            speed = float(np.linalg.norm(np.atleast_2d(velocity)[0, :3]))
         if angles is None:
             return self.contact_verdict(0.0, "the IK", speed)
         first = int(np.searchsorted(ts, accelerate - 1e-12))
