@@ -65,7 +65,8 @@ def test_a_far_ball_beside_the_flying_foot_is_planned_with_the_com_toward_it(kid
     assert params.max_com_shift > 0
     goal = far_ball(robot, controller)
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
-    held = KickController(robot, Kinematics(robot, read_urdf(DEFAULT_URDF)), replace(params, max_com_shift=0.0))
+    held = KickController(robot, Kinematics(robot, read_urdf(DEFAULT_URDF)), replace(params, max_com_shift=0.0,
+                                                                                   max_swing_turn=0.0))
     with pytest.raises(GoalUnreachable):
         held.plan_kick(goal, sensors)
     plan = controller.plan_kick(goal, sensors)

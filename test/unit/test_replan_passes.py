@@ -48,7 +48,7 @@ def late_pass_plan(robot, kinematics):
     params = controller.engine.params
     goal = far_ball(robot, params)
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
-    held = KickController(robot, kinematics, replace(params, max_com_shift=0.0))
+    held = KickController(robot, kinematics, replace(params, max_com_shift=0.0, max_swing_turn=0.0))
     with pytest.raises(GoalUnreachable):
         held.plan_kick(goal, sensors)
     return controller, goal, controller.plan_kick(goal, sensors)
