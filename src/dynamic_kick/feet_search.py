@@ -2,14 +2,16 @@
 foot, take turns (so that a foot that cannot kick does not spend the time the other needs); the first
 plan found is the kick; when no pass finds one, each pass's kicks whose poses before the contact failed
 are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); then the late passes
-(the CoM held toward the ball, search.LATE_PASSES), each with its retries; when those find none
-either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
+(the CoM held toward the ball, search.LATE_PASSES), each with its retries; then the kicks a joint's
+speed limit stopped through the contact, with the foot swung about its contact point (swing_retries.py);
+when those find none either, each foot's closest miss (the first pass's, and the later passes' where they came nearer) names
 what stopped it. A running kick's new goal (replan_foot): the pass that planned it first, then the
 others that can continue from where the kick is."""
 from . import search as search_module
 from .kick_plan import PHASES
 from .pose_screens import PoseScreens
 from .search import SEARCHES, FootSearch
+from .swing_retries import kept_kicks, swung_steps
 
 
 def plan_feet(engine, goal, starts, search="default"):
@@ -45,6 +47,13 @@ def plan_feet(engine, goal, starts, search="default"):
         if plan is not None:
             return plan, None
         tried.append(searches)
+    # last, the kicks a joint's speed limit stopped through the contact, with the foot swung about its
+    # contact point (swing_retries.py); every plan found before stays as it was
+    for searches in tried:
+        plan = search_feet([f for f in searches if kept_kicks(f)], SEARCHES[search]["turn"], swung_steps) or \
+            fallback(searches)
+        if plan is not None:
+            return plan, None
     for searches in tried:
         for f in searches:
             if f.kicking not in first:
