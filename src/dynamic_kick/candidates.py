@@ -3,6 +3,7 @@ side meets the ball, how high the lifted foot rises and which path it takes to t
 
 Pure geometry and ordering; whether a candidate can be kicked is feasibility.py's question, and the
 keyframes of a candidate are keyframes.py's."""
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import List
@@ -36,6 +37,8 @@ class Candidate:
     stretch: float = 0.0         # m the foot runs at constant speed either side of the contact (0:
                                  # contact_margin); its plan and checks take it as their contact_margin
                                  # (stretch_params), so Eq. (2)'s windup and the run-up count from it
+    swing: float = 0.0           # rad/s the foot turns about its contact point through the constant-speed
+                                 # stretch (contact_swing.py: a kick the servos' speed limits stop)
 
     @property
     def support(self):
@@ -110,11 +113,16 @@ def approaches(params, count=3) -> List[float]:
     off the line through the ball, away from the support leg or nearer the hip, where Eq. (2)'s point
     lies inside the other leg or beyond the leg's reach; the foot still meets the ball along the kick
     direction (the stretch of contact_margin before the contact stays straight)."""
-    t = abs(params.max_run_up_turn)
+    return list(_turns(abs(params.max_run_up_turn), count))
+
+
+@functools.lru_cache(maxsize=64)
+def _turns(t, count):
+    """approaches() for the turn's limit t and count (the search asks for them thousands of times a plan)."""
     if t < 1e-6 or count < 2:
-        return [0.0]
+        return (0.0,)
     steps = np.linspace(0.0, t, (count + 1) // 2)[1:]
-    return [0.0] + [float(s * sign) for s in steps for sign in (1.0, -1.0)]
+    return (0.0,) + tuple(float(s * sign) for s in steps for sign in (1.0, -1.0))
 
 
 def kicks(goal, kicking, robot, params, windups, offsets=5, tilt_count=3, approach_count=1) -> List[Candidate]:

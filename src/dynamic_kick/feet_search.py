@@ -2,14 +2,18 @@
 foot, take turns (so that a foot that cannot kick does not spend the time the other needs); the first
 plan found is the kick; when no pass finds one, each pass's kicks whose poses before the contact failed
 are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); then the late passes
-(the CoM held toward the ball, search.LATE_PASSES), each with its retries; then the later and late
-passes with the run-up turned past max_run_up_turn (wide_run_up.py); when those find none either, each
-foot's closest miss (the first pass's, and the later passes' where they came nearer) names
+(the CoM held toward the ball, search.LATE_PASSES), each with its retries; then the kicks a joint's
+speed limit stopped through the contact, with the foot swung about its contact point (swing_retries.py);
+then the later and late passes with the run-up turned past max_run_up_turn (wide_run_up.py); when those
+find none either, each foot's closest miss (the first pass's, and the later passes' where they came
+nearer) names
 what stopped it. A running kick's new goal (replan_foot): the pass that planned it first, then the
 others that can continue from where the kick is."""
 from . import search as search_module
 from .kick_plan import PHASES
+from .pose_screens import PoseScreens
 from .search import SEARCHES, FootSearch
+from .swing_retries import kept_kicks, swung_steps
 from . import wide_run_up
 from .wide_run_up import wide_passes, wide_turn
 
@@ -19,8 +23,9 @@ def plan_feet(engine, goal, starts, search="default"):
     (the feet of `starts`, {foot: Start}, in that order, taking turns), or (None, the searches of the
     pass whose closest miss came nearest, per foot) for naming what stopped each foot."""
     first, later, tried = {}, {}, []
+    screens = PoseScreens(engine.servos)    # shared by every pass
     for n, variant in enumerate(SEARCHES[search]["passes"]):
-        searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+        searches = [FootSearch(engine, goal, foot, start, search, variant, screens) for foot, start in starts.items()]
         # after the first pass, a foot whose every contact pose fails in the robot model is not searched
         # (FootSearch.contact_possible: no windup or run-up reaches a contact the leg cannot be at)
         plan = search_feet(searches if n == 0 else gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
@@ -37,13 +42,20 @@ def plan_feet(engine, goal, starts, search="default"):
     # then the late passes (the CoM held toward the ball: com_shift.py), each with its shorter-stretch
     # retries; every plan found before stays as it was
     for variant in SEARCHES[search]["late_passes"] if engine.params.max_com_shift > 0.0 else ():
-        plan, searches = late_pass(engine, goal, starts, search, variant)
+        plan, searches = late_pass(engine, goal, starts, search, variant, screens)
         if plan is not None:
             return plan, None
         tried.append(searches)
-    # then the run-up turned past max_run_up_turn (wide_run_up.py), each pass with its shorter-stretch
+    # then the kicks a joint's speed limit stopped through the contact, with the foot swung about its
+    # contact point (swing_retries.py); every plan found before stays as it was
+    for searches in tried:
+        plan = search_feet([f for f in searches if kept_kicks(f)], SEARCHES[search]["turn"], swung_steps) or \
+            fallback(searches)
+        if plan is not None:
+            return plan, None
+    # last, the run-up turned past max_run_up_turn (wide_run_up.py), each pass with its shorter-stretch
     # retries; what stopped the foot is still named by the passes above (their closest misses)
-    plan = wide_run_ups(engine, goal, starts, search, tried[1:])
+    plan = wide_run_ups(engine, goal, starts, search, tried[1:], screens)
     if plan is not None:
         return plan, None
     for searches in tried:
@@ -70,7 +82,8 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     own = dict(own or {})
     mode = SEARCHES[search]
     on_one_foot = start.first_phase > PHASES.index("trunk_to_support")
-    first = FootSearch(engine, goal, kicking, start, search, own)
+    screens = PoseScreens(engine.servos)    # shared by every pass
+    first = FootSearch(engine, goal, kicking, start, search, own, screens)
     plan, reason = first.run()
     if plan is not None:
         return plan, ""
@@ -83,7 +96,7 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     for variant in others:
         if on_one_foot and bool(variant.get("com_shift")) != held:
             continue
-        f = FootSearch(engine, goal, kicking, start, search, variant)
+        f = FootSearch(engine, goal, kicking, start, search, variant, screens)
         if not gated([f]):
             continue
         plan, _ = f.run()
@@ -94,7 +107,7 @@ def replan_foot(engine, goal, kicking, start, search="default", own=None):
     return None, FootMiss(kicking, first, nearest).reason()
 
 
-def wide_run_ups(engine, goal, starts, search="default", tried=None):
+def wide_run_ups(engine, goal, starts, search="default", tried=None, screens=None):
     """The first plan of the wide passes (wide_run_up.wide_passes of the later passes, the late ones
     when max_com_shift > 0; default search only, none when the run-up may not turn), or None. tried:
     the later and late passes' FootSearches, in that order: a foot's wide pass runs only where its
@@ -110,17 +123,17 @@ def wide_run_ups(engine, goal, starts, search="default", tried=None):
                 f._stretched is not None and f._stretched.ready_misses)}
             feet = {foot: start for foot, start in starts.items() if foot in turned}
         if feet:
-            plan, _searches = late_pass(engine, goal, feet, search, variant)
+            plan, _searches = late_pass(engine, goal, feet, search, variant, screens)
             if plan is not None:
                 return plan
     return None
 
 
-def late_pass(engine, goal, starts, search, variant):
+def late_pass(engine, goal, starts, search, variant, screens=None):
     """(plan or None, the FootSearches) of one pass run after the others, both feet taking turns, then
     its kicks whose poses before the contact failed on the shorter stretch (feet whose foot cannot be
-    at the ball left out)."""
-    searches = [FootSearch(engine, goal, foot, start, search, variant) for foot, start in starts.items()]
+    at the ball left out). screens: the goal's shared pose screens (pose_screens.py), None: its own."""
+    searches = [FootSearch(engine, goal, foot, start, search, variant, screens) for foot, start in starts.items()]
     plan = search_feet(gated(searches), SEARCHES[search]["turn"]) or fallback(searches)
     if plan is None:
         plan = search_feet(gated([f for f in searches if f.deferred]), SEARCHES[search]["turn"],

@@ -115,6 +115,8 @@ class Kinematics:
         """The binding's (ok, index, reason, angles, kind, collision) with the planning solver's own warm
         start; min_leg_distance None: IK only. Samples of one support foot go in as two (N, 4, 4) arrays
         (check_arrays: the same check, no Python object per sample)."""
+        if samples and getattr(samples, "trunks", None) is not None:    # kick_plan.Samples: one support foot
+            return self._planning_ik.check_arrays(samples[0].support, samples.trunks, samples.feet, min_leg_distance)
         if samples and len({s.support for s in samples}) == 1:
             return self._planning_ik.check_arrays(samples[0].support, np.array([s.trunk for s in samples], float),
                                                   np.array([s.flying_foot for s in samples], float), min_leg_distance)
@@ -126,6 +128,12 @@ class Kinematics:
         """(N, 12) leg angles (joint_names order) of planned samples, or None if one is out of reach
         (IK and joint limits only, no self-collision)."""
         ok, _index, _reason, angles, _kind, _collision = self._solve_trajectory(samples, None)
+        return np.asarray(angles) if ok else None
+
+    def pose_angles(self, support: str, trunks: np.ndarray, feet: np.ndarray):
+        """trajectory_angles of poses of one support foot given as two (N, 4, 4) arrays (trunk and
+        flying sole in the support sole's frame)."""
+        ok, _index, _reason, angles, _kind, _collision = self._planning_ik.check_arrays(support, trunks, feet, None)
         return np.asarray(angles) if ok else None
 
     def leg_distance(self, angles):
@@ -173,19 +181,44 @@ class Kinematics:
         result = self._solve_trajectory(samples, self.min_leg_distance if min_leg_distance is None else min_leg_distance)
         return self._verdict(result, lambda i: (samples[i].phase, samples[i].t - samples[0].t))
 
+    def validate_rows(self, samples: Sequence, rows, min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
+        """validate() of samples[rows] for a plan's samples (kick_plan.Samples: one support foot, their
+        poses as arrays): the same check and verdict, the poses taken from the arrays."""
+        rows = np.asarray(rows, int)
+        first = samples[int(rows[0])]
+        result = self._planning_ik.check_arrays(first.support, samples.trunks[rows], samples.feet[rows], self.min_leg_distance
+                                                if min_leg_distance is None else min_leg_distance)
+        return self._verdict(result, lambda i: (samples[int(rows[i])].phase, samples[int(rows[i])].t - first.t))
+
     def validate_poses(self, support: str, trunks: np.ndarray, feet: np.ndarray, phase: str,
                        min_leg_distance: Optional[float] = None) -> TrajectoryCheck:
         """validate() for poses given as two (N, 4, 4) arrays (trunk and flying sole in the support sole's
         frame) of one phase at one instant: the same check and verdict, without a sample object each
         (the search's screens check a few poses per call, thousands of calls per UNREACHABLE answer)."""
-        result = self._planning_ik.check_arrays(support, trunks, feet, self.min_leg_distance
-                                                if min_leg_distance is None else min_leg_distance)
+        return self.pose_verdict(self.check_poses(support, trunks, feet, min_leg_distance), phase)
+
+    def check_poses(self, support: str, trunks, feet, min_leg_distance: Optional[float] = None) -> tuple:
+        """validate_poses' answer as the binding gives it (check_arrays: ok, index, reason, angles, kind,
+        collision), for pose_verdict."""
+        return self._planning_ik.check_arrays(support, trunks, feet, self.min_leg_distance
+                                              if min_leg_distance is None else min_leg_distance)
+
+    def check_groups(self, support: str, trunks, feet, min_leg_distance: Optional[float] = None) -> list:
+        """check_poses of the flying sole poses `feet` (M, 4, 4) held with each trunk of `trunks` (K, 4, 4)
+        in turn, in order, until one passes, in one call of the binding (check_groups): the answers of the
+        trunks checked (no angles), the last the first that passes if one does."""
+        return [(ok, index, reason, None, kind, collision) for ok, index, reason, kind, collision in
+                self._planning_ik.check_groups(support, trunks, feet, self.min_leg_distance
+                                               if min_leg_distance is None else min_leg_distance)]
+
+    def pose_verdict(self, result, phase: str) -> TrajectoryCheck:
+        """The TrajectoryCheck of a check_poses (or check_groups) answer for poses of one phase."""
         return self._verdict(result, lambda i: (phase, 0.0))
 
     def _verdict(self, result, when_of) -> TrajectoryCheck:
         ok, index, reason, angles, kind, collision = result
         if ok:
-            return TrajectoryCheck(True, -1, "", "", np.asarray(angles))
+            return TrajectoryCheck(True, -1, "", "", None if angles is None else np.asarray(angles))
         when = "in phase %s (t=%.2f s)" % when_of(index)
         if kind == "collision":
             distance, left_link, right_link = collision

@@ -11,7 +11,7 @@ from typing import Dict, Optional, Tuple
 import numpy as np
 
 from .geometry import pose_matrices, pose_matrix
-from .kick_plan import KickPlan, KickSample
+from .kick_plan import KickPlan, KickSample, Samples
 from .leg_dynamics import torque_pace
 from .spline import quintic_coefficients
 
@@ -31,6 +31,7 @@ class Verdict:
     angles: Optional[np.ndarray] = None                       # (N, 12) when the IK reached all samples
     overload: Dict[str, Tuple[float, str]] = field(default_factory=dict)   # phase -> (ratio, joint)
     pace: Optional[float] = None   # a run-up the legs' torque cannot drive: the fraction of its pace it can
+    slow: bool = False             # a joint's speed limit slows the foot through the contact (contact_swing.py)
 
     @property
     def closeness(self):
@@ -50,7 +51,7 @@ class ServoChecks:
                  "not forward at all, against")
         return Verdict(False, "the servos would move the foot %s the %.2f m/s the kick needs through the "
                        "contact (%s is at its speed limit)" % (moved, speed, joint),
-                       "contact_speed", badness=self.params.min_contact_speed_fraction - fraction)
+                       "contact_speed", badness=self.params.min_contact_speed_fraction - fraction, slow=True)
 
     def servo_time(self, support, start, end):
         """The shortest rest-to-rest quintic (peak speed 1.875 x mean) in which no leg joint moves
@@ -59,9 +60,14 @@ class ServoChecks:
         (the checks then say so)."""
         if self.servos is None:
             return 0.0
-        q = self.servos.trajectory_angles([
-            KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
-                       done=False) for tr, ft in (start, end)])
+        poses = getattr(self.servos, "pose_angles", None)     # the two poses as arrays, no sample objects
+        if poses is not None:
+            q = poses(support, np.array([pose_matrix(start[0]), pose_matrix(end[0])]),
+                      np.array([pose_matrix(start[1]), pose_matrix(end[1])]))
+        else:
+            q = self.servos.trajectory_angles([
+                KickSample(t=0.0, phase="", support=support, trunk=pose_matrix(tr), flying_foot=pose_matrix(ft),
+                           done=False) for tr, ft in (start, end)])
         if q is None:
             return 0.0
         limits = np.asarray(self.servos.speed_limits, float) * self.params.servo_speed_fraction
@@ -143,7 +149,7 @@ class ServoChecks:
         return self.window_verdict(plan.support, plan.kicking_foot, plan.foot_velocity, ts, samples, angles,
                                    plan.t_contact - half, step)
 
-    def kick_verdict(self, support, kicking, trunk, poses, velocity, times, step=0.004) -> Verdict:
+    def kick_verdict(self, support, kicking, trunk, poses, velocity, times, step=0.004, speed=None) -> Verdict:
         """Everything the servos decide about the kick phase, without a plan, as keyframes.py plans it:
         the foot leaves the kick-ready pose at rest, meets contact_in at `velocity` (6-vector) after
         times[0] s on one quintic, runs straight at that speed to contact_out in times[1] s and stops
@@ -156,7 +162,8 @@ class ServoChecks:
         ts, samples = kick_window(support, trunk, poses, velocity, times, step)
         accelerate = times[0]
         angles = self.servos.trajectory_angles(samples)
-        speed = float(np.linalg.norm(np.asarray(velocity)[:3]))
+        if speed is None:     # the kick's speed (a swung foot's sole moves faster: give it)
+            speed = float(np.linalg.norm(np.atleast_2d(velocity)[0, :3]))
         if angles is None:
             return self.contact_verdict(0.0, "the IK", speed)
         first = int(np.searchsorted(ts, accelerate - 1e-12))
@@ -287,13 +294,16 @@ def servo_path(angles, steps):
 
 def kick_window(support, trunk, poses, velocity, times, step=0.004):
     """(times from the kick phase's start, KickSamples) of the kick phase from the kick-ready pose to
-    the contact stretch's end, as keyframes.py plans it (see ServoChecks.kick_verdict)."""
+    the contact stretch's end, as keyframes.py plans it (see ServoChecks.kick_verdict). velocity: the
+    sole's (6-vector) through the stretch, or its two at the stretch's ends (2, 6) for a swung foot
+    (contact_swing.py)."""
     accelerate, stretch, stop = times
     ts = np.arange(0.0, accelerate + stretch + step / 2, step)
     moving = np.asarray(velocity, float)
-    segments = ((0.0, poses["ready"], 0.0 * moving, poses["contact_in"], moving, accelerate),
-                (accelerate, poses["contact_in"], moving, poses["contact_out"], moving, stretch),
-                (accelerate + stretch, poses["contact_out"], moving, poses["end"], 0.0 * moving, stop))
+    entering, leaving = (moving, moving) if moving.ndim == 1 else moving
+    segments = ((0.0, poses["ready"], 0.0 * entering, poses["contact_in"], entering, accelerate),
+                (accelerate, poses["contact_in"], entering, poses["contact_out"], leaving, stretch),
+                (accelerate + stretch, poses["contact_out"], leaving, poses["end"], 0.0 * leaving, stop))
     feet = np.zeros((len(ts), 6))
     for t0, a, va, b, vb, T in segments:
         c = np.stack(quintic_coefficients(np.asarray(a, float), va, np.zeros(6), np.asarray(b, float), vb, np.zeros(6),
@@ -301,5 +311,6 @@ def kick_window(support, trunk, poses, velocity, times, step=0.004):
         on = ts >= t0 - 1e-12
         s = (ts[on] - t0)[:, None]        # the six axes at once, Horner's rule (as numpy.polyval)
         feet[on] = c[:, 0] + s * (c[:, 1] + s * (c[:, 2] + s * (c[:, 3] + s * (c[:, 4] + s * c[:, 5]))))
-    return ts, [KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
-                for t, f in zip(ts, pose_matrices(feet))]
+    feet = pose_matrices(feet)
+    return ts, Samples([KickSample(t=float(t), phase="kick", support=support, trunk=trunk, flying_foot=f, done=False)
+                        for t, f in zip(ts, feet)], np.repeat(np.asarray(trunk, float)[None], len(ts), axis=0), feet)

@@ -5,6 +5,7 @@ wide passes it plans, the run-up turned past max_run_up_turn, the foot never mov
 on its way in and meeting it along the kick direction; the kick does what was asked in the
 simulation. Goals placed from the robot's feet and stance (goal_places)."""
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -21,7 +22,9 @@ from dynamic_kick.wide_run_up import wide_turn
 import robot_checks
 
 ROBOT = load_robot_yaml()
-PARAMS = KickParams.from_dict(ROBOT.kick_defaults)
+# the contact swing (swing_retries.py, tried before the wide passes) plans some of these kicks too:
+# off here, so that the wide passes are what plans them
+PARAMS = replace(KickParams.from_dict(ROBOT.kick_defaults), max_swing_turn=0.0)
 PLACES = GoalPlaces.of(ROBOT, PARAMS)
 # 1.0625 x (half the sole + the ball) ahead (the kid humanoid: x 0.17 m, 1 cm clear of the toes),
 # between the feet, kicked 30 deg to one side at 14/15 of max_kick_speed (1.4 m/s); mirrored
@@ -107,4 +110,5 @@ def test_a_ball_between_the_feet_kicked_across_is_kicked_in_the_simulation(worke
     """That kick in the simulation: the robot up, the ball within 15 deg and 20 % of what was asked, the
     legs never touching."""
     goal = PLACES.goal(*place)
-    robot_checks.assert_kicked_as_asked(worker.run(task("dynamic", goal, seed=3)), goal)
+    robot_checks.assert_kicked_as_asked(worker.run(task("dynamic", goal, seed=3, params={"max_swing_turn": 0.0})),
+                                        goal)
