@@ -87,7 +87,7 @@ class BallSpeeds:
         for i, (ahead, aside, deg) in enumerate(goals):
             goal = KickGoal(places.x(ahead), places.y(aside), math.radians(deg), DEMO_FRACTION * speed)
             t = task("dynamic", (goal.ball_x, goal.ball_y, goal.kick_yaw, goal.kick_speed), seed=i + 1,
-                     params=dict(max_kick_speed=speed, max_com_shift=0.0))   # as kick_speed.py
+                     params=dict(max_kick_speed=speed, max_com_shift=0.0, max_swing_turn=0.0))   # as kick_speed.py
             r = self.kick(goal, t)
             if r.status != "kicked":
                 out.append(None)

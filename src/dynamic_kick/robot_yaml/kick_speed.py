@@ -30,8 +30,11 @@ def straight_kick_refusals(yaml_text: str, urdf_xml: str, speed: float, goals=ST
     from ..robot_config import load_robot_config
     robot = load_robot_config(yaml.safe_load(yaml_text))
     # the ordinary passes only: a straight kick in front of a foot must plan with the CoM over the
-    # stabilizing point (the late passes' CoM toward the ball, com_shift.py, is for balls beyond it)
-    params = replace(KickParams.from_dict(robot.kick_defaults), max_kick_speed=speed, max_com_shift=0.0)
+    # stabilizing point (the late passes' CoM toward the ball, com_shift.py, is for balls beyond it) and
+    # the foot square to the kick (the last retries' contact swing, contact_swing.py, is for kicks the
+    # servos' speed stops otherwise)
+    params = replace(KickParams.from_dict(robot.kick_defaults), max_kick_speed=speed, max_com_shift=0.0,
+                     max_swing_turn=0.0)
     places = GoalPlaces.of(robot, params)
     controller = KickController(robot, Kinematics(robot, urdf_xml), params)
     sensors = Sensors(t=0.0, joints=dict(robot.standing_joints))
