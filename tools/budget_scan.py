@@ -8,10 +8,9 @@ foot, how many kicks that pass's order tried before the planning one (against it
   python3 tools/budget_scan.py REACH.json [--max-dir 45] [--min-dir D] [--every N] [--json OUT] [--urdf U --robot-yaml Y]
 (the workspace sourced)
 """
-import json
 import math
 
-from runup_scan import arguments, refused   # tools/, beside this script
+from runup_scan import arguments, dump, refused   # tools/, beside this script
 
 
 def main():
@@ -52,10 +51,7 @@ def main():
                   found["foot"], found["kicks"], found["budget"], found["full"], found["variant"], found["kick"])),
               flush=True)
     print("budget-limited: %d of %d refused" % (sum(o["found"] is not None for o in out), len(out)))
-    if a.json:
-        with open(a.json, "w") as fh:
-            json.dump(out, fh, indent=0)
-    return 0
+    return dump(a.json, out)
 
 
 if __name__ == "__main__":

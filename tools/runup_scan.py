@@ -99,9 +99,14 @@ def main():
     cpus = sorted(o["cpu"] for o in out)
     print("planned %d of %d refused; CPU median %.1f ms, max %.1f ms" % (
         sum(o["planned"] for o in out), len(out), 1000 * cpus[len(cpus) // 2], 1000 * cpus[-1]))
-    if a.json:
-        with open(a.json, "w") as fh:
-            json.dump(out, fh, indent=0)
+    return dump(a.json, out)
+
+
+def dump(path, rows):
+    """rows to the JSON file `path` (none when path is empty); the exit code."""
+    if path:
+        with open(path, "w") as fh:
+            json.dump(rows, fh, indent=0)
     return 0
 
 
