@@ -112,8 +112,10 @@ def approaches(params, count=3) -> List[float]:
     +-max_run_up_turn (and steps between when count > 3). A turned run-up puts the kick-ready point
     off the line through the ball, away from the support leg or nearer the hip, where Eq. (2)'s point
     lies inside the other leg or beyond the leg's reach; the foot still meets the ball along the kick
-    direction (the stretch of contact_margin before the contact stays straight)."""
-    return list(_turns(abs(params.max_run_up_turn), count))
+    direction (the stretch of contact_margin before the contact stays straight). Never past
+    wide_run_up.steady_turn (~0.89 rad), beyond which the run-up would be faster than the contact."""
+    from .wide_run_up import steady_turn      # here: wide_run_up needs keyframes, which needs this module
+    return list(_turns(min(abs(params.max_run_up_turn), steady_turn()), count))
 
 
 @functools.lru_cache(maxsize=64)

@@ -150,7 +150,7 @@ class KickGeometry:
                 "contact_in": self.foot_at(self.contact_point - p.contact_margin * d, p.kick_height),
                 "contact_out": self.foot_at(self.contact_point + p.contact_margin * d, p.kick_height),
                 "end": self.foot_at(self.contact_point + (p.contact_margin + p.follow_through) * d,
-                                    p.kick_height)}, p, kick_times(windup, self.foot_velocity, p))
+                                    p.kick_height)}, p, kick_times(windup, self.foot_velocity, p, approach))
 
 
 def balanced_trunk(com_model, target, support, trunk, foot, fallback_bias):

@@ -83,7 +83,9 @@ class KickFamilies:
         cache = self.__dict__.setdefault("_geometries", {})
         key = family_key(c)
         if key not in cache:
-            cache[key] = KickGeometry.of(self.goal, c, self.start.footprint, self.robot, self.params)
+            # unswung: a family's swung kicks (swing_retries.py) share its poses up to their own swing
+            cache[key] = KickGeometry.of(self.goal, replace(c, swing=0.0), self.start.footprint, self.robot,
+                                         self.params)
         return cache[key]
 
     def pruning(self) -> bool:

@@ -176,7 +176,9 @@ class KickSession:
         "late" event instead: plan it again, from a new snapshot, `replan_lead.lead` ahead, which has
         learned how long this one took)."""
         gid = prepared.goal_id
-        if now is not None and prepared.replaces is not None and prepared.snapshot_t is not None:
+        if now is not None and prepared.plan is not None and prepared.replaces is not None \
+                and prepared.snapshot_t is not None:
+            # replans only: the same goal re-sent is answered at once and says nothing of planning's time
             self.replan_lead.record(now - prepared.snapshot_t)
         if gid in self.cancel_requested:
             self.cancel_requested.discard(gid)

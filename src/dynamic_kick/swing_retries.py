@@ -57,7 +57,7 @@ def swing_rate(search, c: Candidate) -> float:
         return 0.0
     p = search.params
     g = replace(search.geometry(c), swing=0.0)
-    times = kick_times(c.windup, g.foot_velocity, p)
+    times = kick_times(c.windup, g.foot_velocity, p, c.approach)
     top = p.max_swing_turn / max(times[1] / 2.0, 1e-6)
     trunk = pose_matrix(search.balance(g.kick_poses(c.windup, p, c.approach)["ready"])[0])
     limits = np.asarray(servos.speed_limits, float) * STEP

@@ -78,3 +78,22 @@ def test_a_replan_too_late_without_a_retry_is_rejected_and_the_kick_goes_on(kine
     assert [(e.goal_id, e.status) for e in events] == [("b", "rejected")]
     assert "took longer than the kick could wait" in events[0].reason
     assert s.controller.plan is running and s.goal_id == "a"
+
+
+def test_the_same_goal_re_sent_does_not_shorten_the_lead(kinematics):
+    """A behaviour re-sending its goal: those answers are immediate (nothing is planned), so they are
+    not replans' times; the lead a slow replan taught stays."""
+    s, t, cmds = shifting(kinematics)
+    new_goal = replace(GOAL, kick_yaw=math.radians(15))
+    prepared = s.prepare("b", new_goal, s.snapshot(t), lead=s.replan_lead.lead)
+    slow = s.replan_lead.lead + 0.1
+    t = step_for(s, t, slow, cmds)
+    assert [e.status for e in s.commit(prepared, now=t, retry_late=True)] == ["late"]
+    learned = s.replan_lead.lead
+    assert learned > MIN_LEAD
+    for i in range(10):                           # the running goal "a" re-sent, more than the memory holds
+        same = s.prepare("a%d" % i, GOAL, s.snapshot(t), lead=learned)
+        assert same.plan is None
+        t = step_for(s, t, 0.002, cmds)
+        assert s.commit(same, now=t)[0].status == "accepted"
+    assert s.replan_lead.lead == learned

@@ -220,16 +220,16 @@ class GoalHandling:
                 with self.lock:
                     events = self.session.commit(prepared, now=None if lockstep else rospy.Time.now().to_sec(),
                                                  retry_late=attempt == 1)
-                    if any(e.status == "late" for e in events):
-                        # too slow for the lead it had: once more, from now, with the lead it has learned
-                        rospy.logwarn("kick goal %s %s; planned again %.0f ms ahead", goal, events[0].reason,
-                                      self.session.replan_lead.lead * 1e3)
-                        continue
-                    self.mark(gid, "committed")
-                    if gid in self.timelines and self.controller.first_command_due and any(
-                            e.goal_id == gid and e.status == "accepted" and not e.same for e in events):
-                        self.timelines[gid].expects_command = True
-                    return events, self.held_step(lockstep)
+                    if not any(e.status == "late" for e in events):
+                        self.mark(gid, "committed")
+                        if gid in self.timelines and self.controller.first_command_due and any(
+                                e.goal_id == gid and e.status == "accepted" and not e.same for e in events):
+                            self.timelines[gid].expects_command = True
+                        return events, self.held_step(lockstep)
+                # too slow for the lead it had: once more, from now, with the lead it has learned
+                rospy.logwarn("kick goal %s %s; planned again %.0f ms ahead", goal, events[0].reason,
+                              self.session.replan_lead.lead * 1e3)
+            raise GoalRejected("re-planning came too late twice")   # commit(retry_late=False) never says "late"
         except (GoalRejected, GoalUnreachable) as e:
             self.mark_plan(gid, e)
             code = UNREACHABLE if isinstance(e, GoalUnreachable) else REJECTED
