@@ -17,8 +17,6 @@ import re
 import sys
 from dataclasses import replace
 
-import numpy as np
-
 from dynamic_kick.candidates import paths
 from dynamic_kick.controller import KickController, Sensors
 from dynamic_kick.engine import KickGoal
@@ -26,7 +24,6 @@ from dynamic_kick.geometry import inverse, pose_matrix
 from dynamic_kick.kick_plan import KickSample
 from dynamic_kick.kinematics import Kinematics
 from dynamic_kick.robot_config import DEFAULT_URDF, DEFAULT_YAML, load_robot_yaml
-from dynamic_kick.search import FootSearch
 from dynamic_kick.urdf_text import read_urdf
 from reach_bound import contact_verdicts, windup_grid   # tools/, beside this script
 

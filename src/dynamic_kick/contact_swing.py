@@ -21,7 +21,6 @@ import math
 import numpy as np
 
 
-
 def swung(pose, point, angle):
     """The sole pose (6-vector) turned by `angle` (rad) about the vertical through `point` (x, y in the
     support sole frame): roll-pitch-yaw turn about the frame's z is a change of yaw."""
@@ -43,21 +42,22 @@ def swing_angles(swing, times):
             "contact_out": swing * stretch / 2, "end": swing * (stretch + stop) / 2}
 
 
-def stretch_points(geometry, params):
-    """Where the contact point is at the kick's four poses (x, y in the support sole frame)."""
+def stretch_points(geometry, params, ready_point=None):
+    """Where the contact point is at the kick's four poses (x, y in the support sole frame); at the
+    kick-ready pose `ready_point` (default: the geometry's own)."""
     p, d = params, geometry.direction
-    return {"ready": geometry.ready_point, "contact_in": geometry.contact_point - p.contact_margin * d,
+    return {"ready": geometry.ready_point if ready_point is None else ready_point, "contact_in": geometry.contact_point - p.contact_margin * d,
             "contact_out": geometry.contact_point + p.contact_margin * d,
             "end": geometry.contact_point + (p.contact_margin + p.follow_through) * d}
 
 
-def swing_poses(geometry, poses, params, times):
+def swing_poses(geometry, poses, params, times, ready_point=None):
     """The kick's poses (KickGeometry.kick_poses' dict) with the foot turned about its contact point as
     the geometry's swing has it, for the kick phase's times (keyframes.kick_times); the same dict for
-    no swing."""
+    no swing. ready_point: the contact point at the kick-ready pose (default: the geometry's)."""
     if not geometry.swing:
         return poses
-    points = stretch_points(geometry, params)
+    points = stretch_points(geometry, params, ready_point)
     angles = swing_angles(geometry.swing, times)
     return {name: swung(pose, points[name], angles[name]) for name, pose in poses.items()}
 

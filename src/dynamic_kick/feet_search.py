@@ -6,8 +6,7 @@ are tried on the shorter constant-speed stretch (FootSearch.stretched_steps); th
 speed limit stopped through the contact, with the foot swung about its contact point (swing_retries.py);
 then the later and late passes with the run-up turned past max_run_up_turn (wide_run_up.py); when those
 find none either, each foot's closest miss (the first pass's, and the later passes' where they came
-nearer) names
-what stopped it. A running kick's new goal (replan_foot): the pass that planned it first, then the
+nearer) names what stopped it. A running kick's new goal (replan_foot): the pass that planned it first, then the
 others that can continue from where the kick is."""
 from . import search as search_module
 from .kick_plan import PHASES

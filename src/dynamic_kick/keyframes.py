@@ -150,7 +150,9 @@ class KickGeometry:
                 "contact_in": self.foot_at(self.contact_point - p.contact_margin * d, p.kick_height),
                 "contact_out": self.foot_at(self.contact_point + p.contact_margin * d, p.kick_height),
                 "end": self.foot_at(self.contact_point + (p.contact_margin + p.follow_through) * d,
-                                    p.kick_height)}, p, kick_times(windup, self.foot_velocity, p, approach))
+                                    p.kick_height)}, p, kick_times(windup, self.foot_velocity, p, approach),
+                           # a swung foot turns about the contact point of this windup and run-up turn
+                           self.ready_surface_point(windup, p, approach) if self.swing else None)
 
 
 def balanced_trunk(com_model, target, support, trunk, foot, fallback_bias):

@@ -102,9 +102,8 @@ class RunUpRetries:
             if not verdict.ok:
                 return verdict
         # the kick phase as keyframes.py plans it: from rest at the kick-ready pose, the trunk held
-        velocity = np.concatenate([g.foot_velocity * g.direction, [0.0, 0.0, 0.0, 0.0]])
-        if g.swing:     # the foot turning about its contact point: its velocities entering and leaving the stretch
-            velocity = np.array(stretch_velocities(g, poses, self.params))
+        # the sole's velocities entering and leaving the stretch (the same twice unless it is swung)
+        velocity = np.array(stretch_velocities(g, poses, self.params))
         return self.check.kick_verdict(self.support, self.kicking, trunk, poses, velocity,
                                        kick_times(c.windup, g.foot_velocity, self.params, c.approach),
                                        speed=g.foot_velocity)

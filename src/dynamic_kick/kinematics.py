@@ -136,10 +136,6 @@ class Kinematics:
         ok, _index, _reason, angles, _kind, _collision = self._planning_ik.check_arrays(support, trunks, feet, None)
         return np.asarray(angles) if ok else None
 
-    def leg_distance(self, angles):
-        """(distance m, left link, right link): the legs' closest pair for 12 leg angles (joint_names
-        order), through the planning solver's collision model."""
-        return self._planning_ik.leg_distance(np.ascontiguousarray(angles, dtype=float))
 
     def leg_distances(self, angles):
         """leg_distance for M poses (M, 12) in one call of the binding: (distances (M,), left links,

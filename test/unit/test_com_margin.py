@@ -3,7 +3,6 @@ stage 2): the trunk is held through the kick, so the follow-through carries the 
 with the late passes' CoM already held toward it (com_shift.py) the two added up to a planned CoM on
 the cleats' line: far kicks that randomized robots fell over. Now those kicks keep the CoM inside, or
 are planned otherwise, or refused."""
-import math
 
 import numpy as np
 import pytest

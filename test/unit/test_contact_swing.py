@@ -5,7 +5,6 @@ refused without the swing and planned with it; the point that meets the ball sti
 the kick direction at the kick's speed, the face square to it at the contact; every plan made without
 the swing is unchanged; and the swung kick sends the ball where and as fast as asked in the simulation."""
 import hashlib
-import math
 from dataclasses import replace
 
 import numpy as np

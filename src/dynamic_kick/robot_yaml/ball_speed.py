@@ -16,7 +16,7 @@ simulation world (its clock at 0), a new kinematics and controller, the same noi
 speed does not depend on what was simulated before it. Plain Python (the simulation and the engine)."""
 import os
 import tempfile
-from typing import List, Optional, Tuple
+from typing import Optional, Tuple
 
 MIN_BALL_FRACTION = 0.9    # of the asked speed: the ball at the top speed leaves at least this fast
 LOWEST_FRACTION = 0.5      # of the planner's top speed: the bisection's lower end
